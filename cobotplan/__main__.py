@@ -1,0 +1,3 @@
+from cobotplan.cli import main
+
+main()

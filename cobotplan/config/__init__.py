@@ -1,0 +1,1 @@
+"""YAML configuration: pydantic models (unknown keys refused) and their loading."""

@@ -1,0 +1,1 @@
+"""Keep-out shapes with signed distances, and clearance along paths."""

@@ -1,0 +1,67 @@
+"""Keep-out shapes of a cell, packed for the compiled kernels."""
+from dataclasses import dataclass
+from enum import IntEnum
+
+import numpy as np
+
+from cobotplan.geometry import _sdf
+
+
+class ShapeKind(IntEnum):
+    SPHERE = _sdf.SPHERE
+    BOX = _sdf.BOX
+    CYLINDER = _sdf.CYLINDER   # vertical
+    REACH = _sdf.REACH         # the inside of the robot's reach sphere
+
+
+class Role(IntEnum):
+    OBSTACLE = 0
+    ROBOT = 1
+    SAFETY_AREA = 2
+
+
+@dataclass(frozen=True)
+class Shape:
+    name: str
+    kind: ShapeKind
+    params: tuple[float, ...]   # sphere: cx cy cz r; box: min xyz, max xyz; cylinder: cx cy r z_min z_max
+    margin: float               # the smallest allowed signed distance [m]
+    role: Role
+
+    def signed_distance(self, points: np.ndarray) -> np.ndarray:
+        prm = np.zeros(6)
+        prm[: len(self.params)] = self.params
+        pts = np.atleast_2d(points)
+        return np.array([_sdf.signed_distance(int(self.kind), prm, *p) for p in pts])
+
+
+@dataclass(frozen=True)
+class KeepOuts:
+    """Every constraint of one move: obstacles, the robot, the active safety area."""
+
+    shapes: tuple[Shape, ...]
+
+    def __post_init__(self):
+        params = np.zeros((len(self.shapes), 6))
+        for i, s in enumerate(self.shapes):
+            params[i, : len(s.params)] = s.params
+        object.__setattr__(self, "kinds", np.array([int(s.kind) for s in self.shapes], dtype=np.int64))
+        object.__setattr__(self, "params", params)
+        object.__setattr__(self, "margins", np.array([s.margin for s in self.shapes], dtype=float))
+
+    def violation(self, points: np.ndarray) -> float:
+        return float(_sdf.violation(np.ascontiguousarray(points, dtype=float), self.kinds, self.params, self.margins))
+
+    def min_distances(self, points: np.ndarray) -> np.ndarray:
+        """Per shape, the smallest signed distance to it over the points [m]."""
+        if not self.shapes:
+            return np.zeros(0)
+        return np.array(_sdf.min_distances(np.ascontiguousarray(points, dtype=float), self.kinds, self.params))
+
+    def clearance_report(self, points: np.ndarray) -> list[dict]:
+        d = self.min_distances(points)
+        return [
+            {"name": s.name, "role": s.role.name.lower(), "min_distance_m": float(di), "margin_m": s.margin,
+             "ok": bool(di >= s.margin - 1e-9)}
+            for s, di in zip(self.shapes, d)
+        ]

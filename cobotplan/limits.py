@@ -1,0 +1,34 @@
+"""The tool's kinematic limits: plain checked data that the core receives."""
+from dataclasses import dataclass, fields
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class Limits:
+    """Tangential and centripetal limits of the tool path, SI units.
+
+    v_max [m/s], a_max [m/s^2], j_max [m/s^3], chord_error [m] per interpolation
+    period, dt [s] the interpolation (controller) period.
+    """
+
+    v_max: float = 0.1
+    a_max: float = 0.1
+    j_max: float = 0.15
+    chord_error: float = 2.5e-6
+    dt: float = 0.001
+
+    def __post_init__(self):
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if not (isinstance(value, (int, float)) and np.isfinite(value) and value > 0):
+                raise ValueError(f"{f.name} must be a finite number > 0, got {value!r}")
+
+    def as_array(self) -> np.ndarray:
+        """Order expected by the compiled kernels."""
+        return np.array([self.v_max, self.a_max, self.j_max, self.chord_error, self.dt])
+
+    def replace(self, **changes) -> "Limits":
+        values = {f.name: getattr(self, f.name) for f in fields(self)}
+        values.update({k: v for k, v in changes.items() if v is not None})
+        return Limits(**values)

@@ -1,0 +1,15 @@
+"""The path interface every consumer sees (after toppra's AbstractGeometricPath)."""
+from typing import Protocol
+
+import numpy as np
+
+
+class Path(Protocol):
+    """A geometric path C(u) in R^3 over `interval`."""
+
+    @property
+    def interval(self) -> tuple[float, float]: ...
+
+    def evaluate(self, u, order: int = 0) -> np.ndarray:
+        """The order-th derivative with respect to u, shape (len(u), 3) or (3,)."""
+        ...

@@ -1,0 +1,142 @@
+"""Clamped B-spline paths of any order."""
+from functools import cached_property
+
+import numpy as np
+
+from cobotplan.path._kernels import clamped_uniform_knots, eval_many, grid_basis
+
+_GL_X, _GL_W = np.polynomial.legendre.leggauss(8)
+_GL_X = 0.5 * (_GL_X + 1.0)
+_GL_W = 0.5 * _GL_W
+
+
+class PathError(ValueError):
+    """A path that cannot be built or followed."""
+
+
+class BSpline:
+    """C(u) = sum_i N_{i,k}(u) P_i on u in [0, 1] with clamped knots.
+
+    order k is the B-spline order (degree k - 1); cubic is order 4.
+    """
+
+    def __init__(self, ctrl, order: int = 4, knots=None):
+        ctrl = np.ascontiguousarray(np.asarray(ctrl, dtype=float))
+        if ctrl.ndim != 2 or ctrl.shape[1] != 3:
+            raise PathError(f"control points must have shape (n, 3), got {ctrl.shape}")
+        if order < 2:
+            raise PathError(f"order must be >= 2, got {order}")
+        if ctrl.shape[0] < order:
+            raise PathError(f"need at least order={order} control points, got {ctrl.shape[0]}")
+        if not np.all(np.isfinite(ctrl)):
+            raise PathError("control points contain NaN or inf")
+        if knots is None:
+            knots = clamped_uniform_knots(ctrl.shape[0], order)
+        knots = np.ascontiguousarray(np.asarray(knots, dtype=float))
+        if knots.shape != (ctrl.shape[0] + order,) or np.any(np.diff(knots) < 0):
+            raise PathError("knots must be non-decreasing with n_ctrl + order entries")
+        if knots[0] != 0.0 or knots[-1] != 1.0:
+            knots = (knots - knots[0]) / (knots[-1] - knots[0])
+        self.ctrl = ctrl
+        self.order = int(order)
+        self.knots = knots
+
+    # -- the Path interface -------------------------------------------------
+    @property
+    def interval(self) -> tuple[float, float]:
+        return 0.0, 1.0
+
+    def evaluate(self, u, order: int = 0) -> np.ndarray:
+        u_arr = np.ascontiguousarray(np.atleast_1d(np.asarray(u, dtype=float)))
+        out = eval_many(self.knots, self.order, self.ctrl, u_arr, int(order))
+        return out[0] if np.ndim(u) == 0 else out
+
+    # -- geometry ----------------------------------------------------------
+    @property
+    def start(self) -> np.ndarray:
+        return self.ctrl[0].copy()
+
+    @property
+    def end(self) -> np.ndarray:
+        return self.ctrl[-1].copy()
+
+    def curvature(self, u) -> np.ndarray:
+        d1 = np.atleast_2d(self.evaluate(u, 1))
+        d2 = np.atleast_2d(self.evaluate(u, 2))
+        speed = np.linalg.norm(d1, axis=1)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            k = np.linalg.norm(np.cross(d1, d2), axis=1) / speed**3
+        k = np.where(speed > 0, k, np.inf)
+        return k[0] if np.ndim(u) == 0 else k
+
+    @cached_property
+    def _arc_table(self) -> tuple[np.ndarray, np.ndarray]:
+        """Arc length at the grid of 32 cells per knot span (8-point Gauss-Legendre per cell)."""
+        u = span_grid(self.knots, self.order, 32)
+        h = np.diff(u)
+        nodes = (u[:-1, None] + h[:, None] * _GL_X[None, :]).ravel()
+        speed = np.linalg.norm(self.evaluate(nodes, 1), axis=1).reshape(h.size, -1)
+        s = np.concatenate([[0.0], np.cumsum((speed * _GL_W).sum(axis=1) * h)])
+        return u, s
+
+    @property
+    def length(self) -> float:
+        return float(self._arc_table[1][-1])
+
+    def arc_length(self, u) -> np.ndarray:
+        """s(u), accurate to about 1e-12 relative (Gauss-Legendre from the nearest table node)."""
+        grid, s_tab = self._arc_table
+        u_arr = np.clip(np.atleast_1d(np.asarray(u, dtype=float)), 0.0, 1.0)
+        k = np.clip(np.searchsorted(grid, u_arr, side="right") - 1, 0, grid.size - 2)
+        h = u_arr - grid[k]
+        nodes = (grid[k][:, None] + h[:, None] * _GL_X[None, :]).ravel()
+        speed = np.linalg.norm(self.evaluate(nodes, 1), axis=1).reshape(u_arr.size, -1)
+        s = s_tab[k] + (speed * _GL_W).sum(axis=1) * h
+        return s[0] if np.ndim(u) == 0 else s
+
+    def parameter_at(self, s) -> np.ndarray:
+        """u(s), the inverse of arc_length, by Newton steps from the table."""
+        grid, s_tab = self._arc_table
+        s_arr = np.clip(np.atleast_1d(np.asarray(s, dtype=float)), 0.0, s_tab[-1])
+        u = np.interp(s_arr, s_tab, grid)
+        for _ in range(8):
+            err = self.arc_length(u) - s_arr
+            speed = np.linalg.norm(np.atleast_2d(self.evaluate(u, 1)), axis=1)
+            u = np.clip(u - err / np.maximum(speed, 1e-300), 0.0, 1.0)
+        return u[0] if np.ndim(s) == 0 else u
+
+    # -- constructors --------------------------------------------------------
+    @classmethod
+    def line(cls, start, end) -> "BSpline":
+        """The straight segment as an order-2 B-spline."""
+        return cls(np.vstack([start, end]), order=2)
+
+    @classmethod
+    def through(cls, points, order: int = 4) -> "BSpline":
+        """The interpolating B-spline through waypoints (scipy's not-a-knot conditions)."""
+        from scipy.interpolate import make_interp_spline
+
+        points = np.asarray(points, dtype=float)
+        if points.ndim != 2 or points.shape[1] != 3:
+            raise PathError(f"waypoints must have shape (n, 3), got {points.shape}")
+        if points.shape[0] < 2:
+            raise PathError("need at least 2 waypoints")
+        chord = np.linalg.norm(np.diff(points, axis=0), axis=1)
+        if np.any(chord <= 0):
+            raise PathError("consecutive waypoints coincide")
+        k = min(order - 1, points.shape[0] - 1)
+        u = np.concatenate([[0.0], np.cumsum(chord)]) / chord.sum()
+        spl = make_interp_spline(u, points, k=k)
+        return cls(spl.c, order=k + 1, knots=spl.t)
+
+
+def span_grid(knots: np.ndarray, order: int, cells_per_span: int) -> np.ndarray:
+    """Parameters splitting every non-empty knot span into equal cells (knots included)."""
+    distinct = np.unique(knots[order - 1 : knots.size - order + 1])
+    parts = [np.linspace(a, b, cells_per_span + 1)[:-1] for a, b in zip(distinct[:-1], distinct[1:])]
+    return np.concatenate(parts + [distinct[-1:]])
+
+
+def grid_for(path: BSpline, u: np.ndarray, n_der: int):
+    """Spans and basis derivatives of `path`'s knot vector at parameters u."""
+    return grid_basis(path.knots, path.order, path.ctrl.shape[0], np.ascontiguousarray(u), n_der)

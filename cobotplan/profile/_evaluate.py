@@ -1,0 +1,37 @@
+"""Compiled evaluation of a planned profile at given times."""
+import numpy as np
+from numba import njit
+
+from cobotplan.profile._scurve import segment_phases
+
+
+@njit(cache=True)
+def sample_profile(node_s, node_v, seg_vp, seg_tc, n, a_max, j_max, times):
+    """s, v, a, j at sorted times (clamped to the end beyond the profile's duration)."""
+    m = times.shape[0]
+    out = np.zeros((m, 4))
+    dur = np.empty(7)
+    jerk = np.empty(7)
+    k = 0
+    t0 = 0.0
+    for i in range(n - 1):
+        segment_phases(node_v[i], seg_vp[i], node_v[i + 1], seg_tc[i], a_max, j_max, dur, jerk)
+        s, v, a = node_s[i], node_v[i], 0.0
+        for p in range(7):
+            T = dur[p]
+            jp = jerk[p]
+            while k < m and times[k] <= t0 + T:
+                tau = times[k] - t0
+                out[k, 0] = s + v * tau + 0.5 * a * tau * tau + jp * tau * tau * tau / 6.0
+                out[k, 1] = v + a * tau + 0.5 * jp * tau * tau
+                out[k, 2] = a + jp * tau
+                out[k, 3] = jp
+                k += 1
+            s += v * T + 0.5 * a * T * T + jp * T * T * T / 6.0
+            v += a * T + 0.5 * jp * T * T
+            a += jp * T
+            t0 += T
+    while k < m:
+        out[k, 0] = node_s[n - 1]
+        k += 1
+    return out

@@ -1,0 +1,180 @@
+"""Compiled whole-path planner: S-curve segments between critical points.
+
+Nodes are the path's ends (v = 0) and its critical points (v = V_lim). Forward
+and backward passes lower node velocities until every segment is feasible.
+Then each segment's profile is checked against V_lim on a dense sample set and
+corrected where it would exceed it:
+  - a violation close to a node lowers that node's velocity;
+  - a violation at a segment's peak, where V_lim there is still above both ends,
+    lowers the segment's velocity cap (flat V_lim: arcs of constant curvature);
+  - any other violation splits the segment with a new node at V_lim.
+Every correction only lowers velocities, so the loop converges; the round limit
+is a safety net reported through the status code.
+"""
+import numpy as np
+from numba import njit
+
+from cobotplan.profile._scurve import (
+    INFEASIBLE,
+    plan_segment,
+    reach_velocity,
+    segment_duration,
+    segment_phases,
+)
+
+# Status codes (see profile.types.PlanStatus).
+OK, CORRECTED, ROUND_LIMIT, NODE_LIMIT = 0, 1, 2, 3
+
+
+@njit(cache=True)
+def _interp(s, s_grid, v_grid):
+    m = s_grid.shape[0]
+    k = np.searchsorted(s_grid, s)
+    if k <= 0:
+        return v_grid[0]
+    if k >= m:
+        return v_grid[m - 1]
+    h = s_grid[k] - s_grid[k - 1]
+    if h <= 0.0:
+        return min(v_grid[k], v_grid[k - 1])
+    t = (s - s_grid[k - 1]) / h
+    return v_grid[k - 1] + t * (v_grid[k] - v_grid[k - 1])
+
+
+@njit(cache=True)
+def _passes(node_s, node_v, cap, n, v_max, a_max, j_max):
+    for i in range(n - 1):
+        vc = min(v_max, cap[i])
+        node_v[i + 1] = min(node_v[i + 1], reach_velocity(node_v[i], node_s[i + 1] - node_s[i], vc, a_max, j_max))
+    for i in range(n - 2, -1, -1):
+        vc = min(v_max, cap[i])
+        node_v[i] = min(node_v[i], reach_velocity(node_v[i + 1], node_s[i + 1] - node_s[i], vc, a_max, j_max))
+
+
+@njit(cache=True)
+def _check_segment(s_a, v_a, vp, v_b, tc, a_max, j_max, s_grid, v_grid, k_samples, dur, jerk):
+    """Worst ratio v / V_lim over the segment: (ratio, s, v, w, phase)."""
+    segment_phases(v_a, vp, v_b, tc, a_max, j_max, dur, jerk)
+    s, v, a = s_a, v_a, 0.0
+    worst, ws, wv, ww, wp = 0.0, s_a, v_a, 1.0, -1
+    for p in range(7):
+        T = dur[p]
+        if T <= 0.0:
+            continue
+        jp = jerk[p]
+        if p == 3:
+            # cruise: every grid sample inside it
+            s_end = s + v * T
+            k0 = np.searchsorted(s_grid, s)
+            k1 = np.searchsorted(s_grid, s_end)
+            for k in range(k0, min(k1, s_grid.shape[0])):
+                w = v_grid[k]
+                r = v / w if w > 0.0 else (np.inf if v > 0.0 else 0.0)
+                if r > worst:
+                    worst, ws, wv, ww, wp = r, s_grid[k], v, w, p
+            s = s_end
+            continue
+        for q in range(1, k_samples + 1):
+            tau = T * q / k_samples
+            sq = s + v * tau + 0.5 * a * tau * tau + jp * tau * tau * tau / 6.0
+            vq = v + a * tau + 0.5 * jp * tau * tau
+            w = _interp(sq, s_grid, v_grid)
+            r = vq / w if w > 0.0 else (np.inf if vq > 0.0 else 0.0)
+            if r > worst:
+                worst, ws, wv, ww, wp = r, sq, vq, w, p
+        s += v * T + 0.5 * a * T * T + jp * T * T * T / 6.0
+        v += a * T + 0.5 * jp * T * T
+        a += jp * T
+    return worst, ws, wv, ww, wp
+
+
+@njit(cache=True)
+def plan_path(s_grid, vlim_grid, crit_s, crit_v, n_crit, v_max, a_max, j_max,
+              tol, max_rounds, max_nodes, k_samples):
+    """Returns (n_nodes, node_s, node_v, seg_cap, seg_vp, seg_tc, status, rounds)."""
+    length = s_grid[s_grid.shape[0] - 1]
+    node_s = np.empty(max_nodes)
+    node_v = np.empty(max_nodes)
+    cap = np.full(max_nodes, v_max)
+    seg_vp = np.zeros(max_nodes)
+    seg_tc = np.zeros(max_nodes)
+    node_s[0] = 0.0
+    node_v[0] = 0.0
+    n = 1
+    min_gap = 1e-9 * max(length, 1e-12)
+    for c in range(n_crit):
+        if crit_s[c] - node_s[n - 1] > min_gap and length - crit_s[c] > min_gap and n < max_nodes - 1:
+            node_s[n] = crit_s[c]
+            node_v[n] = min(crit_v[c], v_max)
+            n += 1
+    node_s[n] = length
+    node_v[n] = 0.0
+    n += 1
+    delta = 3.0 * length / max(s_grid.shape[0] - 1, 1)
+    dur = np.empty(7)
+    jerk = np.empty(7)
+    status = ROUND_LIMIT
+    rounds = 0
+    for rnd in range(max_rounds):
+        rounds = rnd + 1
+        _passes(node_s, node_v, cap, n, v_max, a_max, j_max)
+        for i in range(n - 1):
+            vp, tc = plan_segment(node_v[i], node_v[i + 1], node_s[i + 1] - node_s[i],
+                                  min(v_max, cap[i]), a_max, j_max)
+            if vp == INFEASIBLE:  # rounding at the feasibility edge: the passes made it feasible
+                vp, tc = max(node_v[i], node_v[i + 1]), 0.0
+            seg_vp[i] = vp
+            seg_tc[i] = tc
+        violated = False
+        full = False
+        for i in range(n - 2, -1, -1):
+            r, ws, wv, ww, wp = _check_segment(node_s[i], node_v[i], seg_vp[i], node_v[i + 1], seg_tc[i],
+                                               a_max, j_max, s_grid, vlim_grid, k_samples, dur, jerk)
+            if r <= 1.0 + tol:
+                continue
+            violated = True
+            scale = ww / wv if wv > 0.0 else 0.0
+            near_a = ws - node_s[i] < delta and i > 0
+            near_b = node_s[i + 1] - ws < delta and i + 1 < n - 1
+            if near_a and (not near_b or ws - node_s[i] <= node_s[i + 1] - ws):
+                node_v[i] *= scale
+            elif near_b:
+                node_v[i + 1] *= scale
+            elif 2 <= wp <= 4 and ww >= max(node_v[i], node_v[i + 1]):
+                cap[i] = ww
+            elif n < max_nodes:
+                for k in range(n, i + 1, -1):
+                    node_s[k] = node_s[k - 1]
+                    node_v[k] = node_v[k - 1]
+                    cap[k] = cap[k - 1]
+                node_s[i + 1] = ws
+                node_v[i + 1] = min(ww, v_max)
+                cap[i + 1] = cap[i]
+                n += 1
+            else:
+                full = True
+        if not violated:
+            status = OK if rnd == 0 else CORRECTED
+            break
+        if full:
+            status = NODE_LIMIT
+            break
+    if status >= ROUND_LIMIT:
+        # The profile of the last round is what gets reported; recompute it after the last corrections.
+        _passes(node_s, node_v, cap, n, v_max, a_max, j_max)
+        for i in range(n - 1):
+            vp, tc = plan_segment(node_v[i], node_v[i + 1], node_s[i + 1] - node_s[i],
+                                  min(v_max, cap[i]), a_max, j_max)
+            if vp == INFEASIBLE:
+                vp, tc = max(node_v[i], node_v[i + 1]), 0.0
+            seg_vp[i] = vp
+            seg_tc[i] = tc
+    return n, node_s, node_v, cap, seg_vp, seg_tc, status, rounds
+
+
+@njit(cache=True)
+def total_time(node_v, seg_vp, seg_tc, n, a_max, j_max):
+    t = 0.0
+    for i in range(n - 1):
+        t += segment_duration(node_v[i], seg_vp[i], node_v[i + 1], seg_tc[i], a_max, j_max)
+    return t

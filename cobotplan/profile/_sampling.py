@@ -1,0 +1,140 @@
+"""Compiled path sampling: arc length, curvature and V_lim on a fixed u-grid, and
+curvature-critical points (coarse scan, then Brent refinement to the local minimum).
+
+The grid's basis functions are precomputed once per knot vector (PathGrid), so
+that one evaluation costs a few small dot products per sample.
+"""
+import math
+
+import numpy as np
+from numba import njit
+
+from cobotplan.path._kernels import eval_ders_ws, eval_grid, workspace
+from cobotplan.profile._vlimit import curvature, vlim
+
+_GOLD = 0.3819660112501051
+
+
+@njit(cache=True)
+def _vlim_at(knots, order, ctrl, u, lim, buf, b, ws):
+    eval_ders_ws(knots, order, ctrl, u, 2, buf, b, ws)
+    k = curvature(buf[1, 0], buf[1, 1], buf[1, 2], buf[2, 0], buf[2, 1], buf[2, 2])
+    return vlim(k, lim[0], lim[1], lim[2], lim[3], lim[4])
+
+
+@njit(cache=True)
+def brent_min(knots, order, ctrl, lim, a, b, x, fx, tol, max_iter):
+    """Brent's method (golden section + parabolic steps) for min V_lim on [a, b] from x."""
+    buf = np.empty((3, 3))
+    b3 = np.empty((3, order))
+    ws = workspace(order)
+    w = v = x
+    fw = fv = fx
+    d = e = 0.0
+    for _ in range(max_iter):
+        xm = 0.5 * (a + b)
+        tol1 = tol * abs(x) + 1e-12
+        tol2 = 2.0 * tol1
+        if abs(x - xm) <= tol2 - 0.5 * (b - a):
+            break
+        use_golden = True
+        if abs(e) > tol1:
+            r = (x - w) * (fx - fv)
+            q = (x - v) * (fx - fw)
+            p = (x - v) * q - (x - w) * r
+            q = 2.0 * (q - r)
+            if q > 0.0:
+                p = -p
+            q = abs(q)
+            if abs(p) < abs(0.5 * q * e) and p > q * (a - x) and p < q * (b - x):
+                e = d
+                d = p / q
+                u = x + d
+                if u - a < tol2 or b - u < tol2:
+                    d = tol1 if xm >= x else -tol1
+                use_golden = False
+        if use_golden:
+            e = (a - x) if x >= xm else (b - x)
+            d = _GOLD * e
+        u = x + d if abs(d) >= tol1 else x + (tol1 if d > 0 else -tol1)
+        fu = _vlim_at(knots, order, ctrl, u, lim, buf, b3, ws)
+        if fu <= fx:
+            if u >= x:
+                a = x
+            else:
+                b = x
+            v, fv, w, fw, x, fx = w, fw, x, fx, u, fu
+        else:
+            if u < x:
+                a = u
+            else:
+                b = u
+            if fu <= fw or w == x:
+                v, fv, w, fw = w, fw, u, fu
+            elif fu <= fv or v == x or v == w:
+                v, fv = u, fu
+    return x, fx
+
+
+@njit(cache=True)
+def _speed(buf):
+    return math.sqrt(buf[1, 0] ** 2 + buf[1, 1] ** 2 + buf[1, 2] ** 2)
+
+
+@njit(cache=True)
+def arc_length_between(knots, order, ctrl, u0, u1, gl_x, gl_w):
+    buf = np.empty((2, 3))
+    b2 = np.empty((2, order))
+    ws = workspace(order)
+    h = u1 - u0
+    acc = 0.0
+    for g in range(gl_x.shape[0]):
+        eval_ders_ws(knots, order, ctrl, u0 + h * gl_x[g], 1, buf, b2, ws)
+        acc += gl_w[g] * _speed(buf)
+    return acc * h
+
+
+@njit(cache=True)
+def sample_path(knots, order, ctrl, u_grid, g_spans, g_basis, q_spans, q_basis, gl_x, gl_w, lim,
+                s_out, kappa_out, vlim_out, crit_u, crit_s, crit_v):
+    """Fill s, kappa and V_lim on the grid and the critical points; return their count.
+
+    q_* hold only the first-derivative basis at the Gauss-Legendre nodes of each grid cell
+    (n_gl per cell; nodes gl_x and weights gl_w on [0, 1]).
+    """
+    m = u_grid.shape[0]
+    ders = np.empty((m, 3, 3))
+    eval_grid(ctrl, g_spans, g_basis, ders)
+    n_gl = gl_w.shape[0]
+    qd = np.empty((q_spans.shape[0], 1, 3))
+    eval_grid(ctrl, q_spans, q_basis, qd)
+    s_out[0] = 0.0
+    for i in range(m - 1):
+        acc = 0.0
+        for g in range(n_gl):
+            r = qd[i * n_gl + g, 0]
+            acc += gl_w[g] * math.sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2])
+        s_out[i + 1] = s_out[i] + acc * (u_grid[i + 1] - u_grid[i])
+    for i in range(m):
+        d1 = ders[i, 1]
+        d2 = ders[i, 2]
+        k = curvature(d1[0], d1[1], d1[2], d2[0], d2[1], d2[2])
+        kappa_out[i] = k
+        vlim_out[i] = vlim(k, lim[0], lim[1], lim[2], lim[3], lim[4])
+    # Coarse critical points: a sample strictly lower than both neighbours.
+    n_crit = 0
+    for i in range(1, m - 1):
+        if vlim_out[i] < vlim_out[i - 1] and vlim_out[i] < vlim_out[i + 1] and n_crit < crit_u.shape[0]:
+            uc, vc = brent_min(knots, order, ctrl, lim, u_grid[i - 1], u_grid[i + 1],
+                               u_grid[i], vlim_out[i], 1e-7, 40)
+            if uc >= u_grid[i]:
+                sc = s_out[i] + arc_length_between(knots, order, ctrl, u_grid[i], uc, gl_x, gl_w)
+            else:
+                sc = s_out[i] - arc_length_between(knots, order, ctrl, uc, u_grid[i], gl_x, gl_w)
+            crit_u[n_crit] = uc
+            crit_s[n_crit] = sc
+            crit_v[n_crit] = vc
+            n_crit += 1
+    return n_crit
+
+

@@ -1,0 +1,51 @@
+"""Compiled velocity limit along a path (NOTES.md Eq. 3) and its components."""
+import math
+
+from numba import njit
+
+# Component indices, in the order Eq. 3 lists them (see profile.types.VLimitComponent).
+V_MAX, CHORD, CENTRIPETAL_ACC, CENTRIPETAL_JERK = 0, 1, 2, 3
+
+
+@njit(cache=True)
+def curvature(d1x, d1y, d1z, d2x, d2y, d2z):
+    cx = d1y * d2z - d1z * d2y
+    cy = d1z * d2x - d1x * d2z
+    cz = d1x * d2y - d1y * d2x
+    speed = math.sqrt(d1x * d1x + d1y * d1y + d1z * d1z)
+    if speed < 1e-300:
+        return math.inf
+    return math.sqrt(cx * cx + cy * cy + cz * cz) / (speed * speed * speed)
+
+
+@njit(cache=True)
+def vlim_component(kappa, which, v_max, a_max, j_max, chord_error, dt):
+    if which == V_MAX:
+        return v_max
+    if kappa <= 0.0:
+        return math.inf
+    if which == CHORD:
+        rho = 1.0 / kappa
+        arg = 2.0 * rho * chord_error - chord_error * chord_error
+        return (2.0 / dt) * math.sqrt(arg) if arg > 0.0 else 0.0
+    if which == CENTRIPETAL_ACC:
+        return math.sqrt(a_max / kappa)
+    return (j_max / (kappa * kappa)) ** (1.0 / 3.0)
+
+
+@njit(cache=True)
+def vlim(kappa, v_max, a_max, j_max, chord_error, dt):
+    best = v_max
+    for which in range(1, 4):
+        best = min(best, vlim_component(kappa, which, v_max, a_max, j_max, chord_error, dt))
+    return best
+
+
+@njit(cache=True)
+def binding_component(kappa, v_max, a_max, j_max, chord_error, dt):
+    best, arg = v_max, V_MAX
+    for which in range(1, 4):
+        v = vlim_component(kappa, which, v_max, a_max, j_max, chord_error, dt)
+        if v < best:
+            best, arg = v, which
+    return arg

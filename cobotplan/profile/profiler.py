@@ -1,0 +1,183 @@
+"""Whole-path jerk-limited velocity profiling: the public front door.
+
+    grid = PathGrid.for_path(path)        # basis precomputed for the knot vector
+    profile = grid.profile(path.ctrl, limits)
+    profile.duration, profile.segments, profile.evaluate(times)
+"""
+from dataclasses import dataclass, field
+from functools import cached_property
+
+import numpy as np
+
+from cobotplan.limits import Limits
+from cobotplan.path.bspline import BSpline, span_grid
+from cobotplan.path._kernels import grid_basis
+from cobotplan.profile import _scurve
+from cobotplan.profile._core import profile_time
+from cobotplan.profile._evaluate import sample_profile
+from cobotplan.profile._planner import plan_path, total_time
+from cobotplan.profile._sampling import sample_path
+from cobotplan.profile._vlimit import binding_component, vlim_component
+from cobotplan.profile.types import PlanStatus, ProfilerSettings, VLimitComponent
+
+_N_GL = 3
+_GL_X, _GL_W = np.polynomial.legendre.leggauss(_N_GL)
+_GL_X = np.ascontiguousarray(0.5 * (_GL_X + 1.0))
+_GL_W = np.ascontiguousarray(0.5 * _GL_W)
+
+
+@dataclass(frozen=True)
+class PathSamples:
+    """The path on the coarse grid: parameters, arc length, curvature and V_lim."""
+
+    u: np.ndarray
+    s: np.ndarray
+    kappa: np.ndarray
+    vlim: np.ndarray
+    crit_u: np.ndarray
+    crit_s: np.ndarray
+    crit_v: np.ndarray
+
+    @property
+    def length(self) -> float:
+        return float(self.s[-1])
+
+
+@dataclass(frozen=True)
+class Segment:
+    """One S-curve between consecutive nodes."""
+
+    s_start: float
+    s_end: float
+    v_start: float
+    v_peak: float
+    v_end: float
+    t_cruise: float
+    duration: float
+    binding: str  # the limit that shapes it: v_max, cap (V_lim), a_max or j_max
+
+
+@dataclass(frozen=True)
+class Profile:
+    limits: Limits
+    node_s: np.ndarray
+    node_v: np.ndarray
+    seg_cap: np.ndarray
+    seg_vp: np.ndarray
+    seg_tc: np.ndarray
+    status: PlanStatus
+    rounds: int
+    duration: float
+    samples: PathSamples = field(repr=False)
+
+    @property
+    def length(self) -> float:
+        return self.samples.length
+
+    @cached_property
+    def segments(self) -> list[Segment]:
+        lim = self.limits
+        out = []
+        for i in range(self.node_s.size - 1):
+            v0, vp, v1, tc = self.node_v[i], self.seg_vp[i], self.node_v[i + 1], self.seg_tc[i]
+            dur = _scurve.segment_duration(v0, vp, v1, tc, lim.a_max, lim.j_max)
+            if vp >= lim.v_max * (1 - 1e-12):
+                binding = "v_max"
+            elif self.seg_cap[i] < lim.v_max and vp >= self.seg_cap[i] * (1 - 1e-12):
+                binding = "cap"
+            elif max(vp - v0, vp - v1) * lim.j_max >= lim.a_max**2:
+                binding = "a_max"
+            else:
+                binding = "j_max"
+            out.append(Segment(float(self.node_s[i]), float(self.node_s[i + 1]), float(v0), float(vp),
+                               float(v1), float(tc), float(dur), binding))
+        return out
+
+    def evaluate(self, times) -> np.ndarray:
+        """Columns s, v, a, j (tangential) at the given sorted times."""
+        t = np.ascontiguousarray(np.atleast_1d(np.asarray(times, dtype=float)))
+        return sample_profile(self.node_s, self.node_v, self.seg_vp, self.seg_tc, self.node_s.size,
+                              self.limits.a_max, self.limits.j_max, t)
+
+    def vlim_components(self) -> dict[VLimitComponent, np.ndarray]:
+        """Each component of V_lim on the grid (for reports and figures)."""
+        lim = self.limits
+        return {
+            c: np.array([vlim_component(k, int(c), lim.v_max, lim.a_max, lim.j_max, lim.chord_error, lim.dt)
+                         for k in self.samples.kappa])
+            for c in VLimitComponent
+        }
+
+    def critical_bindings(self) -> list[VLimitComponent]:
+        lim = self.limits
+        out = []
+        for u in self.samples.crit_u:
+            out.append(VLimitComponent(binding_component(float(u), lim.v_max, lim.a_max, lim.j_max,
+                                                         lim.chord_error, lim.dt)))
+        return out
+
+
+class PathGrid:
+    """Basis functions of one knot vector at the sampling grid, computed once.
+
+    The optimiser keeps one PathGrid per move and profiles every candidate's
+    control points through it.
+    """
+
+    def __init__(self, knots: np.ndarray, order: int, n_ctrl: int, settings: ProfilerSettings = ProfilerSettings()):
+        self.knots = np.ascontiguousarray(knots, dtype=float)
+        self.order = int(order)
+        self.n_ctrl = int(n_ctrl)
+        self.settings = settings
+        self.u = np.ascontiguousarray(span_grid(self.knots, self.order, settings.cells_per_span))
+        self.g_spans, self.g_basis = grid_basis(self.knots, self.order, self.n_ctrl, self.u, 2)
+        h = np.diff(self.u)
+        q = np.ascontiguousarray((self.u[:-1, None] + h[:, None] * _GL_X[None, :]).ravel())
+        self.q_spans, q_basis = grid_basis(self.knots, self.order, self.n_ctrl, q, 1)
+        self.q_basis = np.ascontiguousarray(q_basis[:, 1:, :])  # only C' is needed for arc length
+
+    @classmethod
+    def for_path(cls, path: BSpline, settings: ProfilerSettings = ProfilerSettings()) -> "PathGrid":
+        return cls(path.knots, path.order, path.ctrl.shape[0], settings)
+
+    def sample(self, ctrl: np.ndarray, limits: Limits) -> PathSamples:
+        m = self.u.size
+        s, kappa, vl = np.empty(m), np.empty(m), np.empty(m)
+        nc = self.settings.max_critical
+        cu, cs, cv = np.empty(nc), np.empty(nc), np.empty(nc)
+        n = sample_path(self.knots, self.order, np.ascontiguousarray(ctrl, dtype=float), self.u,
+                        self.g_spans, self.g_basis, self.q_spans, self.q_basis, _GL_X, _GL_W,
+                        limits.as_array(), s, kappa, vl, cu, cs, cv)
+        return PathSamples(self.u, s, kappa, vl, cu[:n].copy(), cs[:n].copy(), cv[:n].copy())
+
+    def profile(self, ctrl: np.ndarray, limits: Limits) -> Profile:
+        samples = self.sample(ctrl, limits)
+        return plan(samples, limits, self.settings)
+
+    def time(self, ctrl: np.ndarray, limits_array: np.ndarray) -> tuple[float, int, float]:
+        """The hot path: (duration, status code, length) without building result objects."""
+        st = self.settings
+        return profile_time(self.knots, self.order, ctrl, self.u, self.g_spans, self.g_basis,
+                            self.q_spans, self.q_basis, _GL_X, _GL_W, limits_array, st.tolerance,
+                            st.max_rounds, st.max_nodes, st.samples_per_phase, st.max_critical)
+
+    @property
+    def kernel_args(self) -> tuple:
+        """The grid arrays in the order the compiled kernels take them."""
+        return (self.knots, self.order, self.u, self.g_spans, self.g_basis, self.q_spans, self.q_basis,
+                _GL_X, _GL_W)
+
+
+def plan(samples: PathSamples, limits: Limits, settings: ProfilerSettings = ProfilerSettings()) -> Profile:
+    """Plan the S-curve profile on sampled path data."""
+    n, ns, nv, cap, vp, tc, status, rounds = plan_path(
+        samples.s, samples.vlim, samples.crit_s, samples.crit_v, samples.crit_s.size,
+        limits.v_max, limits.a_max, limits.j_max, settings.tolerance, settings.max_rounds,
+        settings.max_nodes, settings.samples_per_phase)
+    duration = total_time(nv, vp, tc, n, limits.a_max, limits.j_max)
+    return Profile(limits, ns[:n].copy(), nv[:n].copy(), cap[: n - 1].copy(), vp[: n - 1].copy(),
+                   tc[: n - 1].copy(), PlanStatus(status), int(rounds), float(duration), samples)
+
+
+def profile_path(path: BSpline, limits: Limits, settings: ProfilerSettings = ProfilerSettings()) -> Profile:
+    return PathGrid.for_path(path, settings).profile(path.ctrl, limits)

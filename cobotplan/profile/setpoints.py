@@ -1,0 +1,63 @@
+"""Setpoints at the interpolation period: what a controller follows."""
+from dataclasses import dataclass
+
+import numpy as np
+
+from cobotplan.path.bspline import BSpline
+from cobotplan.profile._interpolate import taylor_parameters
+from cobotplan.profile.profiler import Profile
+
+COLUMNS = ("t", "x", "y", "z", "s", "v", "a", "j")
+
+
+@dataclass(frozen=True)
+class Trajectory:
+    """Setpoints: t [s], xyz [m], s [m], v [m/s], a [m/s^2], j [m/s^3] (tangential)."""
+
+    t: np.ndarray
+    xyz: np.ndarray
+    s: np.ndarray
+    v: np.ndarray
+    a: np.ndarray
+    j: np.ndarray
+    u: np.ndarray
+    feedrate_error: float   # max |step - commanded step| / commanded step, over v > 1 % v_max
+    end_gap_m: float        # distance from the last Eq. 1 point to the end point, before closing it
+
+    @property
+    def duration(self) -> float:
+        return float(self.t[-1])
+
+    def table(self) -> np.ndarray:
+        return np.column_stack([self.t, self.xyz, self.s, self.v, self.a, self.j])
+
+
+def interpolate(path: BSpline, profile: Profile) -> Trajectory:
+    """Sample the profile at every period dt with Eq. 1.
+
+    The duration is rounded up to whole periods by slowing the profile uniformly
+    (time scaling by T / T' <= 1 only lowers v, a and j), so the last setpoint is
+    the end point, at rest.
+    """
+    dt = profile.limits.dt
+    n = max(int(np.ceil(profile.duration / dt - 1e-9)), 1)
+    t = np.arange(n + 1) * dt
+    lam = profile.duration / (n * dt)
+    state = profile.evaluate(t * lam)
+    s = state[:, 0]
+    s[-1] = profile.length
+    v, a, j = state[:, 1] * lam, state[:, 2] * lam**2, state[:, 3] * lam**3
+    u = taylor_parameters(path.knots, path.order, path.ctrl, np.ascontiguousarray(s))
+    end_gap = float(np.linalg.norm(path.evaluate(u[-1]) - path.end))
+    # Eq. 1 drifts by ~1e-7 in u over a move: spread the closing error smoothly along s
+    # instead of jumping at the last period (a jump would be a jerk spike).
+    u = np.clip(u + (1.0 - u[-1]) * s / max(s[-1], 1e-300), 0.0, 1.0)
+    u[-1] = 1.0
+    xyz = path.evaluate(u)
+    xyz[-1] = path.end
+    xyz[0] = path.start
+    step = np.linalg.norm(np.diff(xyz, axis=0), axis=1)
+    commanded = np.diff(s)
+    moving = 0.5 * (v[1:] + v[:-1]) > 0.01 * profile.limits.v_max
+    fe = float(np.max(np.abs(step[moving] - commanded[moving]) / commanded[moving])) if moving.any() else 0.0
+    return Trajectory(t, xyz, s, v, a, j, u, fe, end_gap)

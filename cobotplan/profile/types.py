@@ -1,0 +1,35 @@
+"""Typed codes and settings of the profiler."""
+from dataclasses import dataclass
+from enum import IntEnum
+
+from cobotplan.profile import _planner, _vlimit
+
+
+class PlanStatus(IntEnum):
+    OK = _planner.OK                    # first plan already under V_lim everywhere
+    CORRECTED = _planner.CORRECTED      # the dense check lowered the profile where it exceeded V_lim
+    ROUND_LIMIT = _planner.ROUND_LIMIT  # corrections did not converge: may exceed V_lim
+    NODE_LIMIT = _planner.NODE_LIMIT    # too many nodes: may exceed V_lim
+
+    @property
+    def trusted(self) -> bool:
+        return self in (PlanStatus.OK, PlanStatus.CORRECTED)
+
+
+class VLimitComponent(IntEnum):
+    V_MAX = _vlimit.V_MAX
+    CHORD = _vlimit.CHORD
+    CENTRIPETAL_ACC = _vlimit.CENTRIPETAL_ACC
+    CENTRIPETAL_JERK = _vlimit.CENTRIPETAL_JERK
+
+
+@dataclass(frozen=True)
+class ProfilerSettings:
+    """Numerical settings; the defaults keep arc length to ~1e-10 relative."""
+
+    cells_per_span: int = 24        # coarse V_lim scan: grid cells per knot span
+    tolerance: float = 1e-6         # allowed relative excess of v over V_lim on the dense check
+    max_rounds: int = 64            # correction rounds of the dense check
+    max_nodes: int = 256            # nodes (ends, critical points and inserted ones)
+    samples_per_phase: int = 6      # dense check: samples per S-curve phase (cruise: every grid sample)
+    max_critical: int = 128         # critical points kept per path
