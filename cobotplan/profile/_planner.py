@@ -27,18 +27,15 @@ OK, CORRECTED, ROUND_LIMIT, NODE_LIMIT = 0, 1, 2, 3
 
 
 @njit(cache=True)
-def _interp(s, s_grid, v_grid):
+def _vlim_bound(s, s_grid, v_grid):
+    """V_lim near s: the lower of the two grid samples around it (conservative between samples)."""
     m = s_grid.shape[0]
     k = np.searchsorted(s_grid, s)
     if k <= 0:
         return v_grid[0]
     if k >= m:
         return v_grid[m - 1]
-    h = s_grid[k] - s_grid[k - 1]
-    if h <= 0.0:
-        return min(v_grid[k], v_grid[k - 1])
-    t = (s - s_grid[k - 1]) / h
-    return v_grid[k - 1] + t * (v_grid[k] - v_grid[k - 1])
+    return min(v_grid[k], v_grid[k - 1])
 
 
 @njit(cache=True)
@@ -78,7 +75,7 @@ def _check_segment(s_a, v_a, vp, v_b, tc, a_max, j_max, s_grid, v_grid, k_sample
             tau = T * q / k_samples
             sq = s + v * tau + 0.5 * a * tau * tau + jp * tau * tau * tau / 6.0
             vq = v + a * tau + 0.5 * jp * tau * tau
-            w = _interp(sq, s_grid, v_grid)
+            w = _vlim_bound(sq, s_grid, v_grid)
             r = vq / w if w > 0.0 else (np.inf if vq > 0.0 else 0.0)
             if r > worst:
                 worst, ws, wv, ww, wp = r, sq, vq, w, p
@@ -96,6 +93,7 @@ def plan_path(s_grid, vlim_grid, crit_s, crit_v, n_crit, v_max, a_max, j_max,
     node_s = np.empty(max_nodes)
     node_v = np.empty(max_nodes)
     cap = np.full(max_nodes, v_max)
+    lowered = np.zeros(max_nodes)  # times each node was lowered: repeated lowering grows geometrically
     seg_vp = np.zeros(max_nodes)
     seg_tc = np.zeros(max_nodes)
     node_s[0] = 0.0
@@ -110,7 +108,7 @@ def plan_path(s_grid, vlim_grid, crit_s, crit_v, n_crit, v_max, a_max, j_max,
     node_s[n] = length
     node_v[n] = 0.0
     n += 1
-    delta = 3.0 * length / max(s_grid.shape[0] - 1, 1)
+    delta = 1.0 * length / max(s_grid.shape[0] - 1, 1)
     dur = np.empty(7)
     jerk = np.empty(7)
     status = ROUND_LIMIT
@@ -134,12 +132,15 @@ def plan_path(s_grid, vlim_grid, crit_s, crit_v, n_crit, v_max, a_max, j_max,
                 continue
             violated = True
             scale = ww / wv if wv > 0.0 else 0.0
-            near_a = ws - node_s[i] < delta and i > 0
-            near_b = node_s[i + 1] - ws < delta and i + 1 < n - 1
+            # a node already at rest cannot be lowered: split instead
+            near_a = ws - node_s[i] < delta and i > 0 and node_v[i] > 1e-9 * v_max
+            near_b = node_s[i + 1] - ws < delta and i + 1 < n - 1 and node_v[i + 1] > 1e-9 * v_max
             if near_a and (not near_b or ws - node_s[i] <= node_s[i + 1] - ws):
-                node_v[i] *= scale
+                lowered[i] += 1.0
+                node_v[i] *= scale ** lowered[i]
             elif near_b:
-                node_v[i + 1] *= scale
+                lowered[i + 1] += 1.0
+                node_v[i + 1] *= scale ** lowered[i + 1]
             elif 2 <= wp <= 4 and ww >= max(node_v[i], node_v[i + 1]):
                 cap[i] = ww
             elif n < max_nodes:
@@ -147,8 +148,10 @@ def plan_path(s_grid, vlim_grid, crit_s, crit_v, n_crit, v_max, a_max, j_max,
                     node_s[k] = node_s[k - 1]
                     node_v[k] = node_v[k - 1]
                     cap[k] = cap[k - 1]
+                    lowered[k] = lowered[k - 1]
                 node_s[i + 1] = ws
                 node_v[i + 1] = min(ww, v_max)
+                lowered[i + 1] = 0.0
                 cap[i + 1] = cap[i]
                 n += 1
             else:

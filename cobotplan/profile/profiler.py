@@ -108,11 +108,15 @@ class Profile:
             for c in VLimitComponent
         }
 
+    def _crit_kappa(self) -> np.ndarray:
+        return np.interp(self.samples.crit_u, self.samples.u, self.samples.kappa)
+
     def critical_bindings(self) -> list[VLimitComponent]:
+        """Which component of V_lim binds at each critical point."""
         lim = self.limits
         out = []
-        for u in self.samples.crit_u:
-            out.append(VLimitComponent(binding_component(float(u), lim.v_max, lim.a_max, lim.j_max,
+        for k in self._crit_kappa():
+            out.append(VLimitComponent(binding_component(float(k), lim.v_max, lim.a_max, lim.j_max,
                                                          lim.chord_error, lim.dt)))
         return out
 

@@ -1,0 +1,21 @@
+import os
+
+import numpy as np
+import pytest
+
+from cobotplan.limits import Limits
+
+# Size of the seeded random suites: COBOTPLAN_SUITE_SIZE=100000 make test for a longer run.
+SUITE_SIZE = int(os.environ.get("COBOTPLAN_SUITE_SIZE", "10000"))
+
+PAPER = Limits()
+
+
+@pytest.fixture
+def rng():
+    return np.random.default_rng(20240816)
+
+
+@pytest.fixture
+def paper_limits():
+    return PAPER

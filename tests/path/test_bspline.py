@@ -1,0 +1,55 @@
+import numpy as np
+import pytest
+from scipy.integrate import quad
+from scipy.interpolate import BSpline as ScipyBSpline
+
+from cobotplan.path.bspline import BSpline, PathError
+
+
+@pytest.mark.parametrize("order", [2, 3, 4, 5])
+@pytest.mark.parametrize("n_ctrl_extra", [0, 1, 4, 8])
+def test_derivatives_match_scipy(rng, order, n_ctrl_extra):
+    ctrl = rng.normal(size=(order + n_ctrl_extra, 3))
+    path = BSpline(ctrl, order)
+    ref = ScipyBSpline(path.knots, ctrl, order - 1)
+    u = np.concatenate([rng.uniform(0, 1, 200), [0.0, 1.0]])
+    for k in range(4):
+        np.testing.assert_allclose(path.evaluate(u, k), ref(u, nu=k), atol=1e-9 * (1 + np.abs(ref(u, nu=k)).max()))
+
+
+def test_arc_length_and_inverse(rng):
+    ctrl = rng.uniform(-0.5, 0.5, size=(8, 3))
+    path = BSpline(ctrl)
+    speed = lambda u: np.linalg.norm(path.evaluate(u, 1))
+    for u in (0.13, 0.5, 0.77, 1.0):
+        ref, _ = quad(speed, 0, u, epsabs=1e-14, epsrel=1e-13, limit=200)
+        assert abs(path.arc_length(u) - ref) <= 1e-9 * ref
+    s = np.linspace(0, path.length, 17)
+    np.testing.assert_allclose(path.arc_length(path.parameter_at(s)), s, atol=1e-11)
+
+
+def test_curvature_of_a_circle_arc():
+    # an interpolating cubic through points of a circle of radius 0.3 approximates curvature 1/0.3
+    th = np.linspace(0, np.pi / 2, 30)
+    pts = np.column_stack([0.3 * np.cos(th), 0.3 * np.sin(th), np.zeros_like(th)])
+    path = BSpline.through(pts)
+    k = path.curvature(np.linspace(0.2, 0.8, 9))
+    np.testing.assert_allclose(k, 1 / 0.3, rtol=1e-3)
+
+
+def test_interpolating_spline_passes_through_points(rng):
+    pts = rng.uniform(-1, 1, size=(6, 3))
+    path = BSpline.through(pts)
+    d = [np.min(np.linalg.norm(path.evaluate(np.linspace(0, 1, 20001)) - p, axis=1)) for p in pts]
+    assert max(d) < 1e-4
+    np.testing.assert_allclose(path.start, pts[0])
+    np.testing.assert_allclose(path.end, pts[-1])
+
+
+@pytest.mark.parametrize(
+    "ctrl, order",
+    [(np.zeros((3, 3)), 4), (np.array([[0, 0, np.nan]] * 4), 4), (np.zeros((4, 2)), 4), (np.zeros((4, 3)), 1)],
+)
+def test_bad_paths_are_refused(ctrl, order):
+    with pytest.raises(PathError):
+        BSpline(ctrl, order)

@@ -1,0 +1,122 @@
+import numpy as np
+import pytest
+
+from cobotplan.limits import Limits
+from cobotplan.path.bspline import BSpline
+from cobotplan.profile._vlimit import vlim
+from cobotplan.profile.profiler import profile_path
+from cobotplan.profile.setpoints import interpolate
+from cobotplan.profile.types import PlanStatus
+
+PAPER = Limits()
+
+
+def straight(length):
+    return BSpline(np.linspace([0.1, -0.2, 0.3], [0.1 + length, -0.2, 0.3], 8))
+
+
+@pytest.mark.parametrize("length, seconds", [(0.4601, 6.268), (0.8617, 10.284), (0.7632, 9.299), (0.1000, 2.775)])
+def test_paper_straight_moves(length, seconds):
+    path = straight(length)
+    traj = interpolate(path, profile_path(path, PAPER))
+    assert traj.duration == pytest.approx(seconds, abs=1e-3)
+
+
+def curved_paths(rng, n):
+    for _ in range(n):
+        yield BSpline(rng.uniform(-0.5, 0.5, size=(8, 3)))
+    # nearly constant curvature: a quarter circle, where V_lim is flat
+    th = np.linspace(0, np.pi / 2, 12)
+    yield BSpline.through(np.column_stack([0.2 * np.cos(th), 0.2 * np.sin(th), 0.0 * th]))
+
+
+def test_profile_stays_under_vlim_everywhere(rng):
+    for path in curved_paths(rng, 12):
+        prof = profile_path(path, PAPER)
+        assert prof.status.trusted
+        traj = interpolate(path, prof)
+        kappa = path.curvature(traj.u)
+        cap = np.array([vlim(k, *PAPER.as_array()) for k in kappa])
+        # independent of the planner's grid: V_lim at every setpoint's exact parameter
+        assert np.all(traj.v <= cap * (1 + 1e-4) + 1e-9), np.max(traj.v / cap)
+        assert np.all(np.isfinite(traj.table()))
+
+
+def topp_time(path, limits, n=40000):
+    """Exact acceleration-limited time-optimal parameterization (v^2 passes over arc length)."""
+    s = np.linspace(0, path.length, n)
+    kappa = path.curvature(path.parameter_at(s))
+    cap2 = np.minimum(limits.v_max**2, limits.a_max / np.maximum(kappa, 1e-300))
+    v2 = cap2.copy()
+    v2[0] = v2[-1] = 0.0
+    ds = np.diff(s)
+    for k in range(n - 1):
+        v2[k + 1] = min(v2[k + 1], v2[k] + 2 * limits.a_max * ds[k])
+    for k in range(n - 2, -1, -1):
+        v2[k] = min(v2[k], v2[k + 1] + 2 * limits.a_max * ds[k])
+    v = np.sqrt(v2)
+    return float(np.sum(2 * ds / (v[1:] + v[:-1])))
+
+
+def _topp_paths(rng):
+    return [BSpline(np.array([[0, 0, 0], [0.2, 0.0, 0], [0.3, 0.25, 0], [0.1, 0.35, 0.05],
+                               [0.25, 0.55, 0.1], [0.5, 0.5, 0.1], [0.6, 0.3, 0.1], [0.8, 0.3, 0.1]])),
+             BSpline(rng.uniform(-0.4, 0.4, size=(8, 3)))]
+
+
+@pytest.mark.parametrize("j_max", [0.15, 1.0, 10.0, 1000.0])
+def test_never_faster_than_topp(rng, j_max):
+    lim = PAPER.replace(j_max=j_max)
+    for path in _topp_paths(rng):
+        assert profile_path(path, lim).duration >= topp_time(path, lim) * (1 - 1e-4)
+
+
+@pytest.mark.xfail(strict=True, reason="known gap (issue 2): nodes at a = 0 cannot ride a flat V_lim; "
+                   "the corrected profile is 1-10 % slower than TOPP at j_max = 1000")
+def test_converges_to_topp_as_jerk_grows(rng):
+    lim = PAPER.replace(j_max=1000.0)
+    for path in _topp_paths(rng):
+        assert profile_path(path, lim).duration <= topp_time(path, lim) * 1.005
+
+
+def test_written_setpoints_respect_limits_by_finite_differences(rng):
+    """Independent of cobotplan.verify: plain differences of the positions, 2 % slack."""
+    for path in curved_paths(rng, 4):
+        traj = interpolate(path, profile_path(path, PAPER))
+        p, dt, h = traj.xyz, PAPER.dt, 20
+        speed = np.linalg.norm(np.diff(p, axis=0), axis=1) / dt
+        acc = (speed[h:] - speed[:-h]) / (h * dt)
+        jerk = (acc[h:] - acc[:-h]) / (h * dt)
+        a_vec = (p[2 * h:] - 2 * p[h:-h] + p[:-2 * h]) / (h * dt) ** 2
+        tan = p[2 * h:] - p[:-2 * h]
+        tan /= np.maximum(np.linalg.norm(tan, axis=1), 1e-300)[:, None]
+        a_n = np.linalg.norm(a_vec - (a_vec * tan).sum(axis=1)[:, None] * tan, axis=1)
+        assert speed.max() <= PAPER.v_max * 1.02
+        assert np.abs(acc).max() <= PAPER.a_max * 1.02
+        assert np.abs(jerk).max() <= PAPER.j_max * 1.02
+        assert a_n.max() <= PAPER.a_max * 1.02
+        # chord error: largest distance of the path between two setpoints from their chord
+        u_mid = 0.5 * (traj.u[1:] + traj.u[:-1])
+        mid = path.evaluate(u_mid)
+        a, b = p[:-1], p[1:]
+        ab = b - a
+        t = np.clip(((mid - a) * ab).sum(axis=1) / np.maximum((ab * ab).sum(axis=1), 1e-300), 0, 1)
+        dev = np.linalg.norm(mid - (a + t[:, None] * ab), axis=1)
+        assert dev.max() <= PAPER.chord_error * 1.02
+
+
+def test_end_point_and_whole_periods():
+    path = BSpline(np.array([[0, 0, 0], [0.1, 0.1, 0], [0.2, -0.1, 0.1], [0.3, 0, 0.2]]))
+    prof = profile_path(path, PAPER)
+    traj = interpolate(path, prof)
+    np.testing.assert_array_equal(traj.xyz[-1], path.end)
+    assert traj.duration == pytest.approx(np.ceil(prof.duration / PAPER.dt) * PAPER.dt, abs=1e-12)
+    assert traj.v[-1] == pytest.approx(0, abs=1e-12)
+    assert traj.feedrate_error < 1e-4
+
+
+def test_tight_corner_is_slow_but_valid():
+    path = BSpline(np.array([[0, 0, 0], [0.1, 0, 0], [0.1, 0.0005, 0], [0.1, 0.1, 0]]), order=3)
+    prof = profile_path(path, PAPER)
+    assert prof.status in (PlanStatus.OK, PlanStatus.CORRECTED)
+    assert np.all(np.isfinite(prof.node_v)) and prof.duration > 0
