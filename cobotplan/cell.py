@@ -1,0 +1,148 @@
+"""The checked cell: plain data the core receives (built from a validated CellConfig)."""
+import hashlib
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from cobotplan.config.cell import BoxConfig, CellConfig, CylinderConfig, SphereConfig
+from cobotplan.config.loading import load_yaml, validate
+from cobotplan.errors import InputError
+from cobotplan.geometry.shapes import KeepOuts, Role, Shape, ShapeKind
+from cobotplan.limits import Limits
+
+
+@dataclass(frozen=True)
+class Move:
+    name: str
+    sequence: str
+    start: np.ndarray
+    end: np.ndarray
+    waypoints: np.ndarray      # (k, 3) manual route between start and end
+    limits: Limits
+    keepouts: KeepOuts
+    safety_area: str | None
+
+    @property
+    def route(self) -> np.ndarray:
+        """start, waypoints, end."""
+        return np.vstack([self.start, self.waypoints.reshape(-1, 3), self.end])
+
+
+@dataclass(frozen=True)
+class Cell:
+    config: CellConfig
+    moves: tuple[Move, ...]
+    obstacles: tuple[Shape, ...]
+    safety_areas: tuple[Shape, ...]
+    robot: tuple[Shape, ...]
+
+    @property
+    def name(self) -> str:
+        return self.config.name
+
+    @property
+    def bounds(self) -> np.ndarray:
+        b = self.config.bounds
+        return np.array([b.x, b.y, b.z], dtype=float)
+
+    def all_shapes(self) -> tuple[Shape, ...]:
+        return self.obstacles + self.safety_areas + self.robot[:1]
+
+    def fingerprint(self) -> str:
+        """Hash of everything that decides the results (for caches and `compare`)."""
+        text = json.dumps(self.config.model_dump(mode="json"), sort_keys=True)
+        return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def _shape(cfg, role: Role, field: str) -> Shape:
+    if isinstance(cfg, SphereConfig):
+        return Shape(cfg.name, ShapeKind.SPHERE, (*cfg.center, cfg.radius), cfg.margin, role)
+    if isinstance(cfg, BoxConfig):
+        lo, hi = np.array(cfg.min), np.array(cfg.max)
+        if np.any(hi <= lo):
+            raise InputError(f"{field}.max", list(cfg.max), f"must exceed min {list(cfg.min)} on every axis")
+        return Shape(cfg.name, ShapeKind.BOX, (*cfg.min, *cfg.max), cfg.margin, role)
+    if isinstance(cfg, CylinderConfig):
+        if cfg.z_max <= cfg.z_min:
+            raise InputError(f"{field}.z_max", cfg.z_max, f"must exceed z_min {cfg.z_min}")
+        return Shape(cfg.name, ShapeKind.CYLINDER, (*cfg.center, cfg.radius, cfg.z_min, cfg.z_max), cfg.margin, role)
+    raise TypeError(cfg)
+
+
+def build_cell(cfg: CellConfig, source: str = "cell") -> Cell:
+    if cfg.spline.control_points < cfg.spline.order:
+        raise InputError(f"{source}: spline.control_points", cfg.spline.control_points,
+                         f"must be >= spline.order ({cfg.spline.order})")
+    for axis in ("x", "y", "z"):
+        lo, hi = getattr(cfg.bounds, axis)
+        if hi <= lo:
+            raise InputError(f"{source}: bounds.{axis}", [lo, hi], "upper bound must exceed lower bound")
+    names: set[str] = set()
+    obstacles, areas = [], {}
+    for i, o in enumerate(cfg.obstacles):
+        obstacles.append(_shape(o, Role.OBSTACLE, f"{source}: obstacles.{i}"))
+    for i, a in enumerate(cfg.safety_areas):
+        areas[a.name] = _shape(a, Role.SAFETY_AREA, f"{source}: safety_areas.{i}")
+    for i, s in enumerate(obstacles + list(areas.values())):
+        if s.name in names:
+            raise InputError(f"{source}: name", s.name, "shape names must be unique")
+        names.add(s.name)
+    r = cfg.robot
+    if r.max_reach <= r.min_distance:
+        raise InputError(f"{source}: robot.max_reach", r.max_reach, f"must exceed robot.min_distance {r.min_distance}")
+    robot = (Shape("robot keep-out", ShapeKind.SPHERE, (*r.base, r.min_distance), 0.0, Role.ROBOT),
+             Shape("robot reach", ShapeKind.REACH, (*r.base, r.max_reach), 0.0, Role.ROBOT))
+    bounds = np.array([cfg.bounds.x, cfg.bounds.y, cfg.bounds.z])
+    shared = cfg.limits.to_limits()
+    moves, seen = [], set()
+    for si, seq in enumerate(cfg.sequences):
+        if seq.safety_area is not None and seq.safety_area not in areas:
+            raise InputError(f"{source}: sequences.{si}.safety_area", seq.safety_area, "no safety area of that name")
+        active = (areas[seq.safety_area],) if seq.safety_area else ()
+        keep = KeepOuts(tuple(obstacles) + robot + active)
+        for mi, m in enumerate(seq.moves):
+            field = f"{source}: sequences.{si}.moves.{mi}"
+            name = m.name or f"{seq.name}{mi + 1}-{mi + 2}"
+            if name in seen:
+                raise InputError(f"{field}.name", name, "move names must be unique")
+            seen.add(name)
+            start, end = _point(cfg, m.start, f"{field}.start"), _point(cfg, m.end, f"{field}.end")
+            if np.linalg.norm(end - start) < 1e-9:
+                raise InputError(f"{field}.end", m.end, f"equals the start point {m.start}")
+            wps = np.array([_point(cfg, w, f"{field}.waypoints.{k}") for k, w in enumerate(m.waypoints)]).reshape(-1, 3)
+            labelled = [(f"{field}.start", m.start, start), (f"{field}.end", m.end, end)]
+            labelled += [(f"{field}.waypoints.{k}", w, p) for k, (w, p) in enumerate(zip(m.waypoints, wps))]
+            for f, label, p in labelled:
+                _check_point(f, label, p, keep, bounds)
+            limits = shared.replace(**m.limits.model_dump()) if m.limits else shared
+            moves.append(Move(name, seq.name, start, end, wps, limits, keep, seq.safety_area))
+    return Cell(cfg, tuple(moves), tuple(obstacles), tuple(areas.values()), robot)
+
+
+def _point(cfg: CellConfig, ref, field: str) -> np.ndarray:
+    if isinstance(ref, str):
+        if ref not in cfg.points:
+            raise InputError(field, ref, "unknown point")
+        return np.array(cfg.points[ref], dtype=float)
+    return np.array(ref, dtype=float)
+
+
+def _check_point(field: str, label, p: np.ndarray, keep: KeepOuts, bounds: np.ndarray) -> None:
+    out = (p < bounds[:, 0] - 1e-12) | (p > bounds[:, 1] + 1e-12)
+    if out.any():
+        axis = "xyz"[int(np.argmax(out))]
+        raise InputError(field, label if isinstance(label, str) else p.tolist(),
+                         f"{axis} = {p[int(np.argmax(out))]:.4g} m is outside the search bounds")
+    for shape, d in zip(keep.shapes, keep.min_distances(p[None, :])):
+        if d < shape.margin - 1e-12:
+            what = {"robot reach": "out of the robot's reach",
+                    "robot keep-out": "inside the robot's keep-out"}.get(shape.name, f"inside {shape.role.name.lower().replace('_', ' ')} '{shape.name}' (with its margin)")
+            raise InputError(field, label if isinstance(label, str) else p.tolist(),
+                             f"{what}: clearance {d:.4g} m < {shape.margin:.4g} m")
+
+
+def load_cell(path: Path) -> Cell:
+    cfg = validate(CellConfig, load_yaml(path), str(path))
+    return build_cell(cfg, str(path))

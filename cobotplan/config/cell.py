@@ -1,0 +1,109 @@
+"""The cell config: robot, keep-outs, points, sequences of moves and optimiser settings.
+
+Every length is in metres, every time in seconds. Unknown keys are refused.
+"""
+from typing import Annotated, Literal, Union
+
+from pydantic import BaseModel, ConfigDict, Field
+
+from cobotplan.config.limits import LimitsConfig, LimitsOverride
+
+Vec3 = tuple[float, float, float]
+Finite = Annotated[float, Field(allow_inf_nan=False)]
+Positive = Annotated[float, Field(gt=0, allow_inf_nan=False)]
+NonNegative = Annotated[float, Field(ge=0, allow_inf_nan=False)]
+Point3 = tuple[Finite, Finite, Finite]
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+class SphereConfig(_Strict):
+    shape: Literal["sphere"]
+    name: str
+    center: Point3 = Field(description="centre [m]")
+    radius: Positive = Field(description="[m]")
+    margin: NonNegative = Field(0.02, description="clearance the tool keeps from the surface [m]")
+
+
+class BoxConfig(_Strict):
+    shape: Literal["box"]
+    name: str
+    min: Point3 = Field(description="lowest corner [m]")
+    max: Point3 = Field(description="highest corner [m]")
+    margin: NonNegative = Field(0.02, description="[m]")
+
+
+class CylinderConfig(_Strict):
+    shape: Literal["cylinder"]
+    name: str
+    center: tuple[Finite, Finite] = Field(description="axis position x, y [m] (the axis is vertical)")
+    radius: Positive = Field(description="[m]")
+    z_min: Finite = Field(description="bottom [m]")
+    z_max: Finite = Field(description="top [m]")
+    margin: NonNegative = Field(0.02, description="[m]")
+
+
+ShapeConfig = Annotated[Union[SphereConfig, BoxConfig, CylinderConfig], Field(discriminator="shape")]
+
+
+class RobotConfig(_Strict):
+    base: Point3 = Field((0.0, 0.0, 0.0), description="mounting position [m]")
+    min_distance: Positive = Field(0.3, description="the tool stays at least this far from the base [m]")
+    max_reach: Positive = Field(1.0, description="the tool stays within this distance of the base [m]")
+
+
+class BoundsConfig(_Strict):
+    """Search bounds of the control points (Table 1) [m]."""
+
+    x: tuple[Finite, Finite] = (-1.0, 1.0)
+    y: tuple[Finite, Finite] = (-1.0, 1.0)
+    z: tuple[Finite, Finite] = (0.0, 1.0)
+
+
+class MoveConfig(_Strict):
+    start: str = Field(description="name of a point")
+    end: str = Field(description="name of a point")
+    name: str | None = Field(None, description="default: <sequence><k>-<k+1>")
+    waypoints: list[Point3 | str] = Field(default_factory=list,
+                                          description="manual route: points [m] or point names, in order")
+    limits: LimitsOverride | None = None
+
+
+class SequenceConfig(_Strict):
+    name: str
+    safety_area: str | None = Field(None, description="the coworker safety area active in this sequence")
+    moves: list[MoveConfig] = Field(min_length=1)
+
+
+class SplineConfig(_Strict):
+    control_points: int = Field(8, ge=2, le=64, description="including start and end")
+    order: int = Field(4, ge=2, le=8, description="B-spline order (4 = cubic)")
+
+
+class OptimizerConfig(_Strict):
+    """Artificial Bee Colony (Table 1) followed by Nelder-Mead."""
+
+    colony_size: int = Field(32, ge=4, le=4096, description="NP; food sources FN = NP / 2")
+    iterations: int = Field(10_000, ge=1, le=10_000_000, description="ABC cycles")
+    modification_rate: float = Field(0.8, gt=0, le=1, description="MR")
+    limit: int | None = Field(None, ge=1, description="trials before a source is abandoned; default FN * D")
+    scout_period: int | None = Field(None, ge=1, description="SPP [cycles]; default FN * D")
+    seed: int = Field(1, ge=0, description="root seed; every move gets its own stream")
+    restarts: int = Field(1, ge=1, le=64, description="independent ABC runs per move; the best is kept")
+    nelder_mead_evaluations: int = Field(4000, ge=0, description="budget of the final simplex refinement")
+
+
+class CellConfig(_Strict):
+    name: str = Field(pattern=r"^[A-Za-z0-9_.-]+$")
+    limits: LimitsConfig = Field(default_factory=LimitsConfig)
+    robot: RobotConfig = Field(default_factory=RobotConfig)
+    bounds: BoundsConfig = Field(default_factory=BoundsConfig)
+    obstacles: list[ShapeConfig] = Field(default_factory=list)
+    safety_areas: list[ShapeConfig] = Field(default_factory=list)
+    points: dict[str, Point3] = Field(description="named points [m]")
+    sequences: list[SequenceConfig] = Field(min_length=1)
+    spline: SplineConfig = Field(default_factory=SplineConfig)
+    optimizer: OptimizerConfig = Field(default_factory=OptimizerConfig)
+    check_points: int = Field(50, ge=2, le=10_000, description="collision check points along a candidate path")
