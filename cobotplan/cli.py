@@ -83,6 +83,50 @@ def profile(
     raise typer.Exit(EXIT_OK if run.verification.ok else EXIT_FAILED)
 
 
+@app.command()
+def optimize(
+    cell_yaml: Path = typer.Argument(..., help="The cell config (YAML)."),
+    out_dir: Optional[Path] = typer.Option(None, "-o", "--output", help="Results directory (default results/<cell name>)."),
+    jobs: int = typer.Option(2, "--jobs", min=1, help="Moves optimised in parallel."),
+    seed: Optional[int] = typer.Option(None, "--seed", min=0, help="Root seed (default: the config's)."),
+    iterations: Optional[int] = typer.Option(None, "--iterations", min=1, help="ABC cycles (default: the config's)."),
+    moves: Optional[str] = typer.Option(None, "--moves", help="Only these moves, e.g. A2-3,B4-5."),
+    as_json: bool = typer.Option(False, "--json", help="Print the summary as JSON."),
+    figures: bool = typer.Option(True, "--figures/--no-figures", help="Draw the cell and kinematics figures."),
+):
+    """Optimise every move of a cell; write trajectories, report and figures."""
+    try:
+        from cobotplan.cell import load_cell
+
+        cell = load_cell(cell_yaml)
+        selected = [m.strip() for m in moves.split(",") if m.strip()] if moves else None
+        known = {m.name for m in cell.moves}
+        for name in selected or []:
+            if name not in known:
+                raise InputError("--moves", name, f"no such move (the cell has {', '.join(sorted(known))})")
+    except InputError as exc:
+        _fail_input(exc)
+    from cobotplan.cycle import joblib_runner, tasks_for
+    from cobotplan.render import optimise_progress, summary_table
+    from cobotplan.report import write_results
+
+    root_seed = cell.config.optimizer.seed if seed is None else seed
+    tasks = tasks_for(cell, root_seed, iterations, selected)
+    plans = optimise_progress(tasks, joblib_runner(jobs), quiet=as_json)
+    order = {t.move.name: i for i, t in enumerate(tasks)}
+    plans.sort(key=lambda p: order[p.move])
+    settings = {"seed": root_seed, "iterations": tasks[0].settings.iterations, "jobs_independent": True,
+                "colony_size": cell.config.optimizer.colony_size, "check_points": cell.config.check_points,
+                "restarts": cell.config.optimizer.restarts,
+                "nelder_mead_evaluations": cell.config.optimizer.nelder_mead_evaluations}
+    summary = write_results(out_dir or Path("results") / cell.name, cell, plans, settings, figures)
+    if as_json:
+        typer.echo(json.dumps(summary, indent=2))
+    else:
+        summary_table(summary)
+    raise typer.Exit(EXIT_OK if summary["all_feasible"] else EXIT_FAILED)
+
+
 def main() -> None:
     try:
         app()

@@ -30,3 +30,32 @@ def profile_summary(s: dict) -> None:
     console.print(g)
     for failure in s["verification_failures"]:
         err_console.print(f"[red]verification failed:[/red] {failure}")
+
+
+def optimise_progress(tasks, runner, quiet: bool = False) -> list:
+    """Run the tasks through the runner with a live table of finished moves."""
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+    plans = []
+    with Progress(TextColumn("{task.description}"), BarColumn(), TextColumn("{task.completed}/{task.total} moves"),
+                  TimeElapsedColumn(), console=err_console, disable=quiet, transient=False) as progress:
+        bar = progress.add_task("optimising", total=len(tasks))
+        for plan in runner(tasks):
+            plans.append(plan)
+            state = "[green]feasible[/green]" if plan.feasible else "[red]infeasible[/red]"
+            progress.console.print(f"{plan.move}: {plan.time_s:.3f} s, {plan.iterations} iterations, "
+                                   f"{plan.evaluations} evaluations, {state} ({plan.outcome}), {plan.wall_s:.1f} s wall")
+            progress.advance(bar)
+    return plans
+
+
+def summary_table(summary: dict) -> None:
+    t = Table(title=f"{summary['cell']}: optimised moves")
+    for col in ("move", "time [s]", "manual [s]", "outcome", "verified"):
+        t.add_column(col)
+    for name, m in summary["moves"].items():
+        t.add_row(name, f"{m['time_s']:.3f}", f"{m['manual_time_s']:.3f}" if m["manual_time_s"] else "-",
+                  m["outcome"], str(m["verified"]))
+    console.print(t)
+    console.print(f"cycle: {summary['cycle_time_s']:.3f} s optimal, {summary['manual_cycle_time_s']:.3f} s manual "
+                  f"({summary['reduction_vs_manual_pct']:.2f} % shorter; the paper: 117.2 s vs 132.1 s, 11.28 %)")

@@ -1,0 +1,1 @@
+"""Constrained optimisers: the problem, the algorithm and the termination kept apart."""

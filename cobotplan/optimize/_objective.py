@@ -1,0 +1,52 @@
+"""Compiled batch objective: time T(x) and violation V(x) for many candidates at once."""
+import math
+
+import numpy as np
+from numba import njit
+
+from cobotplan.geometry._sdf import violation
+from cobotplan.path._kernels import eval_grid
+from cobotplan.profile._core import profile_time
+
+UNTRUSTED_PROFILE_VIOLATION = 1e-9  # a profile the planner could not certify counts as (barely) infeasible
+
+
+@njit(cache=True)
+def evaluate_batch(X, start, end, c_spans, c_basis, kinds, params, margins, lipschitz,
+                   knots, order, u_grid, g_spans, g_basis, q_spans, q_basis, gl_x, gl_w,
+                   lim, tol, max_rounds, max_nodes, k_samples, max_crit):
+    n, d = X.shape
+    n_ctrl = d // 3 + 2
+    times = np.full(n, math.inf)
+    viol = np.zeros(n)
+    ctrl = np.empty((n_ctrl, 3))
+    pts = np.empty((c_spans.shape[0], 1, 3))
+    for r in range(n):
+        ctrl[0] = start
+        ctrl[n_ctrl - 1] = end
+        for i in range(n_ctrl - 2):
+            for k in range(3):
+                ctrl[i + 1, k] = X[r, 3 * i + k]
+        eval_grid(ctrl, c_spans, c_basis, pts)
+        if lipschitz:
+            # signed distances are 1-Lipschitz: every path point lies within half a check-point gap
+            # of a check point, so inflating the margins by that much makes the check conservative
+            gap = 0.0
+            for i in range(pts.shape[0] - 1):
+                dx = pts[i + 1, 0, 0] - pts[i, 0, 0]
+                dy = pts[i + 1, 0, 1] - pts[i, 0, 1]
+                dz = pts[i + 1, 0, 2] - pts[i, 0, 2]
+                gap = max(gap, math.sqrt(dx * dx + dy * dy + dz * dz))
+            v = violation(pts[:, 0, :], kinds, params, margins + 0.505 * gap)
+        else:
+            v = violation(pts[:, 0, :], kinds, params, margins)
+        if v > 0.0:
+            viol[r] = v
+            continue
+        t, status, length = profile_time(knots, order, ctrl, u_grid, g_spans, g_basis, q_spans, q_basis,
+                                         gl_x, gl_w, lim, tol, max_rounds, max_nodes, k_samples, max_crit)
+        if status >= 2:
+            viol[r] = UNTRUSTED_PROFILE_VIOLATION
+        else:
+            times[r] = t
+    return times, viol

@@ -1,0 +1,127 @@
+"""Artificial Bee Colony for constrained problems (Karaboga & Akay 2011), with Deb's rules.
+
+Synchronous variant: each phase's candidates are generated from the population
+as it stood at the start of the phase, so one phase is one compiled batch
+evaluation. Greedy selection then applies Deb's rules candidate by candidate.
+The algorithm owns its Generator; the termination rule is a separate object.
+"""
+from dataclasses import dataclass
+from typing import Callable, Protocol
+
+import numpy as np
+
+from cobotplan.optimize.result import OptimizeResult, Status, deb_better
+
+
+class Problem(Protocol):
+    dim: int
+    lower: np.ndarray
+    upper: np.ndarray
+
+    def evaluate(self, X: np.ndarray): ...
+
+
+@dataclass(frozen=True)
+class ABCSettings:
+    food_sources: int = 16          # FN = NP / 2
+    modification_rate: float = 0.8  # MR
+    limit: int | None = None        # default FN * D
+    scout_period: int | None = None  # SPP, default FN * D
+
+
+@dataclass(frozen=True)
+class MaxIterations:
+    iterations: int
+
+    def done(self, nit: int, nfev: int) -> bool:
+        return nit >= self.iterations
+
+
+def _fitness(f: np.ndarray) -> np.ndarray:
+    return np.where(np.isfinite(f), 1.0 / (1.0 + np.where(np.isfinite(f), f, 0.0)), 0.0)
+
+
+def abc_minimize(problem: Problem, settings: ABCSettings, termination: MaxIterations, rng: np.random.Generator,
+                 initial: tuple[np.ndarray, ...] = (), progress: Callable[[int, float, bool], None] | None = None,
+                 progress_every: int = 200) -> OptimizeResult:
+    fn, dim = settings.food_sources, problem.dim
+    limit = settings.limit or fn * dim
+    spp = settings.scout_period or fn * dim
+    lo, hi = problem.lower, problem.upper
+    span = hi - lo
+    X = lo + rng.random((fn, dim)) * span
+    for i, x0 in enumerate(initial[:fn]):
+        X[i] = np.clip(x0, lo, hi)
+    ev = problem.evaluate(X)
+    f, v = ev.times.copy(), ev.violations.copy()
+    nfev = fn
+    trials = np.zeros(fn, dtype=int)
+    best = int(_best_index(f, v))
+    bx, bf, bv = X[best].copy(), f[best], v[best]
+    history = [(nfev, bf if bv == 0 else np.inf)]
+    rows = np.arange(fn)
+
+    def neighbours(src: np.ndarray) -> np.ndarray:
+        k = rng.integers(0, fn - 1, size=src.size)
+        k = k + (k >= src)  # any source but itself
+        phi = rng.uniform(-1.0, 1.0, size=(src.size, dim))
+        mask = rng.random((src.size, dim)) < settings.modification_rate
+        mask[np.arange(src.size), rng.integers(0, dim, size=src.size)] = True  # change at least one
+        cand = np.where(mask, X[src] + phi * (X[src] - X[k]), X[src])
+        return np.clip(cand, lo, hi)
+
+    def select(src: np.ndarray, cand: np.ndarray) -> None:
+        nonlocal bx, bf, bv
+        e = problem.evaluate(cand)
+        for i, c, fc, vc in zip(src, cand, e.times, e.violations):
+            if deb_better(fc, vc, f[i], v[i]):
+                X[i], f[i], v[i], trials[i] = c, fc, vc, 0
+                if deb_better(fc, vc, bf, bv):
+                    bx, bf, bv = c.copy(), fc, vc
+            else:
+                trials[i] += 1
+
+    nit = 0
+    while not termination.done(nit, nfev):
+        nit += 1
+        select(rows, neighbours(rows))                          # employed bees
+        prob = _onlooker_probabilities(f, v)
+        chosen = rng.choice(fn, size=fn, p=prob / prob.sum())   # onlookers
+        select(chosen, neighbours(chosen))
+        nfev += 2 * fn
+        if nit % spp == 0:                                      # one scout per period
+            worst = int(np.argmax(trials))
+            if trials[worst] > limit:
+                X[worst] = lo + rng.random(dim) * span
+                e = problem.evaluate(X[worst][None, :])
+                f[worst], v[worst], trials[worst] = e.times[0], e.violations[0], 0
+                nfev += 1
+                if deb_better(f[worst], v[worst], bf, bv):
+                    bx, bf, bv = X[worst].copy(), f[worst], v[worst]
+        if nit % progress_every == 0:
+            history.append((nfev, bf if bv == 0 else np.inf))
+            if progress:
+                progress(nit, bf, bv == 0)
+    feasible = bv == 0
+    return OptimizeResult(bx, float(bf), float(bv), nfev, nit, Status.FEASIBLE if feasible else Status.INFEASIBLE,
+                          "feasible optimum found" if feasible else "no feasible solution found", history)
+
+
+def _best_index(f: np.ndarray, v: np.ndarray) -> int:
+    best = 0
+    for i in range(1, f.size):
+        if deb_better(f[i], v[i], f[best], v[best]):
+            best = i
+    return best
+
+
+def _onlooker_probabilities(f: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """K&A 2011: feasible 0.5 + 0.5 fit / sum(fit); infeasible 0.5 (1 - viol / sum(viol))."""
+    feas = v == 0
+    fit = _fitness(f)
+    p = np.empty(f.size)
+    sf = fit[feas].sum()
+    p[feas] = 0.5 + 0.5 * (fit[feas] / sf if sf > 0 else 0.0)
+    sv = v[~feas].sum()
+    p[~feas] = 0.5 * (1.0 - (v[~feas] / sv if sv > 0 else 0.0))
+    return np.maximum(p, 1e-12)

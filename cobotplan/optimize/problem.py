@@ -1,0 +1,76 @@
+"""One move as an optimisation problem: x = the inner control points (3 per point)."""
+from dataclasses import dataclass
+
+import numpy as np
+
+from cobotplan.cell import Move
+from cobotplan.path._kernels import clamped_uniform_knots, grid_basis
+from cobotplan.path.bspline import BSpline
+from cobotplan.profile.profiler import PathGrid
+from cobotplan.profile.types import ProfilerSettings
+from cobotplan.optimize._objective import evaluate_batch
+
+
+@dataclass(frozen=True)
+class Evaluation:
+    times: np.ndarray       # T(x) [s]; inf where infeasible
+    violations: np.ndarray  # V(x) >= 0; 0 iff feasible
+
+
+class MoveProblem:
+    """minimise T(x) subject to V(x) = 0, x within the bounds (Algorithm 1 with Deb's rules)."""
+
+    def __init__(self, move: Move, n_ctrl: int, order: int, bounds: np.ndarray, check_points: int,
+                 settings: ProfilerSettings = ProfilerSettings(), conservative: bool = False):
+        self.move = move
+        self.n_ctrl, self.order = n_ctrl, order
+        self.dim = 3 * (n_ctrl - 2)
+        self.lower = np.tile(bounds[:, 0], n_ctrl - 2)
+        self.upper = np.tile(bounds[:, 1], n_ctrl - 2)
+        self.check_points = check_points
+        knots = clamped_uniform_knots(n_ctrl, order)
+        self.grid = PathGrid(knots, order, n_ctrl, settings)
+        u_check = np.linspace(0.0, 1.0, check_points)
+        self.c_spans, self.c_basis = grid_basis(knots, order, n_ctrl, u_check, 0)
+        self.limits_array = move.limits.as_array()
+        self.conservative = conservative  # inflate margins by half the largest check-point gap
+        self.nfev = 0
+
+    def densified(self, check_points: int) -> "MoveProblem":
+        """The same problem with more check points and the conservative (Lipschitz) clearance test."""
+        return MoveProblem(self.move, self.n_ctrl, self.order, np.column_stack([self.lower[:3], self.upper[:3]]),
+                           check_points, self.grid.settings, conservative=True)
+
+    def control_points(self, x: np.ndarray) -> np.ndarray:
+        return np.vstack([self.move.start, np.asarray(x).reshape(-1, 3), self.move.end])
+
+    def path(self, x: np.ndarray) -> BSpline:
+        return BSpline(self.control_points(x), self.order, self.grid.knots)
+
+    def evaluate(self, X: np.ndarray) -> Evaluation:
+        X = np.ascontiguousarray(np.atleast_2d(X), dtype=float)
+        self.nfev += X.shape[0]
+        ko = self.move.keepouts
+        st = self.grid.settings
+        t, v = evaluate_batch(X, self.move.start, self.move.end, self.c_spans, self.c_basis, ko.kinds, ko.params,
+                              ko.margins, self.conservative, *self.grid.kernel_args, self.limits_array, st.tolerance, st.max_rounds,
+                              st.max_nodes, st.samples_per_phase, st.max_critical)
+        return Evaluation(t, v)
+
+    # -- seeds ---------------------------------------------------------------
+    def straight_seed(self) -> np.ndarray:
+        return np.linspace(self.move.start, self.move.end, self.n_ctrl)[1:-1].ravel()
+
+    def route_seed(self, route: np.ndarray) -> np.ndarray:
+        """Least-squares fit of the control points to a polyline route (ends fixed)."""
+        seg = np.linalg.norm(np.diff(route, axis=0), axis=1)
+        s = np.concatenate([[0.0], np.cumsum(seg)])
+        u = np.linspace(0, 1, 400)
+        pts = np.column_stack([np.interp(u * s[-1], s, route[:, k]) for k in range(3)])
+        spans, basis = grid_basis(self.grid.knots, self.order, self.n_ctrl, u, 0)
+        A = np.zeros((u.size, self.n_ctrl))
+        for i in range(u.size):
+            A[i, spans[i] - self.order + 1 : spans[i] + 1] = basis[i, 0]
+        rhs = pts - np.outer(A[:, 0], route[0]) - np.outer(A[:, -1], route[-1])
+        inner, *_ = np.linalg.lstsq(A[:, 1:-1], rhs, rcond=None)
+        return np.clip(inner.ravel(), self.lower, self.upper)

@@ -1,0 +1,104 @@
+"""Results on disk: trajectories, control points, report.md/csv, summary.json, figures."""
+import platform
+from pathlib import Path
+
+import numpy as np
+
+from cobotplan import __version__
+from cobotplan.cell import Cell
+from cobotplan.io import table_csv, write_atomic, write_json
+from cobotplan.planning import MovePlan
+from cobotplan.profile.setpoints import COLUMNS
+from cobotplan.quality import path_length, smoothness_deg
+
+REPORT_COLUMNS = ("move", "method", "time_s", "length_m", "smoothness_deg", "min_clearance_m", "evaluations", "wall_s")
+PAPER_CYCLE_S = {"optimal": 117.2, "manual": 132.1, "rrtstar": 276.0}
+
+
+def _min_clearance(report) -> float:
+    if report is None or not report.clearances:
+        return float("nan")
+    return min(c["min_distance_m"] - c["margin_m"] for c in report.clearances)
+
+
+def rows_for(plan: MovePlan) -> list[dict]:
+    rows = []
+    if plan.trajectory is not None:
+        rows.append({"move": plan.move, "method": "optimal", "time_s": plan.time_s,
+                     "length_m": path_length(plan.trajectory.xyz), "smoothness_deg": smoothness_deg(plan.trajectory.xyz),
+                     "min_clearance_m": _min_clearance(plan.verification), "evaluations": plan.evaluations,
+                     "wall_s": plan.wall_s, "outcome": plan.outcome})
+    else:
+        rows.append({"move": plan.move, "method": "optimal", "time_s": float("nan"), "length_m": float("nan"),
+                     "smoothness_deg": float("nan"), "min_clearance_m": float("nan"), "evaluations": plan.evaluations,
+                     "wall_s": plan.wall_s, "outcome": "infeasible"})
+    if plan.manual is not None:
+        rows.append({"move": plan.move, "method": "manual", "time_s": plan.manual.duration,
+                     "length_m": path_length(plan.manual.xyz), "smoothness_deg": smoothness_deg(plan.manual.xyz),
+                     "min_clearance_m": _min_clearance(plan.manual_verification), "evaluations": 0, "wall_s": 0.0,
+                     "outcome": "verified" if plan.manual_verification.ok else "collides or breaks a limit"})
+    return rows
+
+
+def _fmt(value) -> str:
+    if isinstance(value, float):
+        return "nan" if not np.isfinite(value) else f"{value:.6g}"
+    return str(value)
+
+
+def write_results(out: Path, cell: Cell, plans: list[MovePlan], settings: dict, figures: bool = True) -> dict:
+    out = Path(out)
+    for p in plans:
+        if p.trajectory is not None:
+            write_atomic(out / "trajectories" / f"{p.move}.csv", table_csv(COLUMNS, p.trajectory.table()))
+            write_atomic(out / "control_points" / f"{p.move}.csv", table_csv(("x", "y", "z"), p.control_points))
+    rows = [r for p in plans for r in rows_for(p)]
+    csv = ",".join(REPORT_COLUMNS) + "\n" + "".join(",".join(_fmt(r[c]) for c in REPORT_COLUMNS) + "\n" for r in rows)
+    write_atomic(out / "report.csv", csv)
+    seq_of = {m.name: m.sequence for m in cell.moves}
+    totals: dict[str, dict[str, float]] = {}
+    for r in rows:
+        t = totals.setdefault(r["method"], {})
+        t[seq_of[r["move"]]] = t.get(seq_of[r["move"]], 0.0) + r["time_s"]
+    cycle = {m: sum(t.values()) for m, t in totals.items()}
+    all_feasible = all(p.feasible for p in plans)
+    summary = {
+        "cell": cell.name, "cell_hash": cell.fingerprint(), "settings": settings,
+        "moves": {p.move: {"time_s": p.time_s, "feasible": p.feasible, "outcome": p.outcome,
+                           "verified": bool(p.verification and p.verification.ok), "evaluations": p.evaluations,
+                           "iterations": p.iterations, "seed": p.seed,
+                           "manual_time_s": p.manual.duration if p.manual else None} for p in plans},
+        "sequences": totals.get("optimal", {}),
+        "cycle_time_s": cycle.get("optimal", float("nan")),
+        "manual_cycle_time_s": cycle.get("manual", float("nan")),
+        "reduction_vs_manual_pct": 100 * (1 - cycle.get("optimal", np.nan) / cycle.get("manual", np.nan)),
+        "paper_cycle_s": PAPER_CYCLE_S,
+        "all_feasible": all_feasible,
+        "versions": {"cobotplan": __version__, "python": platform.python_version(), "numpy": np.__version__},
+    }
+    write_json(out / "summary.json", summary)
+    write_atomic(out / "report.md", _markdown(cell, rows, totals, summary))
+    if figures:
+        from cobotplan.plots import plot_cell, plot_kinematics
+
+        paths = {f"{p.move}": p.trajectory.xyz[::50] for p in plans if p.trajectory is not None}
+        plot_cell(cell, paths, out / "figures" / "cell.png", title=f"{cell.name}: optimal paths")
+        for p in plans:
+            if p.trajectory is not None:
+                trs = {"optimal": p.trajectory} | ({"manual": p.manual} if p.manual is not None else {})
+                plot_kinematics(trs, out / "figures" / f"{p.move}_kinematics.png")
+    return summary
+
+
+def _markdown(cell: Cell, rows, totals, summary) -> str:
+    lines = [f"# {cell.name}: optimised cycle", "",
+             f"Cycle time: **{summary['cycle_time_s']:.3f} s** optimal, {summary['manual_cycle_time_s']:.3f} s manual "
+             f"({summary['reduction_vs_manual_pct']:.2f} % shorter). The paper: 117.2 s optimal, 132.1 s manual (11.28 %).",
+             "", "Every trajectory was re-checked at every setpoint (limits and clearance) before it was reported.", "",
+             "| " + " | ".join(REPORT_COLUMNS + ("outcome",)) + " |", "|" + "---|" * (len(REPORT_COLUMNS) + 1)]
+    for r in rows:
+        lines.append("| " + " | ".join(_fmt(r[c]) for c in REPORT_COLUMNS + ("outcome",)) + " |")
+    lines += ["", "| method | " + " | ".join(sorted({s for t in totals.values() for s in t})) + " | cycle |", "|---|---|---|---|"]
+    for method, t in totals.items():
+        lines.append(f"| {method} | " + " | ".join(f"{t[s]:.3f}" for s in sorted(t)) + f" | {sum(t.values()):.3f} |")
+    return "\n".join(lines) + "\n"
