@@ -25,3 +25,4 @@ bench: $(STAMP)
 
 clean:
 	rm -rf $(VENV) results/paper_cell
+	find cobotplan -name '*.nbi' -o -name '*.nbc' | xargs rm -f

@@ -1,0 +1,99 @@
+"""`make bench`: the hot-path figures beside their references, medians over repeats.
+
+    .venv/bin/python benchmarks/run.py [--quick]
+"""
+import statistics
+import subprocess
+import sys
+import time
+
+import numpy as np
+
+from cobotplan.cell import load_cell
+from cobotplan.limits import Limits
+from cobotplan.optimize.abc import ABCSettings, MaxIterations, abc_minimize
+from cobotplan.optimize.problem import MoveProblem
+from cobotplan.path.bspline import BSpline
+from cobotplan.profile import _scurve
+from cobotplan.profile.profiler import PathGrid
+
+LIM = Limits()
+CTRL = np.array([[0, 0, 0.2], [0.15, 0.05, 0.25], [0.3, 0.2, 0.3], [0.35, 0.4, 0.3], [0.5, 0.5, 0.25],
+                 [0.65, 0.45, 0.2], [0.8, 0.5, 0.2], [0.9, 0.6, 0.2]])
+
+
+def median_time(fn, repeats=7, number=200):
+    fn()
+    samples = []
+    for _ in range(repeats):
+        t = time.perf_counter()
+        for _ in range(number):
+            fn()
+        samples.append((time.perf_counter() - t) / number)
+    return statistics.median(samples)
+
+
+def toppra_time(path: BSpline):
+    import toppra as ta
+    import toppra.algorithm as algo
+    import toppra.constraint as constraint
+
+    ta.setup_logging("WARNING")
+    s = np.linspace(0, 1, 201)
+    tp = ta.SplineInterpolator(s, path.evaluate(s))
+    vc = constraint.JointVelocityConstraint(np.array([LIM.v_max] * 3))
+    ac = constraint.JointAccelerationConstraint(np.array([LIM.a_max] * 3))
+
+    def run():
+        algo.TOPPRA([vc, ac], tp, parametrizer="ParametrizeConstAccel").compute_trajectory()
+
+    return median_time(run, repeats=5, number=5)
+
+
+def main(quick: bool):
+    path = BSpline(CTRL)
+    grid = PathGrid.for_path(path)
+    la = LIM.as_array()
+    t_profile = median_time(lambda: grid.time(path.ctrl, la))
+    rng = np.random.default_rng(0)
+    cases = [(v0, v1, L) for v0, v1, L in zip(rng.uniform(0, 0.1, 1000), rng.uniform(0, 0.1, 1000),
+                                                 rng.uniform(0.1, 1.0, 1000))]
+
+    def segments():
+        for v0, v1, L in cases:
+            _scurve.plan_segment(v0, v1, L, 0.1, 0.1, 0.15)
+
+    t_seg = median_time(segments, repeats=5, number=3) / len(cases)
+    try:
+        t_toppra = toppra_time(path)
+    except Exception as exc:  # noqa: BLE001 - a missing reference is reported, not fatal
+        t_toppra = float("nan")
+        print(f"toppra unavailable: {exc}")
+    cell = load_cell("configs/paper_cell.yaml")
+    move = next(m for m in cell.moves if m.name == "A2-3")
+    problem = MoveProblem(move, 8, 4, cell.bounds, 50)
+    iters = 300 if quick else 1000
+    abc_minimize(problem, ABCSettings(), MaxIterations(20), np.random.default_rng(1), (problem.straight_seed(),))
+    rates = []
+    for r in range(3):
+        t = time.perf_counter()
+        res = abc_minimize(problem, ABCSettings(), MaxIterations(iters), np.random.default_rng(r),
+                           (problem.straight_seed(), problem.route_seed(move.route)))
+        rates.append(res.nfev / (time.perf_counter() - t))
+    print("cobotplan benchmarks (medians; 2-core machine, noisy)")
+    print(f"  full-path profile, 8-point cubic:   {t_profile * 1e6:9.1f} us   | toppra on the same path: "
+          f"{t_toppra * 1e6:9.1f} us   -> {t_toppra / t_profile:6.1f}x faster (target >= 10x)")
+    print(f"  S-curve segments per second:        {1 / t_seg:12,.0f}")
+    print(f"  objective evaluations per second:   {statistics.median(rates):12,.0f} (one core, ABC on A2-3; "
+          f"target >= 50,000)")
+    if not quick:
+        t = time.perf_counter()
+        subprocess.run([sys.executable, "-m", "cobotplan", "optimize", "configs/paper_cell.yaml", "-o",
+                        "/tmp/cobotplan-bench", "--jobs", "2", "--no-figures", "--json"], check=False,
+                       stdout=subprocess.DEVNULL)
+        print(f"  whole 12-move cycle, Table 1 budget: {time.perf_counter() - t:8.1f} s wall (2 jobs) | "
+              f"the paper: 24.75 h; target <= 60 s")
+
+
+if __name__ == "__main__":
+    main("--quick" in sys.argv)
