@@ -127,6 +127,25 @@ def optimize(
     raise typer.Exit(EXIT_OK if summary["all_feasible"] else EXIT_FAILED)
 
 
+@app.command()
+def verify(
+    target: Path = typer.Argument(..., help="A results directory (its trajectories/) or one trajectory CSV."),
+    cell_yaml: Optional[Path] = typer.Option(None, "--cell", help="Cell config: clearance, endpoints and limits per move."),
+    limits_file: Optional[Path] = typer.Option(None, "--limits", help="Limits YAML (without --cell)."),
+):
+    """Re-check written trajectories from their positions alone; exit 1 on any violation."""
+    try:
+        from cobotplan.verify_job import verify_target
+
+        results = verify_target(target, cell_yaml, _limits(limits_file) if not cell_yaml else None)
+    except InputError as exc:
+        _fail_input(exc)
+    from cobotplan.render import verify_table
+
+    verify_table(results)
+    raise typer.Exit(EXIT_OK if all(r.ok for r in results.values()) else EXIT_FAILED)
+
+
 def main() -> None:
     try:
         app()

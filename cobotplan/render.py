@@ -59,3 +59,13 @@ def summary_table(summary: dict) -> None:
     console.print(t)
     console.print(f"cycle: {summary['cycle_time_s']:.3f} s optimal, {summary['manual_cycle_time_s']:.3f} s manual "
                   f"({summary['reduction_vs_manual_pct']:.2f} % shorter; the paper: 117.2 s vs 132.1 s, 11.28 %)")
+
+
+def verify_table(results: dict) -> None:
+    t = Table(title="verification")
+    for col in ("trajectory", "check", "value", "limit", "ok"):
+        t.add_column(col)
+    for name, rep in results.items():
+        for c in rep.checks:
+            t.add_row(name, c.name, f"{c.value:.6g} {c.unit}", f"{c.limit:.6g}", "ok" if c.ok else "[red]FAIL[/red]")
+    console.print(t)
