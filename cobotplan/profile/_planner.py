@@ -49,6 +49,17 @@ def _passes(node_s, node_v, cap, n, v_max, a_max, j_max):
 
 
 @njit(cache=True)
+def _plan_segments(node_s, node_v, cap, n, v_max, a_max, j_max, seg_vp, seg_tc):
+    _passes(node_s, node_v, cap, n, v_max, a_max, j_max)
+    for i in range(n - 1):
+        vp, tc = plan_segment(node_v[i], node_v[i + 1], node_s[i + 1] - node_s[i], min(v_max, cap[i]), a_max, j_max)
+        if vp == INFEASIBLE:  # rounding at the feasibility edge: the passes made it feasible
+            vp, tc = max(node_v[i], node_v[i + 1]), 0.0
+        seg_vp[i] = vp
+        seg_tc[i] = tc
+
+
+@njit(cache=True)
 def _check_segment(s_a, v_a, vp, v_b, tc, a_max, j_max, s_grid, v_grid, k_samples, dur, jerk):
     """Worst ratio v / V_lim over the segment: (ratio, s, v, w, phase)."""
     segment_phases(v_a, vp, v_b, tc, a_max, j_max, dur, jerk)
@@ -115,14 +126,7 @@ def plan_path(s_grid, vlim_grid, crit_s, crit_v, n_crit, v_max, a_max, j_max,
     rounds = 0
     for rnd in range(max_rounds):
         rounds = rnd + 1
-        _passes(node_s, node_v, cap, n, v_max, a_max, j_max)
-        for i in range(n - 1):
-            vp, tc = plan_segment(node_v[i], node_v[i + 1], node_s[i + 1] - node_s[i],
-                                  min(v_max, cap[i]), a_max, j_max)
-            if vp == INFEASIBLE:  # rounding at the feasibility edge: the passes made it feasible
-                vp, tc = max(node_v[i], node_v[i + 1]), 0.0
-            seg_vp[i] = vp
-            seg_tc[i] = tc
+        _plan_segments(node_s, node_v, cap, n, v_max, a_max, j_max, seg_vp, seg_tc)
         violated = False
         full = False
         for i in range(n - 2, -1, -1):
@@ -163,15 +167,8 @@ def plan_path(s_grid, vlim_grid, crit_s, crit_v, n_crit, v_max, a_max, j_max,
             status = NODE_LIMIT
             break
     if status >= ROUND_LIMIT:
-        # The profile of the last round is what gets reported; recompute it after the last corrections.
-        _passes(node_s, node_v, cap, n, v_max, a_max, j_max)
-        for i in range(n - 1):
-            vp, tc = plan_segment(node_v[i], node_v[i + 1], node_s[i + 1] - node_s[i],
-                                  min(v_max, cap[i]), a_max, j_max)
-            if vp == INFEASIBLE:
-                vp, tc = max(node_v[i], node_v[i + 1]), 0.0
-            seg_vp[i] = vp
-            seg_tc[i] = tc
+        # report the profile after the last corrections
+        _plan_segments(node_s, node_v, cap, n, v_max, a_max, j_max, seg_vp, seg_tc)
     return n, node_s, node_v, cap, seg_vp, seg_tc, status, rounds
 
 
