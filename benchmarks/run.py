@@ -11,7 +11,8 @@ import numpy as np
 
 from cobotplan.cell import load_cell
 from cobotplan.limits import Limits
-from cobotplan.optimize.abc import ABCSettings, MaxIterations, abc_minimize
+from cobotplan.optimize.abc import ABCSettings, abc_minimize
+from cobotplan.optimize.termination import Termination
 from cobotplan.optimize.problem import MoveProblem
 from cobotplan.path.bspline import BSpline
 from cobotplan.profile import _scurve
@@ -73,11 +74,11 @@ def main(quick: bool):
     move = next(m for m in cell.moves if m.name == "A2-3")
     problem = MoveProblem(move, 8, 4, cell.bounds, 50)
     iters = 300 if quick else 1000
-    abc_minimize(problem, ABCSettings(), MaxIterations(20), np.random.default_rng(1), (problem.straight_seed(),))
+    abc_minimize(problem, ABCSettings(), Termination(20), np.random.default_rng(1), (problem.straight_seed(),))
     rates = []
     for r in range(3):
         t = time.perf_counter()
-        res = abc_minimize(problem, ABCSettings(), MaxIterations(iters), np.random.default_rng(r),
+        res = abc_minimize(problem, ABCSettings(), Termination(iters), np.random.default_rng(r),
                            (problem.straight_seed(), problem.route_seed(move.route)))
         rates.append(res.nfev / (time.perf_counter() - t))
     print("cobotplan benchmarks (medians; 2-core machine, noisy)")

@@ -20,9 +20,10 @@ class Task:
 def plan_settings(cell: Cell, iterations: int | None = None) -> PlanSettings:
     o, sp = cell.config.optimizer, cell.config.spline
     fn = o.colony_size // 2
-    return PlanSettings(sp.control_points, sp.order, cell.config.check_points, iterations or o.iterations,
+    iterations = iterations or o.iterations
+    return PlanSettings(sp.control_points, sp.order, cell.config.check_points, iterations,
                         ABCSettings(fn, o.modification_rate, o.limit, o.scout_period), o.restarts,
-                        o.nelder_mead_evaluations)
+                        o.nelder_mead_evaluations, densify_iterations=max(iterations // 10, 1))
 
 
 def tasks_for(cell: Cell, seed: int, iterations: int | None = None, only: Iterable[str] | None = None) -> list[Task]:

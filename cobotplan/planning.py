@@ -3,16 +3,18 @@
 This module is what one worker runs; it never imports joblib (the runner is injected).
 """
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
+from typing import Callable
 
 import numpy as np
 
 from cobotplan.baselines.manual import manual_trajectory
 from cobotplan.cell import Move
-from cobotplan.optimize.abc import ABCSettings, MaxIterations, abc_minimize
+from cobotplan.optimize.abc import ABCSettings, abc_minimize
 from cobotplan.optimize.neldermead import refine
 from cobotplan.optimize.problem import MoveProblem
-from cobotplan.optimize.result import deb_better
+from cobotplan.optimize.result import Status, deb_better
+from cobotplan.optimize.termination import Termination
 from cobotplan.profile.setpoints import Trajectory, interpolate
 from cobotplan.verify import VerifyReport, verify_setpoints
 
@@ -26,6 +28,11 @@ class PlanSettings:
     abc: ABCSettings
     restarts: int
     nelder_mead_evaluations: int
+    densify_factor: int = 8         # check points x this when a result collides between them
+    densify_iterations: int = 1000  # warm-started cycles of the densified search
+
+# (move, stage, iteration, iterations in the stage, best time [s], feasible)
+ProgressFn = Callable[[str, str, int, int, float, bool], None]
 
 
 @dataclass
@@ -53,12 +60,15 @@ def _verify(move: Move, traj: Trajectory) -> VerifyReport:
     return verify_setpoints(traj.t, traj.xyz, move.limits, move.keepouts, move.start, move.end)
 
 
-def _optimise(problem: MoveProblem, settings: PlanSettings, rng: np.random.Generator, seeds):
+def _optimise(problem: MoveProblem, settings: PlanSettings, termination: Termination, rng: np.random.Generator,
+              seeds, progress=None):
     best = None
     for _ in range(settings.restarts):
-        res = abc_minimize(problem, settings.abc, MaxIterations(settings.iterations), rng, seeds)
+        res = abc_minimize(problem, settings.abc, termination, rng, seeds, progress)
         if best is None or deb_better(res.fun, res.violation, best.fun, best.violation):
             best = res
+        if best.status is Status.LOWER_BOUND:
+            return best  # nothing can beat it: no restart, no refinement
     nm = refine(problem, best.x, settings.nelder_mead_evaluations)
     if nm.feasible and nm.fun < best.fun:
         best.x, best.fun = nm.x, nm.fun
@@ -66,7 +76,8 @@ def _optimise(problem: MoveProblem, settings: PlanSettings, rng: np.random.Gener
     return best
 
 
-def plan_move(move: Move, bounds: np.ndarray, settings: PlanSettings, seed: np.random.SeedSequence) -> MovePlan:
+def plan_move(move: Move, bounds: np.ndarray, settings: PlanSettings, seed: np.random.SeedSequence,
+              progress: ProgressFn | None = None) -> MovePlan:
     start_time = time.perf_counter()
     rng = np.random.default_rng(seed)
     manual = manual_trajectory(move.route, move.limits)
@@ -75,8 +86,14 @@ def plan_move(move: Move, bounds: np.ndarray, settings: PlanSettings, seed: np.r
     seeds = [problem.straight_seed()]
     if move.waypoints.size:
         seeds.append(problem.route_seed(move.route))
+    # no path beats the straight line's time (shortest, no curvature limits): a proven lower bound
+    termination = Termination(settings.iterations, problem.straight_time() * (1.0 + 1e-12))
+
+    def reporter(stage: str, total: int):
+        return (lambda nit, best, ok: progress(move.name, stage, nit, total, best, ok)) if progress else None
+
     outcome = "verified"
-    res = _optimise(problem, settings, rng, seeds)
+    res = _optimise(problem, settings, termination, rng, seeds, reporter("search", settings.iterations))
     plan = None
     for attempt in range(2):
         if not res.feasible:
@@ -87,10 +104,16 @@ def plan_move(move: Move, bounds: np.ndarray, settings: PlanSettings, seed: np.r
         if report.ok:
             plan = (traj, path.ctrl, report)
             break
-        # collided between check points: densify the check and re-optimise once
+        # collided between check points: densify the check and continue from the final colony
         outcome = "densified"
-        problem = problem.densified(settings.check_points * 8)
-        res = _optimise(problem, settings, rng, seeds + [res.x])
+        problem = problem.densified(settings.check_points * settings.densify_factor)
+        warm = [res.x] + (list(res.population) if res.population is not None else [])
+        nfev_before, nit_before = res.nfev, res.nit
+        res = _optimise(problem, replace(settings, restarts=1),
+                        replace(termination, max_iterations=settings.densify_iterations), rng, warm,
+                        reporter("densified", settings.densify_iterations))
+        res.nfev += nfev_before
+        res.nit += nit_before
     nfev, nit = res.nfev, res.nit
     if plan is None:
         straight = problem.path(problem.straight_seed())

@@ -1,6 +1,7 @@
 """Compiled signed distances (negative inside) and the constraint violation of Algorithm 1."""
 import math
 
+import numpy as np
 from numba import njit
 
 # Shape kinds (see geometry.shapes.ShapeKind).
@@ -27,13 +28,54 @@ def signed_distance(kind, prm, x, y, z):
 
 
 @njit(cache=True)
+def _box_gap(lo, hi, b0, b1, b2, b3, b4, b5):
+    """Distance between the box [lo, hi] and the box (b0, b1, b2)-(b3, b4, b5); 0 if they overlap."""
+    gx = max(0.0, max(b0 - hi[0], lo[0] - b3))
+    gy = max(0.0, max(b1 - hi[1], lo[1] - b4))
+    gz = max(0.0, max(b2 - hi[2], lo[2] - b5))
+    return math.sqrt(gx * gx + gy * gy + gz * gz)
+
+
+@njit(cache=True)
+def _may_violate(kind, prm, margin, lo, hi):
+    """Conservative: could any point of the box [lo, hi] lie within margin of the shape?"""
+    if kind == SPHERE:
+        r = prm[3]
+        return _box_gap(lo, hi, prm[0], prm[1], prm[2], prm[0], prm[1], prm[2]) < r + margin
+    if kind == BOX:
+        return _box_gap(lo, hi, prm[0], prm[1], prm[2], prm[3], prm[4], prm[5]) < margin
+    if kind == CYLINDER:
+        r = prm[2]
+        return _box_gap(lo, hi, prm[0] - r, prm[1] - r, prm[3], prm[0] + r, prm[1] + r, prm[4]) < margin
+    # REACH: the box's farthest corner from the base decides
+    fx = max(abs(lo[0] - prm[0]), abs(hi[0] - prm[0]))
+    fy = max(abs(lo[1] - prm[1]), abs(hi[1] - prm[1]))
+    fz = max(abs(lo[2] - prm[2]), abs(hi[2] - prm[2]))
+    return math.sqrt(fx * fx + fy * fy + fz * fz) > prm[3] - margin
+
+
+@njit(cache=True)
 def violation(points, kinds, params, margins):
-    """Sum over points and shapes of how deep each point is inside margin: 0 iff all clear."""
+    """Sum over points and shapes of how deep each point is inside margin: 0 iff all clear.
+
+    Shapes that cannot reach the points' bounding box are skipped (exactly: they add 0).
+    """
+    n = points.shape[0]
+    lo = np.empty(3)
+    hi = np.empty(3)
+    for d in range(3):
+        lo[d] = hi[d] = points[0, d]
+    for i in range(1, n):
+        for d in range(3):
+            lo[d] = min(lo[d], points[i, d])
+            hi[d] = max(hi[d], points[i, d])
     total = 0.0
-    for i in range(points.shape[0]):
-        x, y, z = points[i, 0], points[i, 1], points[i, 2]
-        for k in range(kinds.shape[0]):
-            d = margins[k] - signed_distance(kinds[k], params[k], x, y, z)
+    for k in range(kinds.shape[0]):
+        kind, prm, margin = kinds[k], params[k], margins[k]
+        if not _may_violate(kind, prm, margin, lo, hi):
+            continue
+        for i in range(n):
+            d = margin - signed_distance(kind, prm, points[i, 0], points[i, 1], points[i, 2])
             if d > 0.0:
                 total += d
     return total

@@ -11,6 +11,7 @@ from typing import Callable, Protocol
 import numpy as np
 
 from cobotplan.optimize.result import OptimizeResult, Status, deb_better
+from cobotplan.optimize.termination import Termination
 
 
 class Problem(Protocol):
@@ -29,19 +30,11 @@ class ABCSettings:
     scout_period: int | None = None  # SPP, default FN * D
 
 
-@dataclass(frozen=True)
-class MaxIterations:
-    iterations: int
-
-    def done(self, nit: int, nfev: int) -> bool:
-        return nit >= self.iterations
-
-
 def _fitness(f: np.ndarray) -> np.ndarray:
     return np.where(np.isfinite(f), 1.0 / (1.0 + np.where(np.isfinite(f), f, 0.0)), 0.0)
 
 
-def abc_minimize(problem: Problem, settings: ABCSettings, termination: MaxIterations, rng: np.random.Generator,
+def abc_minimize(problem: Problem, settings: ABCSettings, termination: Termination, rng: np.random.Generator,
                  initial: tuple[np.ndarray, ...] = (), progress: Callable[[int, float, bool], None] | None = None,
                  progress_every: int = 200) -> OptimizeResult:
     fn, dim = settings.food_sources, problem.dim
@@ -82,7 +75,7 @@ def abc_minimize(problem: Problem, settings: ABCSettings, termination: MaxIterat
                 trials[i] += 1
 
     nit = 0
-    while not termination.done(nit, nfev):
+    while not termination.done(nit, bf, bv == 0):
         nit += 1
         select(rows, neighbours(rows))                          # employed bees
         prob = _onlooker_probabilities(f, v)
@@ -102,9 +95,13 @@ def abc_minimize(problem: Problem, settings: ABCSettings, termination: MaxIterat
             history.append((nfev, bf if bv == 0 else np.inf))
             if progress:
                 progress(nit, bf, bv == 0)
-    feasible = bv == 0
-    return OptimizeResult(bx, float(bf), float(bv), nfev, nit, Status.FEASIBLE if feasible else Status.INFEASIBLE,
-                          "feasible optimum found" if feasible else "no feasible solution found", history)
+    if termination.reached_target(bf, bv == 0):
+        status, message = Status.LOWER_BOUND, f"reached the lower bound after {nit} cycles"
+    elif bv == 0:
+        status, message = Status.FEASIBLE, f"best feasible solution after {nit} cycles"
+    else:
+        status, message = Status.INFEASIBLE, f"no feasible solution in {nit} cycles"
+    return OptimizeResult(bx, float(bf), float(bv), nfev, nit, status, message, history, X.copy())
 
 
 def _best_index(f: np.ndarray, v: np.ndarray) -> int:

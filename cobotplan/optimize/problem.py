@@ -61,6 +61,10 @@ class MoveProblem:
     def straight_seed(self) -> np.ndarray:
         return np.linspace(self.move.start, self.move.end, self.n_ctrl)[1:-1].ravel()
 
+    def straight_time(self) -> float:
+        """The straight line's time [s], obstacles ignored: a lower bound on T(x) for every x."""
+        return float(self.grid.time(self.control_points(self.straight_seed()), self.limits_array)[0])
+
     def route_seed(self, route: np.ndarray) -> np.ndarray:
         """Least-squares fit of the control points to a polyline route (ends fixed)."""
         seg = np.linalg.norm(np.diff(route, axis=0), axis=1)

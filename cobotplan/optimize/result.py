@@ -7,6 +7,7 @@ import numpy as np
 
 class Status(Enum):
     FEASIBLE = "feasible"
+    LOWER_BOUND = "feasible, at the proven lower bound"
     INFEASIBLE = "infeasible"
 
 
@@ -22,10 +23,11 @@ class OptimizeResult:
     status: Status
     message: str
     history: list[tuple[int, float]] = field(default_factory=list)  # (nfev, best feasible fun)
+    population: np.ndarray | None = None  # the final food sources, to warm-start a follow-up search
 
     @property
     def feasible(self) -> bool:
-        return self.status is Status.FEASIBLE
+        return self.status is not Status.INFEASIBLE
 
 
 def deb_better(f_a: float, v_a: float, f_b: float, v_b: float) -> bool:

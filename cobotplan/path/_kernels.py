@@ -128,6 +128,20 @@ def eval_grid(ctrl, spans, basis, out):
     """C and derivatives at precomputed grid parameters into out[m, n_der+1, dim]."""
     m, n_d, order = basis.shape
     dim = ctrl.shape[1]
+    if dim == 3:  # the hot case: three accumulators let the compiler keep them in registers
+        for i in range(m):
+            first = spans[i] - order + 1
+            for k in range(n_d):
+                ax = ay = az = 0.0
+                for j in range(order):
+                    b = basis[i, k, j]
+                    ax += b * ctrl[first + j, 0]
+                    ay += b * ctrl[first + j, 1]
+                    az += b * ctrl[first + j, 2]
+                out[i, k, 0] = ax
+                out[i, k, 1] = ay
+                out[i, k, 2] = az
+        return out
     for i in range(m):
         first = spans[i] - order + 1
         for k in range(n_d):

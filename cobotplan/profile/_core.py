@@ -7,7 +7,7 @@ from cobotplan.profile._sampling import sample_path
 
 
 @njit(cache=True)
-def profile_time(knots, order, ctrl, u_grid, g_spans, g_basis, q_spans, q_basis, gl_x, gl_w,
+def profile_time(knots, order, ctrl, u_grid, g_spans, g_basis, gl_x, gl_w,
                  lim, tol, max_rounds, max_nodes, k_samples, max_crit):
     """(duration [s], PlanStatus code, path length [m]) of the planned profile."""
     m = u_grid.shape[0]
@@ -17,7 +17,7 @@ def profile_time(knots, order, ctrl, u_grid, g_spans, g_basis, q_spans, q_basis,
     cu = np.empty(max_crit)
     cs = np.empty(max_crit)
     cv = np.empty(max_crit)
-    n_crit = sample_path(knots, order, ctrl, u_grid, g_spans, g_basis, q_spans, q_basis, gl_x, gl_w,
+    n_crit = sample_path(knots, order, ctrl, u_grid, g_spans, g_basis, gl_x, gl_w,
                          lim, s, kappa, vl, cu, cs, cv)
     n, node_s, node_v, cap, vp, tc, status, rounds = plan_path(
         s, vl, cs, cv, n_crit, lim[0], lim[1], lim[2], tol, max_rounds, max_nodes, k_samples)

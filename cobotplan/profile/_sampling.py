@@ -10,7 +10,7 @@ import numpy as np
 from numba import njit
 
 from cobotplan.path._kernels import eval_ders_ws, eval_grid, workspace
-from cobotplan.profile._vlimit import curvature, vlim
+from cobotplan.profile._vlimit import curvature, free_curvature, vlim
 
 _GOLD = 0.3819660112501051
 
@@ -95,32 +95,34 @@ def arc_length_between(knots, order, ctrl, u0, u1, gl_x, gl_w):
 
 
 @njit(cache=True)
-def sample_path(knots, order, ctrl, u_grid, g_spans, g_basis, q_spans, q_basis, gl_x, gl_w, lim,
+def sample_path(knots, order, ctrl, u_grid, g_spans, g_basis, gl_x, gl_w, lim,
                 s_out, kappa_out, vlim_out, crit_u, crit_s, crit_v):
     """Fill s, kappa and V_lim on the grid and the critical points; return their count.
 
-    q_* hold only the first-derivative basis at the Gauss-Legendre nodes of each grid cell
-    (n_gl per cell; nodes gl_x and weights gl_w on [0, 1]).
+    Arc length per grid cell is the Hermite-corrected trapezoid rule on the speed
+    |C'| and its derivative (C'.C'')/|C'|, both known at the grid already: fourth
+    order like Simpson's rule, with no extra path evaluations. Gauss-Legendre
+    (gl_x, gl_w on [0, 1]) is used only for the short pieces up to critical points.
     """
     m = u_grid.shape[0]
     ders = np.empty((m, 3, 3))
     eval_grid(ctrl, g_spans, g_basis, ders)
-    n_gl = gl_w.shape[0]
-    qd = np.empty((q_spans.shape[0], 1, 3))
-    eval_grid(ctrl, q_spans, q_basis, qd)
-    s_out[0] = 0.0
-    for i in range(m - 1):
-        acc = 0.0
-        for g in range(n_gl):
-            r = qd[i * n_gl + g, 0]
-            acc += gl_w[g] * math.sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2])
-        s_out[i + 1] = s_out[i] + acc * (u_grid[i + 1] - u_grid[i])
+    k_free = free_curvature(lim[0], lim[1], lim[2], lim[3], lim[4])
+    speed_prev, dspeed_prev = 0.0, 0.0
     for i in range(m):
         d1 = ders[i, 1]
         d2 = ders[i, 2]
+        speed = math.sqrt(d1[0] * d1[0] + d1[1] * d1[1] + d1[2] * d1[2])
+        dspeed = (d1[0] * d2[0] + d1[1] * d2[1] + d1[2] * d2[2]) / speed if speed > 0.0 else 0.0
+        if i == 0:
+            s_out[0] = 0.0
+        else:
+            h = u_grid[i] - u_grid[i - 1]
+            s_out[i] = s_out[i - 1] + 0.5 * h * (speed_prev + speed) + h * h / 12.0 * (dspeed_prev - dspeed)
+        speed_prev, dspeed_prev = speed, dspeed
         k = curvature(d1[0], d1[1], d1[2], d2[0], d2[1], d2[2])
         kappa_out[i] = k
-        vlim_out[i] = vlim(k, lim[0], lim[1], lim[2], lim[3], lim[4])
+        vlim_out[i] = lim[0] if k < k_free else vlim(k, lim[0], lim[1], lim[2], lim[3], lim[4])
     # Coarse critical points: a sample strictly lower than both neighbours.
     n_crit = 0
     for i in range(1, m - 1):

@@ -34,6 +34,16 @@ def vlim_component(kappa, which, v_max, a_max, j_max, chord_error, dt):
 
 
 @njit(cache=True)
+def free_curvature(v_max, a_max, j_max, chord_error, dt):
+    """The curvature below which V_lim = v_max: every other component decreases with kappa."""
+    k_acc = a_max / (v_max * v_max)
+    k_jerk = math.sqrt(j_max / (v_max * v_max * v_max))
+    half_step = 0.5 * v_max * dt
+    k_chord = 2.0 * chord_error / (half_step * half_step + chord_error * chord_error)
+    return (1.0 - 1e-12) * min(k_acc, min(k_jerk, k_chord))
+
+
+@njit(cache=True)
 def vlim(kappa, v_max, a_max, j_max, chord_error, dt):
     best = v_max
     for which in range(1, 4):

@@ -135,10 +135,6 @@ class PathGrid:
         self.settings = settings
         self.u = np.ascontiguousarray(span_grid(self.knots, self.order, settings.cells_per_span))
         self.g_spans, self.g_basis = grid_basis(self.knots, self.order, self.n_ctrl, self.u, 2)
-        h = np.diff(self.u)
-        q = np.ascontiguousarray((self.u[:-1, None] + h[:, None] * _GL_X[None, :]).ravel())
-        self.q_spans, q_basis = grid_basis(self.knots, self.order, self.n_ctrl, q, 1)
-        self.q_basis = np.ascontiguousarray(q_basis[:, 1:, :])  # only C' is needed for arc length
 
     @classmethod
     def for_path(cls, path: BSpline, settings: ProfilerSettings = ProfilerSettings()) -> "PathGrid":
@@ -150,7 +146,7 @@ class PathGrid:
         nc = self.settings.max_critical
         cu, cs, cv = np.empty(nc), np.empty(nc), np.empty(nc)
         n = sample_path(self.knots, self.order, np.ascontiguousarray(ctrl, dtype=float), self.u,
-                        self.g_spans, self.g_basis, self.q_spans, self.q_basis, _GL_X, _GL_W,
+                        self.g_spans, self.g_basis, _GL_X, _GL_W,
                         limits.as_array(), s, kappa, vl, cu, cs, cv)
         return PathSamples(self.u, s, kappa, vl, cu[:n].copy(), cs[:n].copy(), cv[:n].copy())
 
@@ -162,14 +158,13 @@ class PathGrid:
         """The hot path: (duration, status code, length) without building result objects."""
         st = self.settings
         return profile_time(self.knots, self.order, ctrl, self.u, self.g_spans, self.g_basis,
-                            self.q_spans, self.q_basis, _GL_X, _GL_W, limits_array, st.tolerance,
+                            _GL_X, _GL_W, limits_array, st.tolerance,
                             st.max_rounds, st.max_nodes, st.samples_per_phase, st.max_critical)
 
     @property
     def kernel_args(self) -> tuple:
         """The grid arrays in the order the compiled kernels take them."""
-        return (self.knots, self.order, self.u, self.g_spans, self.g_basis, self.q_spans, self.q_basis,
-                _GL_X, _GL_W)
+        return (self.knots, self.order, self.u, self.g_spans, self.g_basis, _GL_X, _GL_W)
 
 
 def plan(samples: PathSamples, limits: Limits, settings: ProfilerSettings = ProfilerSettings()) -> Profile:
