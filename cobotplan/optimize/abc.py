@@ -10,6 +10,7 @@ from typing import Callable, Protocol
 
 import numpy as np
 
+from cobotplan.optimize._abc_kernels import greedy_select
 from cobotplan.optimize.result import OptimizeResult, Status, deb_better
 from cobotplan.optimize.termination import Termination
 
@@ -48,10 +49,10 @@ def abc_minimize(problem: Problem, settings: ABCSettings, termination: Terminati
     ev = problem.evaluate(X)
     f, v = ev.times.copy(), ev.violations.copy()
     nfev = fn
-    trials = np.zeros(fn, dtype=int)
+    trials = np.zeros(fn, dtype=np.int64)
     best = int(_best_index(f, v))
-    bx, bf, bv = X[best].copy(), f[best], v[best]
-    history = [(nfev, bf if bv == 0 else np.inf)]
+    bx, bfv = X[best].copy(), np.array([f[best], v[best]])  # best ever, updated in place
+    history = [(nfev, bfv[0] if bfv[1] == 0 else np.inf)]
     rows = np.arange(fn)
 
     def neighbours(src: np.ndarray) -> np.ndarray:
@@ -64,18 +65,11 @@ def abc_minimize(problem: Problem, settings: ABCSettings, termination: Terminati
         return np.clip(cand, lo, hi)
 
     def select(src: np.ndarray, cand: np.ndarray) -> None:
-        nonlocal bx, bf, bv
         e = problem.evaluate(cand)
-        for i, c, fc, vc in zip(src, cand, e.times, e.violations):
-            if deb_better(fc, vc, f[i], v[i]):
-                X[i], f[i], v[i], trials[i] = c, fc, vc, 0
-                if deb_better(fc, vc, bf, bv):
-                    bx, bf, bv = c.copy(), fc, vc
-            else:
-                trials[i] += 1
+        greedy_select(X, f, v, trials, src, cand, e.times, e.violations, bx, bfv)
 
     nit = 0
-    while not termination.done(nit, bf, bv == 0):
+    while not termination.done(nit, bfv[0], bfv[1] == 0):
         nit += 1
         select(rows, neighbours(rows))                          # employed bees
         prob = _onlooker_probabilities(f, v)
@@ -89,12 +83,13 @@ def abc_minimize(problem: Problem, settings: ABCSettings, termination: Terminati
                 e = problem.evaluate(X[worst][None, :])
                 f[worst], v[worst], trials[worst] = e.times[0], e.violations[0], 0
                 nfev += 1
-                if deb_better(f[worst], v[worst], bf, bv):
-                    bx, bf, bv = X[worst].copy(), f[worst], v[worst]
+                if deb_better(f[worst], v[worst], bfv[0], bfv[1]):
+                    bx[:], bfv[:] = X[worst], (f[worst], v[worst])
         if nit % progress_every == 0:
-            history.append((nfev, bf if bv == 0 else np.inf))
+            history.append((nfev, bfv[0] if bfv[1] == 0 else np.inf))
             if progress:
-                progress(nit, bf, bv == 0)
+                progress(nit, float(bfv[0]), bool(bfv[1] == 0))
+    bf, bv = float(bfv[0]), float(bfv[1])
     if termination.reached_target(bf, bv == 0):
         status, message = Status.LOWER_BOUND, f"reached the lower bound after {nit} cycles"
     elif bv == 0:

@@ -49,9 +49,19 @@ def _passes(node_s, node_v, cap, n, v_max, a_max, j_max):
 
 
 @njit(cache=True)
-def _plan_segments(node_s, node_v, cap, n, v_max, a_max, j_max, seg_vp, seg_tc):
+def _plan_segments(node_s, node_v, cap, n, v_max, a_max, j_max, seg_vp, seg_tc, dirty, before):
+    """Passes, then re-plan the segments whose ends or cap changed (marked dirty)."""
+    before[:n] = node_v[:n]
     _passes(node_s, node_v, cap, n, v_max, a_max, j_max)
+    for i in range(n):
+        if node_v[i] != before[i]:
+            if i > 0:
+                dirty[i - 1] = True
+            if i < n - 1:
+                dirty[i] = True
     for i in range(n - 1):
+        if not dirty[i]:
+            continue
         vp, tc = plan_segment(node_v[i], node_v[i + 1], node_s[i + 1] - node_s[i], min(v_max, cap[i]), a_max, j_max)
         if vp == INFEASIBLE:  # rounding at the feasibility edge: the passes made it feasible
             vp, tc = max(node_v[i], node_v[i + 1]), 0.0
@@ -107,6 +117,9 @@ def plan_path(s_grid, vlim_grid, crit_s, crit_v, n_crit, v_max, a_max, j_max,
     lowered = np.zeros(max_nodes)  # times each node was lowered: repeated lowering grows geometrically
     seg_vp = np.zeros(max_nodes)
     seg_tc = np.zeros(max_nodes)
+    dirty = np.ones(max_nodes, dtype=np.bool_)  # segments to (re)plan and (re)check; clean ones passed
+    before = np.empty(max_nodes)
+    check = np.zeros(max_nodes, dtype=np.bool_)
     node_s[0] = 0.0
     node_v[0] = 0.0
     n = 1
@@ -126,10 +139,15 @@ def plan_path(s_grid, vlim_grid, crit_s, crit_v, n_crit, v_max, a_max, j_max,
     rounds = 0
     for rnd in range(max_rounds):
         rounds = rnd + 1
-        _plan_segments(node_s, node_v, cap, n, v_max, a_max, j_max, seg_vp, seg_tc)
+        _plan_segments(node_s, node_v, cap, n, v_max, a_max, j_max, seg_vp, seg_tc, dirty, before)
         violated = False
         full = False
+        # this round checks the segments planned anew; corrections mark segments for the next round
+        check[:n] = dirty[:n]
+        dirty[:n] = False
         for i in range(n - 2, -1, -1):
+            if not check[i]:
+                continue
             r, ws, wv, ww, wp = _check_segment(node_s[i], node_v[i], seg_vp[i], node_v[i + 1], seg_tc[i],
                                                a_max, j_max, s_grid, vlim_grid, k_samples, dur, jerk)
             if r <= 1.0 + tol:
@@ -142,21 +160,28 @@ def plan_path(s_grid, vlim_grid, crit_s, crit_v, n_crit, v_max, a_max, j_max,
             if near_a and (not near_b or ws - node_s[i] <= node_s[i + 1] - ws):
                 lowered[i] += 1.0
                 node_v[i] *= scale ** lowered[i]
+                dirty[i - 1] = dirty[i] = True
             elif near_b:
                 lowered[i + 1] += 1.0
                 node_v[i + 1] *= scale ** lowered[i + 1]
+                dirty[i] = dirty[i + 1] = True
             elif 2 <= wp <= 4 and ww >= max(node_v[i], node_v[i + 1]):
                 cap[i] = ww
+                dirty[i] = True
             elif n < max_nodes:
                 for k in range(n, i + 1, -1):
                     node_s[k] = node_s[k - 1]
                     node_v[k] = node_v[k - 1]
                     cap[k] = cap[k - 1]
                     lowered[k] = lowered[k - 1]
+                    dirty[k] = dirty[k - 1]
+                    seg_vp[k] = seg_vp[k - 1]
+                    seg_tc[k] = seg_tc[k - 1]
                 node_s[i + 1] = ws
                 node_v[i + 1] = min(ww, v_max)
                 lowered[i + 1] = 0.0
                 cap[i + 1] = cap[i]
+                dirty[i] = dirty[i + 1] = True
                 n += 1
             else:
                 full = True
@@ -168,7 +193,7 @@ def plan_path(s_grid, vlim_grid, crit_s, crit_v, n_crit, v_max, a_max, j_max,
             break
     if status >= ROUND_LIMIT:
         # report the profile after the last corrections
-        _plan_segments(node_s, node_v, cap, n, v_max, a_max, j_max, seg_vp, seg_tc)
+        _plan_segments(node_s, node_v, cap, n, v_max, a_max, j_max, seg_vp, seg_tc, dirty, before)
     return n, node_s, node_v, cap, seg_vp, seg_tc, status, rounds
 
 
