@@ -4,7 +4,9 @@ Exit codes: 0 success; 1 a result failed its checks (infeasible move or failed
 verification); 2 bad input.
 """
 import json
+import os
 import sys
+from enum import Enum
 from pathlib import Path
 from typing import Optional
 
@@ -83,48 +85,91 @@ def profile(
     raise typer.Exit(EXIT_OK if run.verification.ok else EXIT_FAILED)
 
 
+class Backend(str, Enum):
+    loky = "loky"
+    dask = "dask"
+
+
+def _cell_files(paths: list[Path]) -> list[Path]:
+    files = []
+    for p in paths:
+        if p.is_dir():
+            found = sorted(list(p.glob("*.yaml")) + list(p.glob("*.yml")))
+            if not found:
+                raise InputError("CELL", str(p), "directory holds no *.yaml cell")
+            files += found
+        else:
+            files.append(p)
+    return files
+
+
+def _runner(backend: "Backend", jobs: int, scheduler: Optional[str]):
+    from cobotplan.batch.runners import DaskRunner, LocalRunner
+
+    if backend is Backend.dask:
+        address = scheduler or os.environ.get("DASK_SCHEDULER_ADDRESS")
+        if not address:
+            raise InputError("--scheduler", "", "the dask backend needs --scheduler tcp://host:port "
+                                                "or DASK_SCHEDULER_ADDRESS")
+        return DaskRunner(address)
+    if scheduler:
+        raise InputError("--scheduler", scheduler, "only with --backend dask")
+    return LocalRunner(jobs)
+
+
 @app.command()
 def optimize(
-    cell_yaml: Path = typer.Argument(..., help="The cell config (YAML)."),
-    out_dir: Optional[Path] = typer.Option(None, "-o", "--output", help="Results directory (default results/<cell name>)."),
-    jobs: int = typer.Option(2, "--jobs", min=1, help="Moves optimised in parallel."),
-    seed: Optional[int] = typer.Option(None, "--seed", min=0, help="Root seed (default: the config's)."),
+    cells: list[Path] = typer.Argument(..., help="Cell configs (YAML), or directories of them: one batch."),
+    out_dir: Optional[Path] = typer.Option(None, "-o", "--output",
+                                           help="Results directory (default results/<cell name>; "
+                                                "with several cells, DIR/<cell name>)."),
+    jobs: int = typer.Option(2, "--jobs", min=1, help="Moves optimised in parallel (local backend)."),
+    seed: Optional[int] = typer.Option(None, "--seed", min=0, help="Root seed (default: each config's)."),
     iterations: Optional[int] = typer.Option(None, "--iterations", min=1, help="ABC cycles (default: the config's)."),
     moves: Optional[str] = typer.Option(None, "--moves", help="Only these moves, e.g. A2-3,B4-5."),
-    as_json: bool = typer.Option(False, "--json", help="Print the summary as JSON."),
+    backend: Backend = typer.Option(Backend.loky, "--backend", help="Where moves run: loky (this machine) or dask."),
+    scheduler: Optional[str] = typer.Option(None, "--scheduler",
+                                            help="dask scheduler tcp://host:port (default $DASK_SCHEDULER_ADDRESS)."),
+    force: bool = typer.Option(False, "--force", help="Recompute moves found in the results cache."),
+    timing: bool = typer.Option(True, "--timing/--no-timing",
+                                help="Write measured wall times; --no-timing makes reruns byte-identical."),
+    as_json: bool = typer.Option(False, "--json", help="Print the summaries as JSON."),
     figures: bool = typer.Option(True, "--figures/--no-figures", help="Draw the cell and kinematics figures."),
 ):
-    """Optimise every move of a cell; write trajectories, report and figures."""
+    """Optimise every move of one or more cells; write trajectories, report and figures, then verify them."""
     try:
         from cobotplan.cell import load_cell
+        from cobotplan.optimize_job import BatchOptions, optimise_cells
 
-        cell = load_cell(cell_yaml)
-        selected = [m.strip() for m in moves.split(",") if m.strip()] if moves else None
-        known = {m.name for m in cell.moves}
-        for name in selected or []:
+        loaded = [load_cell(f) for f in _cell_files(cells)]
+        names = [c.name for c in loaded]
+        for name in names:
+            if names.count(name) > 1:
+                raise InputError("name", name, "two cells in one batch share this name")
+        selected = tuple(m.strip() for m in moves.split(",") if m.strip()) if moves else None
+        known = {m.name for c in loaded for m in c.moves}
+        for name in selected or ():
             if name not in known:
                 raise InputError("--moves", name, f"no such move (the cell has {', '.join(sorted(known))})")
+        if out_dir is None:
+            outs = [Path("results") / c.name for c in loaded]
+        else:
+            outs = [out_dir] if len(loaded) == 1 else [out_dir / c.name for c in loaded]
+        runner = _runner(backend, jobs, scheduler)
+        options = BatchOptions(seed, iterations, selected, force, timing, figures)
+        from cobotplan.render import BatchProgress, summary_table
+
+        with BatchProgress(quiet=as_json) as view:
+            runs = optimise_cells(list(zip(loaded, outs)), runner, options, view)
     except InputError as exc:
         _fail_input(exc)
-    from cobotplan.cycle import joblib_runner, tasks_for
-    from cobotplan.render import optimise_progress, summary_table
-    from cobotplan.report import write_results
-
-    root_seed = cell.config.optimizer.seed if seed is None else seed
-    tasks = tasks_for(cell, root_seed, iterations, selected)
-    plans = optimise_progress(tasks, joblib_runner(jobs), quiet=as_json)
-    order = {t.move.name: i for i, t in enumerate(tasks)}
-    plans.sort(key=lambda p: order[p.move])
-    settings = {"seed": root_seed, "iterations": tasks[0].settings.iterations, "jobs_independent": True,
-                "colony_size": cell.config.optimizer.colony_size, "check_points": cell.config.check_points,
-                "restarts": cell.config.optimizer.restarts,
-                "nelder_mead_evaluations": cell.config.optimizer.nelder_mead_evaluations}
-    summary = write_results(out_dir or Path("results") / cell.name, cell, plans, settings, figures)
     if as_json:
-        typer.echo(json.dumps(summary, indent=2))
+        data = runs[0].summary if len(runs) == 1 else {r.cell.name: r.summary for r in runs}
+        typer.echo(json.dumps(data, indent=2))
     else:
-        summary_table(summary)
-    raise typer.Exit(EXIT_OK if summary["all_feasible"] else EXIT_FAILED)
+        for r in runs:
+            summary_table(r.summary)
+    raise typer.Exit(EXIT_OK if all(r.ok for r in runs) else EXIT_FAILED)
 
 
 @app.command()

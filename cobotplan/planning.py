@@ -127,5 +127,15 @@ def plan_move(move: Move, bounds: np.ndarray, settings: PlanSettings, seed: np.r
             outcome = "infeasible"
     traj, ctrl, report = plan if plan else (None, None, None)
     return MovePlan(move.name, plan is not None, outcome, traj, ctrl, report, nfev, nit,
-                    time.perf_counter() - start_time, list(seed.entropy if isinstance(seed.entropy, list) else [seed.entropy]) + list(seed.spawn_key),
-                    manual, manual_report, res.history)
+                    time.perf_counter() - start_time, seed_words(seed), manual, manual_report, res.history)
+
+
+def seed_words(seed: np.random.SeedSequence) -> list[int]:
+    """The root entropy and the spawn key: enough to recreate the move's Generator."""
+    entropy = seed.entropy if isinstance(seed.entropy, list) else [seed.entropy]
+    return [int(e) for e in entropy] + [int(k) for k in seed.spawn_key]
+
+
+def failed_plan(move: Move, seed: np.random.SeedSequence, why: str) -> MovePlan:
+    """A move whose computation never finished (its worker died, twice)."""
+    return MovePlan(move.name, False, f"failed: {why}", None, None, None, 0, 0, 0.0, seed_words(seed))

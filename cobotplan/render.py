@@ -32,21 +32,44 @@ def profile_summary(s: dict) -> None:
         err_console.print(f"[red]verification failed:[/red] {failure}")
 
 
-def optimise_progress(tasks, runner, quiet: bool = False) -> list:
-    """Run the tasks through the runner with a live table of finished moves."""
-    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+class BatchProgress:
+    """Live table: one row per move with its stage, iterations, best time and feasibility."""
 
-    plans = []
-    with Progress(TextColumn("{task.description}"), BarColumn(), TextColumn("{task.completed}/{task.total} moves"),
-                  TimeElapsedColumn(), console=err_console, disable=quiet, transient=False) as progress:
-        bar = progress.add_task("optimising", total=len(tasks))
-        for plan in runner(tasks):
-            plans.append(plan)
-            state = "[green]feasible[/green]" if plan.feasible else "[red]infeasible[/red]"
-            progress.console.print(f"{plan.move}: {plan.time_s:.3f} s, {plan.iterations} iterations, "
-                                   f"{plan.evaluations} evaluations, {state} ({plan.outcome}), {plan.wall_s:.1f} s wall")
-            progress.advance(bar)
-    return plans
+    def __init__(self, quiet: bool = False):
+        from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+        from rich.table import Column
+
+        self.live = Progress(TextColumn("{task.description}", table_column=Column(no_wrap=True, min_width=16)), BarColumn(bar_width=24),
+                                 TextColumn("{task.completed:>6.0f}/{task.total:<6.0f}"),
+                                 TextColumn("{task.fields[state]}"), TimeElapsedColumn(),
+                                 console=err_console, disable=quiet, transient=False)
+        self.rows: dict[str, int] = {}
+
+    def __enter__(self):
+        self.live.__enter__()
+        return self
+
+    def __exit__(self, *exc):
+        return self.live.__exit__(*exc)
+
+    def started(self, tasks, cached) -> None:
+        for t in tasks:
+            self.rows[t.label] = self.live.add_task(t.label, total=t.settings.iterations,
+                                                        state="cached" if t.key in cached else "queued")
+
+    def progress(self, label, stage, nit, total, best, feasible) -> None:
+        row = self.rows.get(label)
+        if row is not None:
+            best_text = f"best {best:.3f} s" if feasible else "[red]no feasible path yet[/red]"
+            self.live.update(row, completed=nit, total=total, state=f"{stage}: {best_text}")
+
+    def finished(self, task, plan) -> None:
+        row = self.rows[task.label]
+        colour = "green" if plan.feasible else "red"
+        text = f"{plan.time_s:.3f} s" if plan.feasible else "no path"
+        self.live.update(row, completed=task.settings.iterations, total=task.settings.iterations,
+                             state=f"[{colour}]{text} ({plan.outcome})[/{colour}], {plan.iterations} cycles, "
+                                   f"{plan.evaluations} evaluations")
 
 
 def summary_table(summary: dict) -> None:
@@ -59,6 +82,9 @@ def summary_table(summary: dict) -> None:
     console.print(t)
     console.print(f"cycle: {summary['cycle_time_s']:.3f} s optimal, {summary['manual_cycle_time_s']:.3f} s manual "
                   f"({summary['reduction_vs_manual_pct']:.2f} % shorter; the paper: 117.2 s vs 132.1 s, 11.28 %)")
+    v = summary["verification"]
+    console.print(f"verify: {'passed' if v['passed'] else '[red]FAILED[/red]'} on {v['trajectories']} written "
+                  f"trajectories" + "".join(f"\n  {k}: {', '.join(f)}" for k, f in v["failures"].items()))
 
 
 def verify_table(results: dict) -> None:

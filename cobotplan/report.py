@@ -31,7 +31,7 @@ def rows_for(plan: MovePlan) -> list[dict]:
     else:
         rows.append({"move": plan.move, "method": "optimal", "time_s": float("nan"), "length_m": float("nan"),
                      "smoothness_deg": float("nan"), "min_clearance_m": float("nan"), "evaluations": plan.evaluations,
-                     "wall_s": plan.wall_s, "outcome": "infeasible"})
+                     "wall_s": plan.wall_s, "outcome": plan.outcome})
     if plan.manual is not None:
         rows.append({"move": plan.move, "method": "manual", "time_s": plan.manual.duration,
                      "length_m": path_length(plan.manual.xyz), "smoothness_deg": smoothness_deg(plan.manual.xyz),
@@ -46,13 +46,32 @@ def _fmt(value) -> str:
     return str(value)
 
 
-def write_results(out: Path, cell: Cell, plans: list[MovePlan], settings: dict, figures: bool = True) -> dict:
+def write_move_files(out: Path, plans: list[MovePlan]) -> None:
+    """trajectories/<move>.csv and control_points/<move>.csv; stale files of moves without a result go."""
     out = Path(out)
     for p in plans:
+        traj, ctrl = out / "trajectories" / f"{p.move}.csv", out / "control_points" / f"{p.move}.csv"
         if p.trajectory is not None:
-            write_atomic(out / "trajectories" / f"{p.move}.csv", table_csv(COLUMNS, p.trajectory.table()))
-            write_atomic(out / "control_points" / f"{p.move}.csv", table_csv(("x", "y", "z"), p.control_points))
+            write_atomic(traj, table_csv(COLUMNS, p.trajectory.table()))
+            write_atomic(ctrl, table_csv(("x", "y", "z"), p.control_points))
+        else:
+            traj.unlink(missing_ok=True)
+            ctrl.unlink(missing_ok=True)
+
+
+def verification_summary(results: dict) -> dict:
+    failures = {name: rep.failures() for name, rep in results.items() if not rep.ok}
+    return {"passed": not failures, "trajectories": len(results), "failures": failures}
+
+
+def write_reports(out: Path, cell: Cell, plans: list[MovePlan], settings: dict, verification: dict,
+                  figures: bool = True, timing: bool = True) -> dict:
+    """report.csv, report.md, summary.json (and figures); `verification` is what `verify` found on disk."""
+    out = Path(out)
     rows = [r for p in plans for r in rows_for(p)]
+    if not timing:
+        for r in rows:
+            r["wall_s"] = ""
     csv = ",".join(REPORT_COLUMNS) + "\n" + "".join(",".join(_fmt(r[c]) for c in REPORT_COLUMNS) + "\n" for r in rows)
     write_atomic(out / "report.csv", csv)
     seq_of = {m.name: m.sequence for m in cell.moves}
@@ -61,7 +80,7 @@ def write_results(out: Path, cell: Cell, plans: list[MovePlan], settings: dict, 
         t = totals.setdefault(r["method"], {})
         t[seq_of[r["move"]]] = t.get(seq_of[r["move"]], 0.0) + r["time_s"]
     cycle = {m: sum(t.values()) for m, t in totals.items()}
-    all_feasible = all(p.feasible for p in plans)
+    verified = verification_summary(verification)
     summary = {
         "cell": cell.name, "cell_hash": cell.fingerprint(), "settings": settings,
         "moves": {p.move: {"time_s": p.time_s, "feasible": p.feasible, "outcome": p.outcome,
@@ -73,7 +92,8 @@ def write_results(out: Path, cell: Cell, plans: list[MovePlan], settings: dict, 
         "manual_cycle_time_s": cycle.get("manual", float("nan")),
         "reduction_vs_manual_pct": 100 * (1 - cycle.get("optimal", np.nan) / cycle.get("manual", np.nan)),
         "paper_cycle_s": PAPER_CYCLE_S,
-        "all_feasible": all_feasible,
+        "all_feasible": all(p.feasible for p in plans),
+        "verification": verified,
         "versions": {"cobotplan": __version__, "python": platform.python_version(), "numpy": np.__version__},
     }
     write_json(out / "summary.json", summary)
@@ -94,7 +114,11 @@ def _markdown(cell: Cell, rows, totals, summary) -> str:
     lines = [f"# {cell.name}: optimised cycle", "",
              f"Cycle time: **{summary['cycle_time_s']:.3f} s** optimal, {summary['manual_cycle_time_s']:.3f} s manual "
              f"({summary['reduction_vs_manual_pct']:.2f} % shorter). The paper: 117.2 s optimal, 132.1 s manual (11.28 %).",
-             "", "Every trajectory was re-checked at every setpoint (limits and clearance) before it was reported.", "",
+             "", "Every trajectory was checked at every setpoint (limits and clearance) before it was reported, "
+             "and `cobotplan verify` re-checked the written files from their positions: "
+             + ("**passed**" if summary["verification"]["passed"] else "**FAILED** "
+                + "; ".join(f"{k}: {', '.join(v)}" for k, v in summary["verification"]["failures"].items()))
+             + f" ({summary['verification']['trajectories']} trajectories).", "",
              "| " + " | ".join(REPORT_COLUMNS + ("outcome",)) + " |", "|" + "---|" * (len(REPORT_COLUMNS) + 1)]
     for r in rows:
         lines.append("| " + " | ".join(_fmt(r[c]) for c in REPORT_COLUMNS + ("outcome",)) + " |")

@@ -9,25 +9,40 @@ from cobotplan.limits import Limits
 from cobotplan.verify import VerifyReport, verify_setpoints
 
 
-def verify_target(target: Path, cell_yaml: Path | None, limits: Limits | None) -> dict[str, VerifyReport]:
+def trajectory_files(target: Path) -> list[Path]:
+    """A results directory's trajectories (trajectories/*.csv and, after compare, baselines/*/*.csv) or one CSV."""
     target = Path(target)
-    files = sorted((target / "trajectories").glob("*.csv")) if target.is_dir() else [target]
-    if not files or (not target.is_dir() and not target.is_file()):
-        raise InputError(str(target), str(target), "no trajectory CSV found")
-    moves = {}
-    if cell_yaml is not None:
-        from cobotplan.cell import load_cell
+    if target.is_dir():
+        return sorted((target / "trajectories").glob("*.csv")) + sorted((target / "baselines").glob("*/*.csv"))
+    return [target] if target.is_file() else []
 
-        moves = {m.name: m for m in load_cell(cell_yaml).moves}
+
+def verify_files(files: list[Path], cell=None, limits: Limits | None = None) -> dict[str, VerifyReport]:
+    """Each file is named <move>.csv; with a cell, its move's limits, keep-outs and end points apply."""
+    moves = {m.name: m for m in cell.moves} if cell is not None else {}
     out = {}
     for f in files:
         t = read_table(f, ("t", "x", "y", "z"))
         xyz = np.column_stack([t["x"], t["y"], t["z"]])
+        label = f.stem if f.parent.name in ("trajectories", "") or f.parent.parent.name != "baselines" \
+            else f"{f.stem} ({f.parent.name})"
         move = moves.get(f.stem)
-        if cell_yaml is not None and move is None:
+        if cell is not None and move is None:
             raise InputError(str(f), f.stem, "no move of that name in the cell")
         if move is not None:
-            out[f.stem] = verify_setpoints(t["t"], xyz, move.limits, move.keepouts, move.start, move.end)
+            out[label] = verify_setpoints(t["t"], xyz, move.limits, move.keepouts, move.start, move.end)
         else:
-            out[f.stem] = verify_setpoints(t["t"], xyz, limits or Limits())
+            out[label] = verify_setpoints(t["t"], xyz, limits or Limits())
     return out
+
+
+def verify_target(target: Path, cell_yaml: Path | None, limits: Limits | None) -> dict[str, VerifyReport]:
+    files = trajectory_files(target)
+    if not files:
+        raise InputError(str(target), str(target), "no trajectory CSV found")
+    cell = None
+    if cell_yaml is not None:
+        from cobotplan.cell import load_cell
+
+        cell = load_cell(cell_yaml)
+    return verify_files(files, cell, limits)

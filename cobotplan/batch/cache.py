@@ -1,0 +1,31 @@
+"""Finished moves on disk, so that a killed run resumes without recomputing them.
+
+One file per move, named by the task's key and written atomically: a run killed
+at any moment leaves either a whole entry or none. Stale temporary files from a
+killed write are swept at the next start.
+"""
+import pickle
+from pathlib import Path
+
+from cobotplan.io import sweep_temporaries, write_atomic
+from cobotplan.planning import MovePlan
+
+
+class MoveCache:
+    def __init__(self, root: Path):
+        self.root = Path(root)
+        sweep_temporaries(self.root)
+
+    def _file(self, key: str) -> Path:
+        return self.root / f"{key}.pkl"
+
+    def get(self, key: str) -> MovePlan | None:
+        try:
+            with open(self._file(key), "rb") as fh:
+                plan = pickle.load(fh)
+        except (OSError, EOFError, pickle.UnpicklingError, AttributeError, ImportError):
+            return None
+        return plan if isinstance(plan, MovePlan) else None
+
+    def put(self, key: str, plan: MovePlan) -> None:
+        write_atomic(self._file(key), pickle.dumps(plan, protocol=pickle.HIGHEST_PROTOCOL))

@@ -1,0 +1,159 @@
+"""Runners execute tasks and yield their outcomes as they finish.
+
+The optimiser never sees them: a runner is handed a list of tasks and a
+callback for progress messages. Local runs use joblib (serial or loky); the
+dask runner uses joblib's dask backend on a dask.distributed cluster.
+
+A worker that dies takes its batch call down with it (loky raises, dask gives
+up after its own retries): the runner keeps what finished, runs the rest once
+more, and reports a task that fails again as failed. The other tasks' results
+are never lost.
+"""
+import threading
+from dataclasses import dataclass
+from typing import Callable, Iterator, Protocol
+
+from cobotplan.batch.tasks import Task, run_task
+from cobotplan.errors import InputError
+from cobotplan.planning import MovePlan
+
+ProgressCallback = Callable[[str, str, int, int, float, bool], None]  # (label, stage, nit, total, best, ok)
+ATTEMPTS = 2
+
+
+@dataclass
+class Outcome:
+    task: Task
+    plan: MovePlan | None
+    error: str | None = None
+
+
+class Runner(Protocol):
+    name: str
+
+    def run(self, tasks: list[Task], progress: ProgressCallback | None) -> Iterator[Outcome]: ...
+
+
+# -- progress channels: a picklable sink for the workers, drained in the main process -------------------------
+
+class _QueueSink:
+    """Sends progress messages through a queue-like object with put()."""
+
+    def __init__(self, label: str, queue):
+        self.label, self.queue = label, queue
+
+    def __call__(self, move, stage, nit, total, best, ok):
+        try:
+            self.queue.put((self.label, stage, nit, total, best, ok))
+        except Exception:  # noqa: BLE001 - progress is best-effort; the result never depends on it
+            pass
+
+
+class _Drain:
+    """A thread that forwards queued messages to the callback until stopped."""
+
+    def __init__(self, queue, callback: ProgressCallback, timeout: float = 0.2):
+        self.queue, self.callback, self.timeout = queue, callback, timeout
+        self.stopped = threading.Event()
+        self.thread = threading.Thread(target=self._loop, daemon=True)
+        self.thread.start()
+
+    def _loop(self):
+        while not self.stopped.is_set():
+            try:
+                msg = self.queue.get(timeout=self.timeout)
+            except Exception:  # noqa: BLE001 - empty queue (the exception type differs per queue kind)
+                continue
+            self.callback(*msg)
+
+    def stop(self):
+        self.stopped.set()
+        self.thread.join(timeout=2 * self.timeout + 1)
+
+
+def _call(task: Task, sink) -> tuple[str, MovePlan]:
+    return task.key, run_task(task, sink)
+
+
+def _retrying(tasks: list[Task], run_batch) -> Iterator[Outcome]:
+    """Run the batch; after a crash run the unfinished tasks again; report repeat failures."""
+    pending = {t.key: t for t in tasks}
+    error = None
+    for _ in range(ATTEMPTS):
+        if not pending:
+            return
+        try:
+            for key, plan in run_batch(list(pending.values())):
+                task = pending.pop(key)
+                yield Outcome(task, plan)
+        except Exception as exc:  # noqa: BLE001 - a dead worker: keep the results, retry the rest
+            error = f"{exc.__class__.__name__}: {str(exc).splitlines()[0] if str(exc) else ''}"
+    for task in pending.values():
+        yield Outcome(task, None, f"failed {ATTEMPTS} times ({error})")
+
+
+class LocalRunner:
+    """joblib on this machine: in-process for one job, loky processes otherwise."""
+
+    def __init__(self, jobs: int):
+        self.jobs = jobs
+        self.name = "serial" if jobs == 1 else f"loky ({jobs} jobs)"
+
+    def run(self, tasks: list[Task], progress: ProgressCallback | None) -> Iterator[Outcome]:
+        if self.jobs == 1:
+            for t in tasks:
+                sink = (lambda m, *rest, label=t.label: progress(label, *rest)) if progress else None
+                yield Outcome(t, run_task(t, sink))
+            return
+        import multiprocessing
+
+        from joblib import Parallel, delayed
+
+        manager = multiprocessing.Manager() if progress else None
+        queue = manager.Queue() if manager else None
+        drain = _Drain(queue, progress) if queue is not None else None
+
+        def batch(todo):
+            parallel = Parallel(n_jobs=self.jobs, return_as="generator_unordered")
+            return parallel(delayed(_call)(t, _QueueSink(t.label, queue) if queue is not None else None)
+                            for t in todo)
+
+        try:
+            yield from _retrying(tasks, batch)
+        finally:
+            if drain:
+                drain.stop()
+            if manager:
+                manager.shutdown()
+
+
+class DaskRunner:
+    """joblib's dask backend on a dask.distributed cluster (scheduler address tcp://host:port)."""
+
+    def __init__(self, scheduler: str):
+        self.scheduler = scheduler
+        self.name = f"dask ({scheduler})"
+
+    def run(self, tasks: list[Task], progress: ProgressCallback | None) -> Iterator[Outcome]:
+        from distributed import Client, Queue
+        from joblib import Parallel, delayed, parallel_config
+
+        try:
+            client = Client(self.scheduler, timeout="20s")
+        except (OSError, TimeoutError, ValueError) as exc:
+            raise InputError("--scheduler", self.scheduler, f"cannot connect ({exc.__class__.__name__})") from None
+        with client:
+            queue = Queue(client=client) if progress else None
+            drain = _Drain(queue, progress) if queue is not None else None
+
+            def batch(todo):
+                with parallel_config(backend="dask"):
+                    parallel = Parallel(n_jobs=-1, return_as="generator_unordered")
+                    yield from parallel(delayed(_call)(t, _QueueSink(t.label, queue) if queue is not None else None)
+                                        for t in todo)
+
+            try:
+                yield from _retrying(tasks, batch)
+            finally:
+                if drain:
+                    drain.stop()

@@ -1,0 +1,97 @@
+"""`cobotplan optimize`: cells -> one batch of moves -> results directories, verified on disk.
+
+Finished moves are cached under <results>/.cache by their task key as soon as
+they arrive, so a killed run resumes where it stopped. The core never sees the
+runner's kind or the display: both are injected.
+"""
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Protocol
+
+from cobotplan.batch.cache import MoveCache
+from cobotplan.batch.runners import Runner
+from cobotplan.batch.tasks import Task, tasks_for
+from cobotplan.cell import Cell
+from cobotplan.planning import MovePlan, failed_plan
+from cobotplan.report import write_move_files, write_reports
+from cobotplan.verify_job import trajectory_files, verify_files
+
+
+@dataclass(frozen=True)
+class BatchOptions:
+    seed: int | None = None         # root seed; None: each cell's own
+    iterations: int | None = None   # ABC cycles; None: each cell's own
+    moves: tuple[str, ...] | None = None
+    force: bool = False             # recompute cached moves
+    timing: bool = True             # write measured wall times (off: byte-identical reruns)
+    figures: bool = True
+
+
+@dataclass
+class CellRun:
+    cell: Cell
+    out: Path
+    plans: list[MovePlan]
+    summary: dict
+
+    @property
+    def ok(self) -> bool:
+        return self.summary["all_feasible"] and self.summary["verification"]["passed"]
+
+
+class BatchView(Protocol):
+    def started(self, tasks: list[Task], cached: set[str]) -> None: ...
+    def progress(self, label: str, stage: str, nit: int, total: int, best: float, feasible: bool) -> None: ...
+    def finished(self, task: Task, plan: MovePlan) -> None: ...
+
+
+def _settings(cell: Cell, task: Task, seed: int) -> dict:
+    o = cell.config.optimizer
+    return {"seed": seed, "iterations": task.settings.iterations, "jobs_independent": True,
+            "colony_size": o.colony_size, "check_points": cell.config.check_points, "restarts": o.restarts,
+            "nelder_mead_evaluations": o.nelder_mead_evaluations,
+            "densify_iterations": task.settings.densify_iterations}
+
+
+def optimise_cells(cells: list[tuple[Cell, Path]], runner: Runner, options: BatchOptions,
+                   view: BatchView | None = None) -> list[CellRun]:
+    per_cell, caches, plans = {}, {}, {}
+    for cell, out in cells:
+        seed = cell.config.optimizer.seed if options.seed is None else options.seed
+        per_cell[cell.name] = (cell, Path(out), seed, tasks_for(cell, seed, options.iterations, options.moves))
+        caches[cell.name] = MoveCache(Path(out) / ".cache")
+    tasks = [t for _, _, _, ts in per_cell.values() for t in ts]
+    todo = []
+    for t in tasks:
+        hit = None if options.force else caches[t.cell].get(t.key)
+        if hit is not None:
+            plans[t.key] = hit
+        else:
+            todo.append(t)
+    if view:
+        view.started(tasks, set(plans))
+        for t in tasks:
+            if t.key in plans:
+                view.finished(t, plans[t.key])
+    for outcome in runner.run(todo, view.progress if view else None):
+        t = outcome.task
+        if outcome.plan is not None:
+            plans[t.key] = outcome.plan
+            caches[t.cell].put(t.key, outcome.plan)
+        else:
+            plans[t.key] = failed_plan(t.move, t.seed, outcome.error or "unknown error")
+        if view:
+            view.finished(t, plans[t.key])
+    runs = []
+    for cell, out, seed, cell_tasks in per_cell.values():
+        if not cell_tasks:  # --moves selected none of this cell's moves
+            continue
+        cell_plans = [plans[t.key] for t in cell_tasks]
+        write_move_files(out, cell_plans)
+        written = {f"{p.move}.csv" for p in cell_plans if p.trajectory is not None}
+        files = [f for f in trajectory_files(out) if f.name in written and f.parent.name == "trajectories"]
+        verification = verify_files(files, cell)
+        summary = write_reports(out, cell, cell_plans, _settings(cell, cell_tasks[0], seed), verification,
+                                options.figures, options.timing)
+        runs.append(CellRun(cell, out, cell_plans, summary))
+    return runs
