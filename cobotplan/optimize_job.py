@@ -12,6 +12,7 @@ from cobotplan.batch.cache import MoveCache
 from cobotplan.batch.runners import Runner
 from cobotplan.batch.tasks import Task, tasks_for
 from cobotplan.cell import Cell
+from cobotplan.io import sweep_temporaries
 from cobotplan.planning import MovePlan, failed_plan
 from cobotplan.report import write_move_files, write_reports
 from cobotplan.verify_job import trajectory_files, verify_files
@@ -59,6 +60,7 @@ def optimise_cells(cells: list[tuple[Cell, Path]], runner: Runner, options: Batc
     for cell, out in cells:
         seed = cell.config.optimizer.seed if options.seed is None else options.seed
         per_cell[cell.name] = (cell, Path(out), seed, tasks_for(cell, seed, options.iterations, options.moves))
+        sweep_temporaries(out)  # what a killed run was writing
         caches[cell.name] = MoveCache(Path(out) / ".cache")
     tasks = [t for _, _, _, ts in per_cell.values() for t in ts]
     todo = []

@@ -19,3 +19,6 @@ def rng():
 @pytest.fixture
 def paper_limits():
     return PAPER
+
+
+from support import batch_runs  # noqa: E402,F401 - a shared session fixture

@@ -2,19 +2,18 @@
 
 One file per move, named by the task's key and written atomically: a run killed
 at any moment leaves either a whole entry or none. Stale temporary files from a
-killed write are swept at the next start.
+killed write are swept by the next run (io.sweep_temporaries).
 """
 import pickle
 from pathlib import Path
 
-from cobotplan.io import sweep_temporaries, write_atomic
+from cobotplan.io import write_atomic
 from cobotplan.planning import MovePlan
 
 
 class MoveCache:
     def __init__(self, root: Path):
         self.root = Path(root)
-        sweep_temporaries(self.root)
 
     def _file(self, key: str) -> Path:
         return self.root / f"{key}.pkl"

@@ -9,59 +9,63 @@ from cobotplan.cell import load_cell
 from cobotplan.cli import app
 from cobotplan.io import read_table
 from cobotplan.verify import verify_setpoints
+from support import BATCH_MOVES
 
-STRAIGHT_TIME = {"A1-2": 6.268, "A5-6": 2.775}
-MOVES = "A1-2,A2-3,A5-6,B4-5"
-ITER = "150"
-
-
-@pytest.fixture(scope="module")
-def runs(tmp_path_factory):
-    out = {}
-    for jobs in ("1", "2"):
-        d = tmp_path_factory.mktemp(f"jobs{jobs}")
-        res = CliRunner().invoke(app, ["optimize", "configs/paper_cell.yaml", "-o", str(d), "--jobs", jobs,
-                                       "--iterations", ITER, "--moves", MOVES, "--seed", "7", "--json",
-                                       "--no-figures"])
-        out[jobs] = (res, d)
-    return out
+STRAIGHT_TIME = {"A1-2": 6.268}
+BLOCKED = ("A2-3", "A6-7", "B4-5", "B6-7")
 
 
-def test_exit_code_and_summary(runs):
-    res, d = runs["1"]
-    assert res.exit_code == 0, res.output
-    summary = json.loads((d / "summary.json").read_text())
+def test_summary(batch_runs):
+    summary = json.loads((batch_runs["1"] / "summary.json").read_text())
     assert summary["all_feasible"]
-    assert set(summary["moves"]) == set(MOVES.split(","))
+    assert summary["verification"] == {"passed": True, "trajectories": 5, "failures": {}}
+    assert set(summary["moves"]) == set(BATCH_MOVES.split(","))
     for name, t in STRAIGHT_TIME.items():
         assert summary["moves"][name]["time_s"] == pytest.approx(t, abs=1e-3)
-    # blocked moves beat their manual route by not stopping at waypoints
-    for name in ("A2-3", "B4-5"):
+        assert summary["moves"][name]["iterations"] == 0  # the straight line is a proven optimum
+    for name in BLOCKED:  # blocked moves beat their manual route by not stopping at waypoints
         m = summary["moves"][name]
         assert m["time_s"] < m["manual_time_s"]
+        assert m["outcome"] in ("verified", "densified")
 
 
-def test_every_written_trajectory_passes_the_verifier(runs):
-    _, d = runs["1"]
+def test_every_written_trajectory_passes_the_verifier(batch_runs):
     cell = load_cell("configs/paper_cell.yaml")
     for move in cell.moves:
-        if move.name not in MOVES.split(","):
+        if move.name not in BATCH_MOVES.split(","):
             continue
-        t = read_table(d / "trajectories" / f"{move.name}.csv", ("t", "x", "y", "z"))
+        t = read_table(batch_runs["1"] / "trajectories" / f"{move.name}.csv", ("t", "x", "y", "z"))
         xyz = np.column_stack([t["x"], t["y"], t["z"]])
         rep = verify_setpoints(t["t"], xyz, move.limits, move.keepouts, move.start, move.end)
         assert rep.ok, (move.name, rep.failures())
 
 
-def test_same_seed_same_results_whatever_jobs(runs):
-    (_, d1), (_, d2) = runs["1"], runs["2"]
-    assert (d1 / "report.csv").read_text().split("\n")[0] == (d2 / "report.csv").read_text().split("\n")[0]
-    strip = lambda text: [",".join(r.split(",")[:-1]) for r in text.splitlines()]  # wall_s differs
-    assert strip((d1 / "report.csv").read_text()) == strip((d2 / "report.csv").read_text())
-    for f in sorted((d1 / "trajectories").glob("*.csv")):
-        assert f.read_bytes() == (d2 / "trajectories" / f.name).read_bytes()
+def test_report_columns(batch_runs):
+    lines = (batch_runs["1"] / "report.csv").read_text().splitlines()
+    assert lines[0] == "move,method,time_s,length_m,smoothness_deg,min_clearance_m,evaluations,wall_s"
+    rows = [ln.split(",") for ln in lines[1:]]
+    assert {(r[0], r[1]) for r in rows} == {(m, k) for m in BATCH_MOVES.split(",") for k in ("optimal", "manual")}
+    assert all(float(r[5]) >= -1e-9 for r in rows)  # no clearance deficit, any method
 
 
 def test_unknown_move_is_bad_input():
     res = CliRunner().invoke(app, ["optimize", "configs/paper_cell.yaml", "--moves", "A9-10"])
     assert res.exit_code == 2 and "--moves" in res.output
+
+
+def test_several_cells_one_batch(tmp_path):
+    """Two cells (a copy renamed) run as one batch into their own directories, same results per cell."""
+    import yaml
+
+    cfg = yaml.safe_load(open("configs/paper_cell.yaml"))
+    cfg["name"] = "variant"
+    cells = tmp_path / "cells"
+    cells.mkdir()
+    (cells / "variant.yaml").write_text(yaml.safe_dump(cfg))
+    (cells / "paper.yaml").write_text(open("configs/paper_cell.yaml").read())
+    res = CliRunner().invoke(app, ["optimize", str(cells), "-o", str(tmp_path / "out"), "--moves", "A1-2,A5-6",
+                                   "--no-figures", "--json", "--no-timing"])
+    assert res.exit_code == 0, res.output
+    a = (tmp_path / "out" / "paper_cell" / "report.csv").read_text()
+    b = (tmp_path / "out" / "variant" / "report.csv").read_text()
+    assert a == b and "A5-6" in a

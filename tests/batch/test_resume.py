@@ -1,0 +1,63 @@
+"""A run killed with SIGKILL part-way, then started again, finishes with the same results."""
+import os
+import pickle
+import signal
+import subprocess
+import sys
+import time
+
+from support import BATCH_ARGS, BATCH_MOVES, result_files
+
+N_MOVES = len(BATCH_MOVES.split(","))
+
+
+def _start(out):
+    return subprocess.Popen([sys.executable, "-m", "cobotplan", "optimize", *BATCH_ARGS, "-o", str(out),
+                             "--jobs", "2"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            start_new_session=True)
+
+
+def _kill_when(proc, predicate, timeout=120.0):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline and proc.poll() is None:
+        if predicate():
+            os.killpg(proc.pid, signal.SIGKILL)  # the run and its worker processes, without warning
+            proc.wait()
+            return True
+        time.sleep(0.01)
+    return False
+
+
+def test_killed_run_resumes_to_identical_results(batch_runs, tmp_path):
+    cache = tmp_path / ".cache"
+    entries = lambda: list(cache.glob("*.pkl")) if cache.is_dir() else []
+    proc = _start(tmp_path)
+    assert _kill_when(proc, lambda: len(entries()) >= 1), "the run ended before it could be killed"
+    finished = entries()
+    assert 1 <= len(finished) < N_MOVES  # killed part-way: some moves done, some not
+    for p in finished:  # what was written is whole: atomic writes only
+        assert pickle.loads(p.read_bytes()).move
+    assert not (tmp_path / "report.csv").exists()
+    stamps = {p.name: p.stat().st_mtime_ns for p in finished}
+
+    res = subprocess.run([sys.executable, "-m", "cobotplan", "optimize", *BATCH_ARGS, "-o", str(tmp_path),
+                          "--jobs", "2"], capture_output=True, text=True)
+    assert res.returncode == 0, res.stderr[-2000:]
+    assert {p.name: p.stat().st_mtime_ns for p in finished} == stamps  # finished moves were not recomputed
+    assert len(entries()) == N_MOVES
+    assert not list(tmp_path.rglob("*.tmp"))  # no partial files left
+    assert result_files(tmp_path) == result_files(batch_runs["2"])
+
+
+def test_stale_temporaries_of_a_killed_write_are_swept(batch_runs, tmp_path):
+    import shutil
+
+    shutil.copytree(batch_runs["2"], tmp_path / "r")
+    junk = [tmp_path / "r" / "trajectories" / ".A2-3.csv.abc123.tmp", tmp_path / "r" / ".cache" / ".x.pkl.q.tmp"]
+    for j in junk:
+        j.write_text("half a fi")
+    res = subprocess.run([sys.executable, "-m", "cobotplan", "optimize", *BATCH_ARGS, "-o", str(tmp_path / "r")],
+                         capture_output=True, text=True)
+    assert res.returncode == 0, res.stderr[-2000:]
+    assert not any(j.exists() for j in junk)
+    assert result_files(tmp_path / "r") == result_files(batch_runs["2"])
