@@ -173,6 +173,29 @@ def optimize(
 
 
 @app.command()
+def check(
+    cells: list[Path] = typer.Argument(..., help="Cell configs (YAML), or directories of them."),
+    as_json: bool = typer.Option(False, "--json", help="Print the findings as JSON."),
+):
+    """Validate cells without optimising; show which straight moves and manual routes are blocked."""
+    try:
+        from cobotplan.cell import load_cell
+        from cobotplan.check_job import check_cell
+
+        found = [check_cell(load_cell(f)) for f in _cell_files(cells)]
+    except InputError as exc:
+        _fail_input(exc)
+    if as_json:
+        typer.echo(json.dumps(found if len(found) > 1 else found[0], indent=2))
+    else:
+        from cobotplan.render import check_table
+
+        for f in found:
+            check_table(f)
+    raise typer.Exit(EXIT_OK)
+
+
+@app.command()
 def verify(
     target: Path = typer.Argument(..., help="A results directory (its trajectories/) or one trajectory CSV."),
     cell_yaml: Optional[Path] = typer.Option(None, "--cell", help="Cell config: clearance, endpoints and limits per move."),

@@ -8,7 +8,8 @@ class InputError(ValueError):
         self.field = field
         self.value = value
         self.problem = problem
-        super().__init__(f"{field}: {problem} (got {_short(value)})")
+        text = f"{field}: {problem} (got {_short(value)})"
+        super().__init__(text.replace("\r", "\\r").replace("\n", "\\n"))  # always one line
 
 
 def _short(value, limit: int = 80) -> str:

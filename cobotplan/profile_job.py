@@ -13,6 +13,10 @@ from cobotplan.profile.setpoints import Trajectory, interpolate
 from cobotplan.verify import VerifyReport, verify_setpoints
 
 
+MAX_COORDINATE_M = 100.0
+MAX_SETPOINTS = 10**7
+
+
 @dataclass(frozen=True)
 class ProfileRun:
     path: BSpline
@@ -28,6 +32,11 @@ def path_from_csv(csv: Path, through: bool, order: int = 4) -> BSpline:
         raise InputError(field, pts.shape[0], f"need at least {order} control points for order {order}")
     if pts.shape[0] < 2:
         raise InputError(field, pts.shape[0], "need at least 2 points")
+    far = np.abs(pts) > MAX_COORDINATE_M
+    if far.any():
+        r, c = np.argwhere(far)[0]
+        raise InputError(f"{field} line {r + 2} column {'xyz'[c]}", float(pts[r, c]),
+                         f"beyond +-{MAX_COORDINATE_M:g} m: not a robot path in metres")
     gaps = np.linalg.norm(np.diff(pts, axis=0), axis=1)
     if np.any(gaps <= 1e-12):
         k = int(np.argmax(gaps <= 1e-12))
@@ -40,6 +49,10 @@ def path_from_csv(csv: Path, through: bool, order: int = 4) -> BSpline:
 
 def run_profile(path: BSpline, limits: Limits) -> ProfileRun:
     profile = profile_path(path, limits)
+    periods = profile.duration / limits.dt
+    if periods > MAX_SETPOINTS:
+        raise InputError("dt", limits.dt, f"the {profile.duration:.4g} s motion would need {periods:.3g} setpoints "
+                                          f"(at most {MAX_SETPOINTS:.0e})")
     traj = interpolate(path, profile)
     report = verify_setpoints(traj.t, traj.xyz, limits, start=path.start, end=path.end)
     return ProfileRun(path, profile, traj, report)

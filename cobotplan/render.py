@@ -95,3 +95,15 @@ def verify_table(results: dict) -> None:
         for c in rep.checks:
             t.add_row(name, c.name, f"{c.value:.6g} {c.unit}", f"{c.limit:.6g}", "ok" if c.ok else "[red]FAIL[/red]")
     console.print(t)
+
+
+def check_table(found: dict) -> None:
+    t = Table(title=f"{found['cell']}: moves")
+    for col in ("move", "straight [m]", "straight line", "manual [m]", "manual route"):
+        t.add_column(col)
+    for m in found["moves"]:
+        t.add_row(m["move"], f"{m['straight_length_m']:.4f}",
+                  "blocked by " + ", ".join(m["straight_blocked_by"]) if m["straight_blocked_by"] else "free",
+                  f"{m['manual_length_m']:.4f}",
+                  "[red]blocked by " + ", ".join(m["manual_blocked_by"]) + "[/red]" if m["manual_blocked_by"] else "clear")
+    console.print(t)

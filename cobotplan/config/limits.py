@@ -6,19 +6,23 @@ from cobotplan.limits import Limits
 _PAPER = Limits()
 
 
+# Ranges no collaborative robot comes near the ends of: they keep typos (1e30, 1e-30) out of the core.
+V_RANGE, A_RANGE, J_RANGE, CHORD_RANGE, DT_RANGE = (1e-6, 100.0), (1e-6, 1e4), (1e-6, 1e7), (1e-9, 1.0), (1e-6, 1.0)
+
+
 class LimitsConfig(BaseModel):
     """Tool limits, SI units. Omitted keys take the paper's values."""
 
     model_config = ConfigDict(extra="forbid")
 
-    v_max: float = Field(_PAPER.v_max, gt=0, allow_inf_nan=False, description="tangential speed limit [m/s]")
-    a_max: float = Field(_PAPER.a_max, gt=0, allow_inf_nan=False,
+    v_max: float = Field(_PAPER.v_max, ge=V_RANGE[0], le=V_RANGE[1], allow_inf_nan=False, description="tangential speed limit [m/s]")
+    a_max: float = Field(_PAPER.a_max, ge=A_RANGE[0], le=A_RANGE[1], allow_inf_nan=False,
                          description="tangential and centripetal acceleration limit [m/s^2]")
-    j_max: float = Field(_PAPER.j_max, gt=0, allow_inf_nan=False,
+    j_max: float = Field(_PAPER.j_max, ge=J_RANGE[0], le=J_RANGE[1], allow_inf_nan=False,
                          description="tangential and centripetal jerk limit [m/s^3]")
-    chord_error: float = Field(_PAPER.chord_error, gt=0, allow_inf_nan=False,
+    chord_error: float = Field(_PAPER.chord_error, ge=CHORD_RANGE[0], le=CHORD_RANGE[1], allow_inf_nan=False,
                                description="largest path deviation of a setpoint chord [m]")
-    dt: float = Field(_PAPER.dt, gt=0, le=1.0, allow_inf_nan=False, description="interpolation period [s]")
+    dt: float = Field(_PAPER.dt, ge=DT_RANGE[0], le=DT_RANGE[1], allow_inf_nan=False, description="interpolation period [s]")
 
     def to_limits(self) -> Limits:
         return Limits(**self.model_dump())
@@ -29,8 +33,8 @@ class LimitsOverride(BaseModel):
 
     model_config = ConfigDict(extra="forbid")
 
-    v_max: float | None = Field(None, gt=0, allow_inf_nan=False, description="[m/s]")
-    a_max: float | None = Field(None, gt=0, allow_inf_nan=False, description="[m/s^2]")
-    j_max: float | None = Field(None, gt=0, allow_inf_nan=False, description="[m/s^3]")
-    chord_error: float | None = Field(None, gt=0, allow_inf_nan=False, description="[m]")
-    dt: float | None = Field(None, gt=0, le=1.0, allow_inf_nan=False, description="[s]")
+    v_max: float | None = Field(None, ge=V_RANGE[0], le=V_RANGE[1], allow_inf_nan=False, description="[m/s]")
+    a_max: float | None = Field(None, ge=A_RANGE[0], le=A_RANGE[1], allow_inf_nan=False, description="[m/s^2]")
+    j_max: float | None = Field(None, ge=J_RANGE[0], le=J_RANGE[1], allow_inf_nan=False, description="[m/s^3]")
+    chord_error: float | None = Field(None, ge=CHORD_RANGE[0], le=CHORD_RANGE[1], allow_inf_nan=False, description="[m]")
+    dt: float | None = Field(None, ge=DT_RANGE[0], le=DT_RANGE[1], allow_inf_nan=False, description="[s]")

@@ -69,14 +69,39 @@ class BSpline:
         k = np.where(speed > 0, k, np.inf)
         return k[0] if np.ndim(u) == 0 else k
 
+    def _speed_integral(self, a: np.ndarray, b: np.ndarray, rtol: float = 1e-14) -> np.ndarray:
+        """Integral of |C'| over each [a_i, b_i]: 8-point Gauss-Legendre, halving pieces until two
+        levels agree (near-cusps, where |C'| almost vanishes, need many levels)."""
+        a, b = np.asarray(a, dtype=float).ravel(), np.asarray(b, dtype=float).ravel()
+        total = np.zeros(a.size)
+
+        def gl(lo, hi):
+            h = hi - lo
+            nodes = (lo[:, None] + h[:, None] * _GL_X[None, :]).ravel()
+            sp = np.linalg.norm(self.evaluate(nodes, 1), axis=1).reshape(lo.size, -1)
+            return (sp * _GL_W).sum(axis=1) * h
+
+        owner, lo, hi = np.arange(a.size), a, b
+        whole = gl(lo, hi)
+        scale = max(float(np.abs(whole).sum()), 1e-300)
+        for depth in range(40):
+            mid = 0.5 * (lo + hi)
+            left, right = gl(lo, mid), gl(mid, hi)
+            done = (np.abs(left + right - whole) <= rtol * scale) | (depth == 39)
+            np.add.at(total, owner[done], (left + right)[done])
+            keep = ~done
+            if not keep.any():
+                break
+            owner = np.concatenate([owner[keep], owner[keep]])
+            lo, hi = np.concatenate([lo[keep], mid[keep]]), np.concatenate([mid[keep], hi[keep]])
+            whole = np.concatenate([left[keep], right[keep]])
+        return total
+
     @cached_property
     def _arc_table(self) -> tuple[np.ndarray, np.ndarray]:
-        """Arc length at the grid of 32 cells per knot span (8-point Gauss-Legendre per cell)."""
+        """Arc length at the grid of 32 cells per knot span (adaptive Gauss-Legendre per cell)."""
         u = span_grid(self.knots, self.order, 32)
-        h = np.diff(u)
-        nodes = (u[:-1, None] + h[:, None] * _GL_X[None, :]).ravel()
-        speed = np.linalg.norm(self.evaluate(nodes, 1), axis=1).reshape(h.size, -1)
-        s = np.concatenate([[0.0], np.cumsum((speed * _GL_W).sum(axis=1) * h)])
+        s = np.concatenate([[0.0], np.cumsum(self._speed_integral(u[:-1], u[1:]))])
         return u, s
 
     @property
@@ -84,14 +109,11 @@ class BSpline:
         return float(self._arc_table[1][-1])
 
     def arc_length(self, u) -> np.ndarray:
-        """s(u), accurate to about 1e-12 relative (Gauss-Legendre from the nearest table node)."""
+        """s(u), accurate to about 1e-12 relative (adaptive Gauss-Legendre from the nearest table node)."""
         grid, s_tab = self._arc_table
         u_arr = np.clip(np.atleast_1d(np.asarray(u, dtype=float)), 0.0, 1.0)
         k = np.clip(np.searchsorted(grid, u_arr, side="right") - 1, 0, grid.size - 2)
-        h = u_arr - grid[k]
-        nodes = (grid[k][:, None] + h[:, None] * _GL_X[None, :]).ravel()
-        speed = np.linalg.norm(self.evaluate(nodes, 1), axis=1).reshape(u_arr.size, -1)
-        s = s_tab[k] + (speed * _GL_W).sum(axis=1) * h
+        s = s_tab[k] + self._speed_integral(grid[k], u_arr)
         return s[0] if np.ndim(u) == 0 else s
 
     def parameter_at(self, s) -> np.ndarray:

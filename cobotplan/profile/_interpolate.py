@@ -1,4 +1,12 @@
-"""Compiled Eq. 1: the second-order Taylor step of the curve parameter per period."""
+"""Compiled Eq. 1: the second-order Taylor step of the curve parameter per period,
+with an arc-length corrector.
+
+Eq. 1 alone drifts where the parameterisation is uneven (|C'| changing fast):
+its local error reaches ~1 % of a step there, which shows as a speed above
+v_max in the setpoints. After each Taylor step the arc length actually covered
+is integrated (3-point Gauss-Legendre over the step) and one Newton step in u
+removes the difference, so each setpoint lies at its commanded s to ~1e-12.
+"""
 import math
 
 import numpy as np
@@ -6,25 +14,49 @@ from numba import njit
 
 from cobotplan.path._kernels import eval_ders_ws, workspace
 
+_GL_NODES = (0.5 - math.sqrt(0.15), 0.5, 0.5 + math.sqrt(0.15))
+_GL_WEIGHTS = (5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0)
+
+
+@njit(cache=True)
+def _length(knots, order, ctrl, u0, u1, buf, b, ws):
+    """Arc length from u0 to u1 (3-point Gauss-Legendre: exact enough over one period)."""
+    h = u1 - u0
+    acc = 0.0
+    for g in range(3):
+        eval_ders_ws(knots, order, ctrl, u0 + h * _GL_NODES[g], 1, buf, b, ws)
+        acc += _GL_WEIGHTS[g] * math.sqrt(buf[1, 0] ** 2 + buf[1, 1] ** 2 + buf[1, 2] ** 2)
+    return acc * h
+
 
 @njit(cache=True)
 def taylor_parameters(knots, order, ctrl, s):
-    """u_k for the arc lengths s_k: u_{k+1} = u_k + ds/|C'| - (C'.C'') ds^2 / (2 |C'|^4)."""
+    """u_k for the arc lengths s_k: Taylor predictor u + ds/|C'| - (C'.C'') ds^2 / (2 |C'|^4), then a corrector."""
     n = s.shape[0]
     u = np.empty(n)
     u[0] = 0.0
     buf = np.empty((3, ctrl.shape[1]))
     b = np.empty((3, order))
     ws = workspace(order)
+    covered = 0.0  # arc length at u[k]
     for k in range(n - 1):
-        ds = s[k + 1] - s[k]
+        ds = s[k + 1] - covered  # aim at the commanded s, not at the previous step's target
         eval_ders_ws(knots, order, ctrl, min(u[k], 1.0), 2, buf, b, ws)
         sq = buf[1, 0] ** 2 + buf[1, 1] ** 2 + buf[1, 2] ** 2
         dot = buf[1, 0] * buf[2, 0] + buf[1, 1] * buf[2, 1] + buf[1, 2] * buf[2, 2]
         speed = math.sqrt(sq)
-        if speed <= 0.0:
+        if speed <= 0.0 or ds <= 0.0:
             u[k + 1] = u[k]
             continue
-        # not clamped at 1: the caller closes the drift, which may be either sign
-        u[k + 1] = max(u[k] + ds / speed - dot / (2.0 * sq * sq) * ds * ds, u[k])
+        un = min(max(u[k] + ds / speed - dot / (2.0 * sq * sq) * ds * ds, u[k]), 1.0)
+        got = covered + _length(knots, order, ctrl, u[k], un, buf, b, ws)
+        eval_ders_ws(knots, order, ctrl, un, 1, buf, b, ws)
+        sp = math.sqrt(buf[1, 0] ** 2 + buf[1, 1] ** 2 + buf[1, 2] ** 2)
+        if sp > 0.0:
+            corrected = min(max(un + (s[k + 1] - got) / sp, u[k]), 1.0)
+            if corrected != un:
+                got = covered + _length(knots, order, ctrl, u[k], corrected, buf, b, ws)
+                un = corrected
+        u[k + 1] = un
+        covered = got
     return u

@@ -133,7 +133,9 @@ class PathGrid:
         self.order = int(order)
         self.n_ctrl = int(n_ctrl)
         self.settings = settings
-        self.u = np.ascontiguousarray(span_grid(self.knots, self.order, settings.cells_per_span))
+        spans = max(int(np.count_nonzero(np.diff(np.unique(self.knots)) > 0)), 1)
+        cells = max(settings.cells_per_span, -(-settings.min_cells // spans))  # short splines get more per span
+        self.u = np.ascontiguousarray(span_grid(self.knots, self.order, cells))
         self.g_spans, self.g_basis = grid_basis(self.knots, self.order, self.n_ctrl, self.u, 2)
 
     @classmethod
@@ -148,7 +150,12 @@ class PathGrid:
         n = sample_path(self.knots, self.order, np.ascontiguousarray(ctrl, dtype=float), self.u,
                         self.g_spans, self.g_basis, _GL_X, _GL_W,
                         limits.as_array(), s, kappa, vl, cu, cs, cv)
-        return PathSamples(self.u, s, kappa, vl, cu[:n].copy(), cs[:n].copy(), cv[:n].copy())
+        # The hot path's 4th-order lengths are enough to rank candidates; a profile that is reported
+        # gets exact ones (adaptive quadrature: near-cusps defeat any fixed rule).
+        path = BSpline(np.asarray(ctrl, dtype=float), self.order, self.knots)
+        s = path.arc_length(self.u)
+        cs = path.arc_length(cu[:n]) if n else cs[:0]
+        return PathSamples(self.u, s, kappa, vl, cu[:n].copy(), np.atleast_1d(cs).copy(), cv[:n].copy())
 
     def profile(self, ctrl: np.ndarray, limits: Limits) -> Profile:
         samples = self.sample(ctrl, limits)

@@ -33,23 +33,26 @@ class Trajectory:
 
 
 def interpolate(path: BSpline, profile: Profile) -> Trajectory:
-    """Sample the profile at every period dt with Eq. 1.
+    """Sample the profile at every period dt with Eq. 1 (and its arc-length corrector).
 
     The duration is rounded up to whole periods by slowing the profile uniformly
     (time scaling by T / T' <= 1 only lowers v, a and j), so the last setpoint is
     the end point, at rest.
     """
     dt = profile.limits.dt
-    n = max(int(np.ceil(profile.duration / dt - 1e-9)), 1)
+    # The profile's arc length comes from its sampling grid (4th-order quadrature); the path's own is
+    # exact. Stretch s to the exact length, and time by at least as much, so no limit grows.
+    stretch = path.length / profile.length
+    n = max(int(np.ceil(profile.duration * max(stretch, 1.0) / dt - 1e-9)), 1)
     t = np.arange(n + 1) * dt
     lam = profile.duration / (n * dt)
     state = profile.evaluate(t * lam)
-    s = state[:, 0]
-    s[-1] = profile.length
-    v, a, j = state[:, 1] * lam, state[:, 2] * lam**2, state[:, 3] * lam**3
+    s = state[:, 0] * stretch
+    s[-1] = path.length
+    v, a, j = (state[:, 1] * lam * stretch, state[:, 2] * lam**2 * stretch, state[:, 3] * lam**3 * stretch)
     u = taylor_parameters(path.knots, path.order, path.ctrl, np.ascontiguousarray(s))
     end_gap = float(np.linalg.norm(path.evaluate(u[-1]) - path.end))
-    # Eq. 1 drifts by ~1e-7 in u over a move: spread the closing error smoothly along s
+    # whatever gap remains at the end (~1e-12 in u) is spread smoothly along s
     # instead of jumping at the last period (a jump would be a jerk spike).
     u = np.clip(u + (1.0 - u[-1]) * s / max(s[-1], 1e-300), 0.0, 1.0)
     u[-1] = 1.0

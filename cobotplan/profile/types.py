@@ -25,9 +25,10 @@ class VLimitComponent(IntEnum):
 
 @dataclass(frozen=True)
 class ProfilerSettings:
-    """Numerical settings; the defaults keep arc length to ~1e-10 relative."""
+    """Numerical settings of the profiler."""
 
     cells_per_span: int = 24        # coarse V_lim scan: grid cells per knot span
+    min_cells: int = 120            # and at least this many cells over the whole path
     tolerance: float = 1e-6         # allowed relative excess of v over V_lim on the dense check
     max_rounds: int = 64            # correction rounds of the dense check
     max_nodes: int = 256            # nodes (ends, critical points and inserted ones)

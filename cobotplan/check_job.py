@@ -1,0 +1,35 @@
+"""`cobotplan check`: validate cells without optimising, and say what each move faces."""
+import numpy as np
+
+from cobotplan.cell import Cell
+
+SAMPLES_PER_M = 20_000  # 0.05 mm between samples: finer than any clearance margin
+
+
+def _polyline(route: np.ndarray) -> np.ndarray:
+    pts = [route[:1]]
+    for a, b in zip(route[:-1], route[1:]):
+        n = max(2, int(np.linalg.norm(b - a) * SAMPLES_PER_M))
+        pts.append(a + np.linspace(0, 1, n)[1:, None] * (b - a))
+    return np.vstack(pts)
+
+
+def _blocking(move, points: np.ndarray) -> list[str]:
+    d = move.keepouts.min_distances(points)
+    return [s.name for s, di in zip(move.keepouts.shapes, d) if di < s.margin - 1e-12]
+
+
+def check_cell(cell: Cell) -> dict:
+    moves = []
+    for m in cell.moves:
+        straight = np.vstack([m.start, m.end])
+        route = m.route
+        moves.append({
+            "move": m.name, "sequence": m.sequence, "safety_area": m.safety_area,
+            "straight_length_m": float(np.linalg.norm(m.end - m.start)),
+            "straight_blocked_by": _blocking(m, _polyline(straight)),
+            "waypoints": int(m.waypoints.shape[0]),
+            "manual_length_m": float(np.linalg.norm(np.diff(route, axis=0), axis=1).sum()),
+            "manual_blocked_by": _blocking(m, _polyline(route)),
+        })
+    return {"cell": cell.name, "cell_hash": cell.fingerprint(), "moves": moves}
