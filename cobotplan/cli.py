@@ -58,6 +58,9 @@ def profile(
     output: Optional[Path] = typer.Option(None, "-o", "--output", help="Write setpoints t,x,y,z,s,v,a,j (SI) here."),
     as_json: bool = typer.Option(False, "--json", help="Print the summary as JSON."),
     plot: Optional[Path] = typer.Option(None, "--plot", help="PNG of v, a, j against t and v(s) against V_lim(s)."),
+    shape: str = typer.Option("scurve", "--shape",
+                              help="Velocity profile shape: scurve (jerk-limited), trapezoidal (no jerk limit) "
+                                   "or rectangular (speed limit only); Table 3."),
 ):
     """Profile one path: the fastest jerk-limited motion along it."""
     try:
@@ -65,8 +68,14 @@ def profile(
         from cobotplan.profile.setpoints import COLUMNS
         from cobotplan.profile_job import path_from_csv, run_profile, summary
 
+        from cobotplan.profile.shapes import ProfileShape
+
+        try:
+            chosen = ProfileShape(shape)
+        except ValueError:
+            raise InputError("--shape", shape, "must be rectangular, trapezoidal or scurve") from None
         limits = _limits(limits_file, v_max=v_max, a_max=a_max, j_max=j_max, chord_error=chord_error, dt=dt)
-        run = run_profile(path_from_csv(path_csv, through), limits)
+        run = run_profile(path_from_csv(path_csv, through), limits, chosen)
     except InputError as exc:
         _fail_input(exc)
     data = summary(run)
@@ -75,7 +84,7 @@ def profile(
     if plot:
         from cobotplan.plots import plot_kinematics
 
-        plot_kinematics({"s-curve": run.trajectory}, plot, profile=run.profile)
+        plot_kinematics({chosen.value: run.trajectory}, plot, profile=run.profile)
     if as_json:
         typer.echo(json.dumps(data, indent=2))
     else:

@@ -10,6 +10,7 @@ from cobotplan.limits import Limits
 from cobotplan.path.bspline import BSpline
 from cobotplan.profile.profiler import Profile, profile_path
 from cobotplan.profile.setpoints import Trajectory, interpolate
+from cobotplan.profile.shapes import ProfileShape, honoured_limits, shaped_trajectory
 from cobotplan.verify import VerifyReport, verify_setpoints
 
 
@@ -20,9 +21,10 @@ MAX_SETPOINTS = 10**7
 @dataclass(frozen=True)
 class ProfileRun:
     path: BSpline
-    profile: Profile
+    profile: Profile | None         # the S-curve profile; None for the other shapes
     trajectory: Trajectory
     verification: VerifyReport
+    shape: ProfileShape = ProfileShape.SCURVE
 
 
 def path_from_csv(csv: Path, through: bool, order: int = 4) -> BSpline:
@@ -47,7 +49,13 @@ def path_from_csv(csv: Path, through: bool, order: int = 4) -> BSpline:
     return path
 
 
-def run_profile(path: BSpline, limits: Limits) -> ProfileRun:
+def run_profile(path: BSpline, limits: Limits, shape: ProfileShape = ProfileShape.SCURVE) -> ProfileRun:
+    if shape is not ProfileShape.SCURVE:
+        traj = shaped_trajectory(path, limits, shape)
+        if traj.t.size > MAX_SETPOINTS:
+            raise InputError("dt", limits.dt, f"the motion would need {traj.t.size} setpoints")
+        report = verify_setpoints(traj.t, traj.xyz, honoured_limits(shape, limits), start=path.start, end=path.end)
+        return ProfileRun(path, None, traj, report, shape)
     profile = profile_path(path, limits)
     periods = profile.duration / limits.dt
     if periods > MAX_SETPOINTS:
@@ -60,7 +68,17 @@ def run_profile(path: BSpline, limits: Limits) -> ProfileRun:
 
 def summary(run: ProfileRun) -> dict:
     prof, traj = run.profile, run.trajectory
+    if prof is None:
+        return {
+            "shape": run.shape.value, "duration_s": traj.duration, "length_m": run.path.length,
+            "peak_v_m_s": float(np.max(np.abs(traj.v))), "peak_a_m_s2": float(np.max(np.abs(traj.a))),
+            "peak_j_m_s3": float(np.max(np.abs(traj.j))), "status": "-", "feedrate_error": 0.0,
+            "critical_points": [], "segments": [], "verified": run.verification.ok,
+            "verification_failures": run.verification.failures(),
+            "limits_honoured": [c.name for c in run.verification.checks if c.limit < 1e200],
+        }
     return {
+        "shape": run.shape.value,
         "duration_s": traj.duration,
         "profile_duration_s": prof.duration,
         "length_m": prof.length,

@@ -1,0 +1,127 @@
+"""The RRT* baseline: OMPL's RRT* (and its path simplifier) on the optimiser's collision model.
+
+States are points of the tool; a state is valid when it is inside the search
+bounds and every signed distance clears its margin, exactly as the optimiser's
+check points. Motions are checked at a resolution finer than the smallest
+positive clearance margin. Planning stops after a number of iterations (not a
+time budget, which would not be reproducible).
+
+OMPL seeds one process-wide generator once, before its first use, so each
+planning query runs in a fresh process: the same seed then gives the same path
+whatever else ran before.
+"""
+import os
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class RRTSettings:
+    iterations: int = 20_000      # RRT* iterations per move
+    range_m: float = 0.05         # longest tree edge [m]
+    goal_bias: float = 0.05       # probability of sampling the goal
+    resolution_m: float | None = None  # motion check step [m]; default a quarter of the smallest margin
+
+
+@dataclass(frozen=True)
+class RRTQuery:
+    """Plain data for the planning process: no cobotplan objects cross the process boundary."""
+
+    move: str
+    start: np.ndarray
+    end: np.ndarray
+    bounds: np.ndarray      # (3, 2) [m]
+    kinds: np.ndarray
+    params: np.ndarray
+    margins: np.ndarray
+    settings: RRTSettings
+    seed: int               # OMPL's seed (> 0)
+
+
+@dataclass
+class RRTResult:
+    move: str
+    waypoints: np.ndarray | None   # RRT* path, start to end
+    shortcut: np.ndarray | None    # the same path after OMPL's PathSimplifier.simplifyMax
+    iterations: int
+    message: str
+    wall_s: float
+
+
+def resolution(settings: RRTSettings, margins: np.ndarray) -> float:
+    if settings.resolution_m is not None:
+        return settings.resolution_m
+    positive = margins[margins > 0]
+    return float(max(min(positive.min() if positive.size else 0.01, 0.01) / 4.0, 1e-4))
+
+
+def plan(query: RRTQuery) -> RRTResult:
+    """One RRT* query. Call it in a fresh process (see plan_all) for reproducible results."""
+    from ompl import base as ob
+    from ompl import geometric as og
+    from ompl import util as ou
+
+    from cobotplan.geometry._sdf import violation
+
+    t0 = time.perf_counter()
+    ou.setLogLevel(ou.LogLevel.LOG_NONE)
+    ou.RNG.setSeed(int(query.seed))
+    space = ob.RealVectorStateSpace(3)
+    bounds = ob.RealVectorBounds(3)
+    for k in range(3):
+        bounds.setLow(k, float(query.bounds[k, 0]))
+        bounds.setHigh(k, float(query.bounds[k, 1]))
+    space.setBounds(bounds)
+    si = ob.SpaceInformation(space)
+    point = np.empty((1, 3))
+    lo, hi = query.bounds[:, 0], query.bounds[:, 1]
+
+    def valid(state) -> bool:
+        point[0, 0], point[0, 1], point[0, 2] = state[0], state[1], state[2]
+        if np.any(point[0] < lo) or np.any(point[0] > hi):
+            return False
+        return violation(point, query.kinds, query.params, query.margins) == 0.0
+
+    si.setStateValidityChecker(valid)
+    si.setStateValidityCheckingResolution(resolution(query.settings, query.margins) / space.getMaximumExtent())
+    si.setup()
+    start, goal = space.allocState(), space.allocState()
+    for k in range(3):
+        start[k], goal[k] = float(query.start[k]), float(query.end[k])
+    pdef = ob.ProblemDefinition(si)
+    pdef.setStartAndGoalStates(start, goal, 1e-9)
+    pdef.setOptimizationObjective(ob.PathLengthOptimizationObjective(si))
+    planner = og.RRTstar(si)
+    planner.setRange(query.settings.range_m)
+    planner.setGoalBias(query.settings.goal_bias)
+    planner.setProblemDefinition(pdef)
+    planner.setup()
+    budget = query.settings.iterations
+    status = planner.solve(ob.PlannerTerminationCondition(lambda: planner.numIterations() >= budget))
+    nit = int(planner.numIterations())
+    if not pdef.hasExactSolution():
+        return RRTResult(query.move, None, None, nit, f"no exact solution in {nit} iterations ({status})",
+                         time.perf_counter() - t0)
+    path = pdef.getSolutionPath()
+    states = lambda p: np.array([[p.getState(i)[k] for k in range(3)] for i in range(p.getStateCount())])
+    raw = states(path)
+    og.PathSimplifier(si).simplifyMax(path)
+    return RRTResult(query.move, raw, states(path), nit, f"exact solution in {nit} iterations",
+                     time.perf_counter() - t0)
+
+
+def _quiet() -> None:
+    """Planning processes write nothing to the terminal (OMPL's bindings report at exit)."""
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, 2)
+
+
+def plan_all(queries: list[RRTQuery], jobs: int):
+    """Each query in its own fresh process, `jobs` at a time; yields RRTResults as they finish."""
+    import multiprocessing
+
+    ctx = multiprocessing.get_context("spawn")
+    with ctx.Pool(processes=max(1, min(jobs, len(queries) or 1)), initializer=_quiet, maxtasksperchild=1) as pool:
+        yield from pool.imap_unordered(plan, queries)

@@ -1,0 +1,123 @@
+"""Velocity profile shapes along one path, for the paper's Table 3 comparison.
+
+  scurve       the profiler: tangential v, a and j limited, V_lim of Eq. 3;
+  trapezoidal  tangential v and a limited, jerk unlimited (steps of acceleration);
+  rectangular  only the speed is limited: velocity steps at the ends.
+
+All three obey the same path speed caps: v_max, the chord error and the
+centripetal acceleration (the centripetal jerk cap belongs to the S-curve,
+the only shape that limits jerk). They share the path and the setpoint period.
+"""
+from enum import Enum
+
+import numpy as np
+
+from cobotplan.limits import Limits
+from cobotplan.path.base import Path
+from cobotplan.profile._vlimit import CENTRIPETAL_ACC, CHORD, vlim_component
+from cobotplan.profile.setpoints import Trajectory, interpolate
+
+
+class ProfileShape(str, Enum):
+    RECTANGULAR = "rectangular"
+    TRAPEZOIDAL = "trapezoidal"
+    SCURVE = "scurve"
+
+
+def _caps(kappa: np.ndarray, lim: Limits) -> np.ndarray:
+    caps = np.full(kappa.shape, lim.v_max)
+    for which in (CHORD, CENTRIPETAL_ACC):
+        caps = np.minimum(caps, [vlim_component(k, which, *lim.as_array()) for k in kappa])
+    return caps
+
+
+CELL_M = 1e-4  # speed-cap samples every 0.1 mm (at least 4000 per path)
+
+
+def _table(path: Path, lim: Limits, cells: int):
+    s = np.linspace(0.0, path.length, cells + 1)
+    u = path.parameter_at(s)
+    cap = _caps(np.asarray(path.curvature(u)), lim)
+    # a curvature peak between two samples: each sample also takes its neighbours' caps
+    cap[1:-1] = np.minimum(np.minimum(cap[:-2], cap[1:-1]), cap[2:])
+    return s, u, cap
+
+
+def _setpoints(path: Path, s_grid, u_grid, t_grid, s_of_t, lim: Limits) -> Trajectory:
+    """Setpoints at every period: s(t) from the shape, positions on the path at u(s)."""
+    dt = lim.dt
+    n = max(int(np.ceil(t_grid[-1] / dt - 1e-9)), 1)
+    t = np.arange(n + 1) * dt
+    s = np.clip(s_of_t(np.minimum(t, t_grid[-1])), 0.0, path.length)
+    s[-1] = path.length
+    u = path.parameter_at(s)
+    xyz = path.evaluate(u)
+    xyz[0], xyz[-1] = path.evaluate(0.0), path.evaluate(1.0)
+    v = np.gradient(s, dt)
+    a = np.gradient(v, dt)
+    j = np.gradient(a, dt)
+    return Trajectory(t, xyz, s, v, a, j, u, 0.0, 0.0)
+
+
+def _cells(path: Path) -> int:
+    return max(4000, int(np.ceil(path.length / CELL_M)))
+
+
+def rectangular(path: Path, lim: Limits, cells: int | None = None) -> Trajectory:
+    cells = cells or _cells(path)
+    s, u, cap = _table(path, lim, cells)
+    v_cell = np.minimum(cap[:-1], cap[1:])
+    t_grid = np.concatenate([[0.0], np.cumsum(np.diff(s) / v_cell)])
+    return _setpoints(path, s, u, t_grid, lambda t: np.interp(t, t_grid, s), lim)
+
+
+def trapezoidal(path: Path, lim: Limits, cells: int | None = None) -> Trajectory:
+    cells = cells or _cells(path)
+    s, u, cap = _table(path, lim, cells)
+    ds = np.diff(s)
+    v2 = cap**2
+    v2[0] = v2[-1] = 0.0
+    for i in range(cells):  # forward: accelerate at most a_max
+        v2[i + 1] = min(v2[i + 1], v2[i] + 2 * lim.a_max * ds[i])
+    for i in range(cells - 1, -1, -1):  # backward: brake at most a_max
+        v2[i] = min(v2[i], v2[i + 1] + 2 * lim.a_max * ds[i])
+    v = np.sqrt(v2)
+    t_grid = np.concatenate([[0.0], np.cumsum(2 * ds / np.maximum(v[:-1] + v[1:], 1e-300))])
+    acc = (v2[1:] - v2[:-1]) / (2 * ds)  # constant within a cell
+
+    def s_of_t(t):
+        k = np.clip(np.searchsorted(t_grid, t, side="right") - 1, 0, cells - 1)
+        tau = t - t_grid[k]
+        return s[k] + v[k] * tau + 0.5 * acc[k] * tau**2
+
+    return _setpoints(path, s, u, t_grid, s_of_t, lim)
+
+
+def shaped_trajectory(path: Path, lim: Limits, shape: ProfileShape) -> Trajectory:
+    if shape is ProfileShape.SCURVE:
+        from cobotplan.profile.profiler import profile_path
+
+        return interpolate(path, profile_path(path, lim))
+    return (rectangular if shape is ProfileShape.RECTANGULAR else trapezoidal)(path, lim)
+
+
+def honoured_limits(shape: ProfileShape, lim: Limits) -> Limits:
+    """The limits a shape promises to keep; the others are unbounded for it by definition."""
+    if shape is ProfileShape.SCURVE:
+        return lim
+    big = 1e300
+    return lim.replace(j_max=big, **({"a_max": big} if shape is ProfileShape.RECTANGULAR else {}))
+
+
+def motion_indicators(traj: Trajectory) -> dict:
+    """Table 3's indicators from the setpoints alone: max |v|, |a|, |j| by finite differences at dt,
+    and their smoothness S = RMS of the change between consecutive samples (mm/s, mm/s^2, mm/s^3)."""
+    dt = float(traj.t[1] - traj.t[0]) if traj.t.size > 1 else 1.0
+    speed = np.linalg.norm(np.diff(traj.xyz, axis=0), axis=1) / dt
+    acc = np.diff(speed) / dt
+    jerk = np.diff(acc) / dt
+    out = {}
+    for name, x in (("vel_mm_s", speed), ("acc_mm_s2", acc), ("jerk_mm_s3", jerk)):
+        out[f"max_{name}"] = 1e3 * float(np.max(np.abs(x))) if x.size else 0.0
+        out[f"S_{name}"] = 1e3 * float(np.sqrt(np.mean(np.diff(x) ** 2))) if x.size > 1 else 0.0
+    return out
