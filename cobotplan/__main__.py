@@ -1,3 +1,4 @@
 from cobotplan.cli import main
 
-main()
+if __name__ == "__main__":  # spawned worker processes import this module too
+    main()

@@ -51,8 +51,9 @@ class Cell:
         return self.obstacles + self.safety_areas + self.robot[:1]
 
     def fingerprint(self) -> str:
-        """Hash of everything that decides the results (for caches and `compare`)."""
-        text = json.dumps(self.config.model_dump(mode="json"), sort_keys=True)
+        """Hash of everything that decides the optimised results (for caches and `compare`);
+        the RRT* baseline's settings do not, and are left out."""
+        text = json.dumps(self.config.model_dump(mode="json", exclude={"rrt"}), sort_keys=True)
         return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 

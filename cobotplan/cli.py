@@ -182,6 +182,44 @@ def optimize(
 
 
 @app.command()
+def compare(
+    cell_yaml: Path = typer.Argument(..., help="The cell config (YAML)."),
+    rrt: bool = typer.Option(False, "--rrt", help="Add OMPL's RRT* and RRT* + shortcut baselines."),
+    results: Optional[Path] = typer.Option(None, "--results",
+                                           help="Results directory whose optimised moves are reused when their "
+                                                "cell and settings match (default results/<cell name>)."),
+    jobs: int = typer.Option(2, "--jobs", min=1, help="Moves (and RRT* queries) run in parallel."),
+    shape_move: Optional[str] = typer.Option(None, "--shape-move",
+                                             help="Move of the Table 3 profile-shape analogue (default: the first)."),
+    timing: bool = typer.Option(True, "--timing/--no-timing", help="Write measured wall times."),
+    figures: bool = typer.Option(True, "--figures/--no-figures", help="Draw paths and kinematics per move."),
+    as_json: bool = typer.Option(False, "--json", help="Print the summary as JSON."),
+):
+    """Compare the optimal cycle with manual moves (and RRT*): Table 2 and Table 3 analogues."""
+    try:
+        from cobotplan.cell import load_cell
+        from cobotplan.compare_job import CompareOptions, run_compare
+
+        cell = load_cell(cell_yaml)
+        if shape_move is not None and shape_move not in {m.name for m in cell.moves}:
+            raise InputError("--shape-move", shape_move, "no such move in the cell")
+        from cobotplan.batch.runners import LocalRunner
+        from cobotplan.render import BatchProgress, compare_table
+
+        with BatchProgress(quiet=as_json) as view:
+            summary = run_compare(cell, results or Path("results") / cell.name, LocalRunner(jobs),
+                                  CompareOptions(rrt, jobs, figures, timing, shape_move), view)
+    except InputError as exc:
+        _fail_input(exc)
+    if as_json:
+        typer.echo(json.dumps({k: v for k, v in summary.items() if k != "rows"}, indent=2))
+    else:
+        compare_table(summary)
+    ok = summary["all_feasible"]["optimal"] and summary["verification"]["passed"]
+    raise typer.Exit(EXIT_OK if ok else EXIT_FAILED)
+
+
+@app.command()
 def check(
     cells: list[Path] = typer.Argument(..., help="Cell configs (YAML), or directories of them."),
     as_json: bool = typer.Option(False, "--json", help="Print the findings as JSON."),

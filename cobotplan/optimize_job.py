@@ -34,6 +34,7 @@ class CellRun:
     out: Path
     plans: list[MovePlan]
     summary: dict
+    cached: tuple[str, ...] = ()   # moves taken from the cache, not recomputed
 
     @property
     def ok(self) -> bool:
@@ -63,11 +64,12 @@ def optimise_cells(cells: list[tuple[Cell, Path]], runner: Runner, options: Batc
         sweep_temporaries(out)  # what a killed run was writing
         caches[cell.name] = MoveCache(Path(out) / ".cache")
     tasks = [t for _, _, _, ts in per_cell.values() for t in ts]
-    todo = []
+    todo, hits = [], set()
     for t in tasks:
         hit = None if options.force else caches[t.cell].get(t.key)
         if hit is not None:
             plans[t.key] = hit
+            hits.add(t.key)
         else:
             todo.append(t)
     if view:
@@ -95,5 +97,5 @@ def optimise_cells(cells: list[tuple[Cell, Path]], runner: Runner, options: Batc
         verification = verify_files(files, cell)
         summary = write_reports(out, cell, cell_plans, _settings(cell, cell_tasks[0], seed), verification,
                                 options.figures, options.timing)
-        runs.append(CellRun(cell, out, cell_plans, summary))
+        runs.append(CellRun(cell, out, cell_plans, summary, tuple(t.move.name for t in cell_tasks if t.key in hits)))
     return runs

@@ -107,3 +107,28 @@ def check_table(found: dict) -> None:
                   f"{m['manual_length_m']:.4f}",
                   "[red]blocked by " + ", ".join(m["manual_blocked_by"]) + "[/red]" if m["manual_blocked_by"] else "clear")
     console.print(t)
+
+
+def compare_table(summary: dict) -> None:
+    t = Table(title=f"{summary['cell']}: optimal against the baselines")
+    for col in ("move", "method", "time [s]", "length [m]", "smoothness [deg]", "clearance [m]", "feasible"):
+        t.add_column(col)
+    for r in summary["rows"]:
+        t.add_row(r["move"], r["method"], f"{r['time_s']:.3f}", f"{r['length_m']:.4f}", f"{r['smoothness_deg']:.3f}",
+                  f"{r['min_clearance_m']:.4f}", "yes" if r["feasible"] else "[red]no[/red]")
+    console.print(t)
+    c = Table(title="cycle")
+    for col in ("method", "cycle [s]", "optimal shorter by", "the paper's cycle [s]", "the paper's reduction"):
+        c.add_column(col)
+    from cobotplan import paper
+
+    for m in summary["methods"]:
+        red = summary["reduction_pct"].get(m)
+        c.add_row(m, f"{summary['cycle_time_s'][m]:.3f}", f"{red:.2f} %" if red is not None else "-",
+                  f"{paper.CYCLE_S[m]:.1f}" if m in paper.CYCLE_S else "-",
+                  f"{paper.REDUCTION_PCT[m]:.2f} %" if m in paper.REDUCTION_PCT else "-")
+    console.print(c)
+    if summary.get("optimal_reused_from_cache"):
+        console.print(f"optimal moves reused from the results cache: {len(summary['optimal_reused_from_cache'])}")
+    v = summary["verification"]
+    console.print(f"verify: {'passed' if v['passed'] else '[red]FAILED[/red]'} on {v['trajectories']} trajectories")

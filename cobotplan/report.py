@@ -4,7 +4,7 @@ from pathlib import Path
 
 import numpy as np
 
-from cobotplan import __version__
+from cobotplan import __version__, paper
 from cobotplan.cell import Cell
 from cobotplan.io import table_csv, write_atomic, write_json
 from cobotplan.planning import MovePlan
@@ -12,7 +12,7 @@ from cobotplan.profile.setpoints import COLUMNS
 from cobotplan.quality import path_length, smoothness_deg
 
 REPORT_COLUMNS = ("move", "method", "time_s", "length_m", "smoothness_deg", "min_clearance_m", "evaluations", "wall_s")
-PAPER_CYCLE_S = {"optimal": 117.2, "manual": 132.1, "rrtstar": 276.0}
+PAPER_CYCLE_S = paper.CYCLE_S
 
 
 def _min_clearance(report) -> float:

@@ -10,10 +10,12 @@ from cobotplan.verify import VerifyReport, verify_setpoints
 
 
 def trajectory_files(target: Path) -> list[Path]:
-    """A results directory's trajectories (trajectories/*.csv and, after compare, baselines/*/*.csv) or one CSV."""
+    """A results directory's trajectories (trajectories/*.csv and, after compare, compare/trajectories/*/*.csv)
+    or one CSV."""
     target = Path(target)
     if target.is_dir():
-        return sorted((target / "trajectories").glob("*.csv")) + sorted((target / "baselines").glob("*/*.csv"))
+        return sorted((target / "trajectories").glob("*.csv")) + \
+            sorted((target / "compare" / "trajectories").glob("*/*.csv"))
     return [target] if target.is_file() else []
 
 
@@ -24,8 +26,7 @@ def verify_files(files: list[Path], cell=None, limits: Limits | None = None) -> 
     for f in files:
         t = read_table(f, ("t", "x", "y", "z"))
         xyz = np.column_stack([t["x"], t["y"], t["z"]])
-        label = f.stem if f.parent.name in ("trajectories", "") or f.parent.parent.name != "baselines" \
-            else f"{f.stem} ({f.parent.name})"
+        label = f"{f.stem} ({f.parent.name})" if f.parent.parent.name == "trajectories" else f.stem
         move = moves.get(f.stem)
         if cell is not None and move is None:
             raise InputError(str(f), f.stem, "no move of that name in the cell")

@@ -95,6 +95,17 @@ class OptimizerConfig(_Strict):
     nelder_mead_evaluations: int = Field(4000, ge=0, description="budget of the final simplex refinement")
 
 
+class RRTConfig(_Strict):
+    """The RRT* baseline of `compare --rrt` (OMPL)."""
+
+    iterations: int = Field(20_000, ge=1, le=10_000_000, description="RRT* iterations per move")
+    range_m: float = Field(0.05, gt=0, le=10, allow_inf_nan=False, description="longest tree edge [m]")
+    goal_bias: float = Field(0.05, ge=0, le=1, allow_inf_nan=False, description="probability of sampling the goal")
+    resolution_m: Positive | None = Field(None, description="motion check step [m]; default: a quarter of the "
+                                                            "smallest positive margin (at most 2.5 mm)")
+    seed: int | None = Field(None, ge=0, description="root seed; default the optimiser's")
+
+
 class CellConfig(_Strict):
     name: str = Field(pattern=r"^[A-Za-z0-9_.-]+$")
     limits: LimitsConfig = Field(default_factory=LimitsConfig)
@@ -107,3 +118,4 @@ class CellConfig(_Strict):
     spline: SplineConfig = Field(default_factory=SplineConfig)
     optimizer: OptimizerConfig = Field(default_factory=OptimizerConfig)
     check_points: int = Field(50, ge=2, le=10_000, description="collision check points along a candidate path")
+    rrt: RRTConfig = Field(default_factory=RRTConfig)
