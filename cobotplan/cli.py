@@ -190,7 +190,7 @@ def compare(
                                                 "cell and settings match (default results/<cell name>)."),
     jobs: int = typer.Option(2, "--jobs", min=1, help="Moves (and RRT* queries) run in parallel."),
     shape_move: Optional[str] = typer.Option(None, "--shape-move",
-                                             help="Move of the Table 3 profile-shape analogue (default: the first)."),
+                                             help="Move of the Table 3 profile-shape analogue (default: the first with manual waypoints)."),
     timing: bool = typer.Option(True, "--timing/--no-timing", help="Write measured wall times."),
     figures: bool = typer.Option(True, "--figures/--no-figures", help="Draw paths and kinematics per move."),
     as_json: bool = typer.Option(False, "--json", help="Print the summary as JSON."),

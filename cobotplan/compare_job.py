@@ -32,7 +32,7 @@ class CompareOptions:
     jobs: int = 2
     figures: bool = True
     timing: bool = True
-    shape_move: str | None = None   # the move of the Table 3 analogue (default: the cell's first)
+    shape_move: str | None = None   # the move of the Table 3 analogue (default: the first curved one)
 
 
 def rrt_seed(root: int, move_index: int) -> int:
@@ -100,6 +100,10 @@ def run_compare(cell: Cell, out: Path, runner, options: CompareOptions, view=Non
         for r in rows:
             r["wall_s"] = ""
     cdir = out / "compare"
+    for method in METHODS:  # a method not run this time leaves no stale trajectories behind
+        if method not in {m for m, _ in trajectories} and (cdir / "trajectories" / method).is_dir():
+            for f in (cdir / "trajectories" / method).glob("*.csv"):
+                f.unlink()
     written = []
     for (method, move), traj in sorted(trajectories.items()):
         if traj is not None and method != "optimal":
@@ -146,7 +150,11 @@ def run_compare(cell: Cell, out: Path, runner, options: CompareOptions, view=Non
 
 
 def _table3(cell: Cell, run, shape_move: str | None) -> dict:
-    plan = next((p for p in run.plans if p.move == (shape_move or run.plans[0].move)), None)
+    """Default move: the first whose optimal path curves (a manual route with waypoints), else the first."""
+    if shape_move is None:
+        curved = [m.name for m in cell.moves if m.waypoints.size]
+        shape_move = curved[0] if curved else run.plans[0].move
+    plan = next((p for p in run.plans if p.move == shape_move), None)
     if plan is None or plan.control_points is None:
         return {}
     from cobotplan.path.bspline import BSpline

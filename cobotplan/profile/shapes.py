@@ -113,7 +113,9 @@ def motion_indicators(traj: Trajectory) -> dict:
     """Table 3's indicators from the setpoints alone: max |v|, |a|, |j| by finite differences at dt,
     and their smoothness S = RMS of the change between consecutive samples (mm/s, mm/s^2, mm/s^3)."""
     dt = float(traj.t[1] - traj.t[0]) if traj.t.size > 1 else 1.0
-    speed = np.linalg.norm(np.diff(traj.xyz, axis=0), axis=1) / dt
+    # at rest before the first setpoint and after the last: a velocity step shows as one
+    xyz = np.vstack([traj.xyz[:1], traj.xyz, traj.xyz[-1:]])
+    speed = np.linalg.norm(np.diff(xyz, axis=0), axis=1) / dt
     acc = np.diff(speed) / dt
     jerk = np.diff(acc) / dt
     out = {}

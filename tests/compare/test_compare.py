@@ -1,0 +1,107 @@
+"""compare: fairness (one verifier for every method), reproducible seeded RRT*, reuse, reports."""
+import json
+import shutil
+
+import numpy as np
+import pytest
+import yaml
+from typer.testing import CliRunner
+
+from cobotplan.cell import load_cell
+from cobotplan.cli import app
+from cobotplan.io import read_table
+from cobotplan.verify import verify_setpoints
+
+
+@pytest.fixture(scope="module")
+def small_cell(tmp_path_factory):
+    """The paper cell cut to A1-2 (straight) and A2-3 (blocked), a small budget and a short RRT*."""
+    cfg = yaml.safe_load(open("configs/paper_cell.yaml"))
+    cfg["name"] = "small"
+    cfg["sequences"] = [dict(cfg["sequences"][0], moves=cfg["sequences"][0]["moves"][:2])]
+    cfg["optimizer"] = dict(cfg.get("optimizer", {}), iterations=300)
+    cfg["rrt"] = {"iterations": 3000}
+    d = tmp_path_factory.mktemp("cell")
+    (d / "small.yaml").write_text(yaml.safe_dump(cfg))
+    return d / "small.yaml"
+
+
+@pytest.fixture(scope="module")
+def compared(small_cell, tmp_path_factory):
+    out = {}
+    for run in ("first", "second"):
+        d = tmp_path_factory.mktemp(run)
+        res = CliRunner().invoke(app, ["compare", str(small_cell), "--rrt", "--results", str(d), "--no-timing",
+                                       "--no-figures", "--json"])
+        assert res.exit_code == 0, res.output
+        out[run] = (d, json.loads(res.stdout))
+    return out
+
+
+def test_every_method_passes_the_same_verifier(compared, small_cell):
+    d, summary = compared["first"]
+    cell = load_cell(small_cell)
+    files = sorted((d / "compare" / "trajectories").glob("*/*.csv"))
+    assert {f.parent.name for f in files} == {"manual", "rrtstar", "rrtstar+shortcut"}
+    for f in files:
+        move = next(m for m in cell.moves if m.name == f.stem)
+        t = read_table(f, ("t", "x", "y", "z"))
+        rep = verify_setpoints(t["t"], np.column_stack([t["x"], t["y"], t["z"]]), move.limits, move.keepouts,
+                               move.start, move.end)
+        assert rep.ok, (f, rep.failures())
+        assert any(c.name == "clearance deficit" for c in rep.checks)
+    assert summary["verification"]["passed"] and summary["verification"]["trajectories"] == 8
+
+
+def test_optimal_is_never_slower_and_the_cycle_is_shorter(compared):
+    d, summary = compared["first"]
+    rows = [ln.split(",") for ln in (d / "compare" / "report.csv").read_text().splitlines()]
+    header, rows = rows[0], rows[1:]
+    col = {c: i for i, c in enumerate(header)}
+    times = {(r[col["move"]], r[col["method"]]): float(r[col["time_s"]]) for r in rows}
+    for (move, method), t in times.items():
+        assert times[(move, "optimal")] <= t + 1e-9, (move, method)
+    cycle = summary["cycle_time_s"]
+    assert cycle["optimal"] < cycle["rrtstar"] and cycle["optimal"] < cycle["rrtstar+shortcut"]
+    assert cycle["optimal"] < cycle["manual"]
+    assert summary["reduction_pct"]["rrtstar"] == pytest.approx(100 * (1 - cycle["optimal"] / cycle["rrtstar"]))
+    assert summary["paper"]["reduction_pct"] == {"manual": 11.28, "rrtstar": 57.5}
+    manual = [r for r in rows if r[col["method"]] == "manual" and r[col["move"]] == "A2-3"][0]
+    assert float(manual[col["waypoint_length_m"]]) > 0  # Table 2's convention: over the waypoints too
+
+
+def test_seeded_rrt_is_reproducible(compared):
+    (d1, _), (d2, _) = compared["first"], compared["second"]
+    assert (d1 / "compare" / "report.csv").read_bytes() == (d2 / "compare" / "report.csv").read_bytes()
+    for f in sorted((d1 / "compare" / "trajectories").glob("*/*.csv")):
+        assert f.read_bytes() == (d2 / "compare" / "trajectories" / f.parent.name / f.name).read_bytes()
+
+
+def test_table3_analogue(compared):
+    d, summary = compared["first"]
+    t3 = summary["table3"]
+    assert t3["move"] == "A2-3"
+    s = t3["shapes"]
+    assert s["rectangular"]["max_acc_mm_s2"] > s["trapezoidal"]["max_acc_mm_s2"] >= s["scurve"]["max_acc_mm_s2"]
+    assert s["scurve"]["max_jerk_mm_s3"] <= 150 * 1.02
+    lines = (d / "compare" / "table3.csv").read_text().splitlines()
+    assert lines[0].endswith("paper_vel_mm_s,paper_acc_mm_s2,paper_jerk_mm_s3") and len(lines) == 7
+
+
+def test_optimal_moves_are_reused_when_cell_and_settings_match(compared, small_cell, tmp_path):
+    d, _ = compared["first"]
+    shutil.copytree(d, tmp_path / "r")
+    res = CliRunner().invoke(app, ["compare", str(small_cell), "--results", str(tmp_path / "r"), "--json",
+                                   "--no-figures"])
+    assert res.exit_code == 0
+    assert sorted(json.loads(res.stdout)["optimal_reused_from_cache"]) == ["A1-2", "A2-3"]
+    assert not list((tmp_path / "r" / "compare" / "trajectories" / "rrtstar").glob("*.csv"))  # not run: gone
+
+
+@pytest.mark.parametrize("args, field", [
+    (["compare", "missing.yaml"], "missing.yaml"),
+    (["compare", "configs/paper_cell.yaml", "--shape-move", "Z9-9"], "--shape-move"),
+])
+def test_bad_input(args, field):
+    res = CliRunner().invoke(app, args)
+    assert res.exit_code == 2 and field in res.stderr and len(res.stderr.strip().splitlines()) == 1
