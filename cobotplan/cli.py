@@ -112,10 +112,18 @@ def _cell_files(paths: list[Path]) -> list[Path]:
     return files
 
 
+def _require(module: str, extra: str, option: str) -> None:
+    import importlib.util
+
+    if importlib.util.find_spec(module) is None:
+        raise InputError(option, module, f"needs the optional dependency: pip install 'cobotplan[{extra}]'")
+
+
 def _runner(backend: "Backend", jobs: int, scheduler: Optional[str]):
     from cobotplan.batch.runners import DaskRunner, LocalRunner
 
     if backend is Backend.dask:
+        _require("distributed", "dask", "--backend")
         address = scheduler or os.environ.get("DASK_SCHEDULER_ADDRESS")
         if not address:
             raise InputError("--scheduler", "", "the dask backend needs --scheduler tcp://host:port "
@@ -201,6 +209,8 @@ def compare(
         from cobotplan.compare_job import CompareOptions, run_compare
 
         cell = load_cell(cell_yaml)
+        if rrt:
+            _require("ompl", "rrt", "--rrt")
         if shape_move is not None and shape_move not in {m.name for m in cell.moves}:
             raise InputError("--shape-move", shape_move, "no such move in the cell")
         from cobotplan.batch.runners import LocalRunner

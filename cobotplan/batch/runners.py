@@ -50,25 +50,37 @@ class _QueueSink:
 
 
 class _Drain:
-    """A thread that forwards queued messages to the callback until stopped."""
+    """A thread that forwards polled messages to the callback until stopped."""
 
-    def __init__(self, queue, callback: ProgressCallback, timeout: float = 0.2):
-        self.queue, self.callback, self.timeout = queue, callback, timeout
+    def __init__(self, poll: Callable[[], list], callback: ProgressCallback, period: float = 0.2):
+        self.poll, self.callback, self.period = poll, callback, period
         self.stopped = threading.Event()
         self.thread = threading.Thread(target=self._loop, daemon=True)
         self.thread.start()
 
     def _loop(self):
-        while not self.stopped.is_set():
+        while True:
             try:
-                msg = self.queue.get(timeout=self.timeout)
-            except Exception:  # noqa: BLE001 - empty queue (the exception type differs per queue kind)
-                continue
-            self.callback(*msg)
+                messages = self.poll()
+            except Exception:  # noqa: BLE001 - a closing queue; progress is best-effort
+                messages = []
+            for msg in messages:
+                self.callback(*msg)
+            if self.stopped.wait(self.period):
+                return
 
     def stop(self):
         self.stopped.set()
-        self.thread.join(timeout=2 * self.timeout + 1)
+        self.thread.join(timeout=2 * self.period + 1)
+
+
+def _drain_local(queue) -> list:
+    out = []
+    while True:
+        try:
+            out.append(queue.get_nowait())
+        except Exception:  # noqa: BLE001 - queue.Empty
+            return out
 
 
 def _call(task: Task, sink) -> tuple[str, MovePlan]:
@@ -111,7 +123,7 @@ class LocalRunner:
 
         manager = multiprocessing.Manager() if progress else None
         queue = manager.Queue() if manager else None
-        drain = _Drain(queue, progress) if queue is not None else None
+        drain = _Drain(lambda: _drain_local(queue), progress) if queue is not None else None
 
         def batch(todo):
             parallel = Parallel(n_jobs=self.jobs, return_as="generator_unordered")
@@ -144,7 +156,7 @@ class DaskRunner:
             raise InputError("--scheduler", self.scheduler, f"cannot connect ({exc.__class__.__name__})") from None
         with client:
             queue = Queue(client=client) if progress else None
-            drain = _Drain(queue, progress) if queue is not None else None
+            drain = _Drain(lambda: queue.get(batch=True), progress) if queue is not None else None
 
             def batch(todo):
                 with parallel_config(backend="dask"):

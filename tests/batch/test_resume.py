@@ -5,6 +5,7 @@ import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 from support import BATCH_ARGS, BATCH_MOVES, result_files
 
@@ -61,3 +62,47 @@ def test_stale_temporaries_of_a_killed_write_are_swept(batch_runs, tmp_path):
     assert res.returncode == 0, res.stderr[-2000:]
     assert not any(j.exists() for j in junk)
     assert result_files(tmp_path / "r") == result_files(batch_runs["2"])
+
+
+def _children(pid: int) -> list[int]:
+    out = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        if int(fields[1]) == pid:
+            out.append(int(stat.parent.name))
+    return out
+
+
+def test_a_local_worker_killed_mid_move_loses_nothing(batch_runs, tmp_path):
+    """loky: the batch call breaks, finished moves are kept, the rest run again: same results."""
+    from cobotplan.batch.runners import LocalRunner
+    from cobotplan.cell import load_cell
+    from cobotplan.optimize_job import BatchOptions, optimise_cells
+
+    killed = []
+
+    class KillOnFirstProgress:
+        def started(self, tasks, cached):
+            pass
+
+        def progress(self, *msg):
+            if not killed:
+                workers = [p for p in _children(os.getpid())
+                           if b"popen_loky" in Path(f"/proc/{p}/cmdline").read_bytes()]  # not the resource tracker
+                if workers:
+                    os.kill(workers[0], signal.SIGKILL)
+                    killed.append(workers[0])
+
+        def finished(self, task, plan):
+            pass
+
+    options = BatchOptions(seed=11, iterations=1500, moves=tuple(BATCH_MOVES.split(",")), timing=False,
+                           figures=False)
+    runs = optimise_cells([(load_cell("configs/paper_cell.yaml"), tmp_path)], LocalRunner(2), options,
+                          KillOnFirstProgress())
+    assert killed
+    assert runs[0].ok
+    assert result_files(tmp_path) == result_files(batch_runs["2"])
