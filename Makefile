@@ -4,7 +4,7 @@ VENV   ?= .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed-stamp
 
-.PHONY: venv run test bench clean
+.PHONY: venv run compare test bench convergence clean
 
 venv: $(STAMP)
 
@@ -17,12 +17,19 @@ $(STAMP): pyproject.toml
 run: $(STAMP)
 	$(VENV)/bin/cobotplan optimize configs/paper_cell.yaml
 
+compare: $(STAMP)
+	$(VENV)/bin/cobotplan compare configs/paper_cell.yaml --rrt
+
 test: $(STAMP)
 	$(PY) -m pytest -q
 
 bench: $(STAMP)
 	$(PY) benchmarks/run.py
 
+convergence: $(STAMP)
+	$(PY) benchmarks/convergence.py
+
 clean:
 	rm -rf $(VENV) results/paper_cell
 	find cobotplan -name '*.nbi' -o -name '*.nbc' | xargs rm -f
+	rm -rf $${XDG_CACHE_HOME:-$$HOME/.cache}/cobotplan

@@ -5,6 +5,7 @@
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
 
 import numpy as np
@@ -73,10 +74,10 @@ def main(quick: bool):
     cell = load_cell("configs/paper_cell.yaml")
     move = next(m for m in cell.moves if m.name == "A2-3")
     problem = MoveProblem(move, 8, 4, cell.bounds, 50)
-    iters = 300 if quick else 1000
+    iters = 2000 if quick else cell.config.optimizer.iterations  # a whole Table 1 search, as the optimiser runs it
     abc_minimize(problem, ABCSettings(), Termination(20), np.random.default_rng(1), (problem.straight_seed(),))
     rates = []
-    for r in range(3):
+    for r in range(1 if quick else 3):
         t = time.perf_counter()
         res = abc_minimize(problem, ABCSettings(), Termination(iters), np.random.default_rng(r),
                            (problem.straight_seed(), problem.route_seed(move.route)))
@@ -85,14 +86,20 @@ def main(quick: bool):
     print(f"  full-path profile, 8-point cubic:   {t_profile * 1e6:9.1f} us   | toppra on the same path: "
           f"{t_toppra * 1e6:9.1f} us   -> {t_toppra / t_profile:6.1f}x faster (target >= 10x)")
     print(f"  S-curve segments per second:        {1 / t_seg:12,.0f}")
-    print(f"  objective evaluations per second:   {statistics.median(rates):12,.0f} (one core, ABC on A2-3; "
-          f"target >= 50,000)")
+    print(f"  objective evaluations per second:   {statistics.median(rates):12,.0f} (one core, ABC on A2-3 over "
+          f"{iters} cycles; target >= 50,000)")
     if not quick:
-        t = time.perf_counter()
-        subprocess.run([sys.executable, "-m", "cobotplan", "optimize", "configs/paper_cell.yaml", "-o",
-                        "/tmp/cobotplan-bench", "--jobs", "2", "--no-figures", "--json"], check=False,
-                       stdout=subprocess.DEVNULL)
-        print(f"  whole 12-move cycle, Table 1 budget: {time.perf_counter() - t:8.1f} s wall (2 jobs) | "
+        walls = []
+        for r in range(3):
+            with tempfile.TemporaryDirectory() as out:  # a fresh directory: nothing cached
+                t = time.perf_counter()
+                done = subprocess.run([sys.executable, "-m", "cobotplan", "optimize", "configs/paper_cell.yaml",
+                                       "-o", out, "--jobs", "2", "--no-figures", "--json"], check=False,
+                                      stdout=subprocess.DEVNULL)
+                walls.append(time.perf_counter() - t)
+                if done.returncode != 0:
+                    print(f"  (optimize exited {done.returncode})")
+        print(f"  whole 12-move cycle, Table 1 budget: {statistics.median(walls):8.1f} s wall (2 jobs, median of 3) | "
               f"the paper: 24.75 h; target <= 60 s")
 
 
