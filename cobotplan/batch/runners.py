@@ -104,6 +104,21 @@ def _retrying(tasks: list[Task], run_batch) -> Iterator[Outcome]:
         yield Outcome(task, None, f"failed {ATTEMPTS} times ({error})")
 
 
+def _joblib_batches(tasks: list[Task], make_parallel, queue, drain) -> Iterator[Outcome]:
+    """Tasks through joblib Parallel calls (retried after a crash); progress through the queue."""
+    from joblib import delayed
+
+    def batch(todo):
+        sinks = {t.key: _QueueSink(t.label, queue) if queue is not None else None for t in todo}
+        yield from make_parallel()(delayed(_call)(t, sinks[t.key]) for t in todo)
+
+    try:
+        yield from _retrying(tasks, batch)
+    finally:
+        if drain:
+            drain.stop()
+
+
 class LocalRunner:
     """joblib on this machine: in-process for one job, loky processes otherwise."""
 
@@ -121,20 +136,15 @@ class LocalRunner:
 
         from joblib import Parallel, delayed
 
+        from joblib import Parallel
+
         manager = multiprocessing.Manager() if progress else None
         queue = manager.Queue() if manager else None
         drain = _Drain(lambda: _drain_local(queue), progress) if queue is not None else None
-
-        def batch(todo):
-            parallel = Parallel(n_jobs=self.jobs, return_as="generator_unordered")
-            return parallel(delayed(_call)(t, _QueueSink(t.label, queue) if queue is not None else None)
-                            for t in todo)
-
         try:
-            yield from _retrying(tasks, batch)
+            yield from _joblib_batches(tasks, lambda: Parallel(n_jobs=self.jobs, return_as="generator_unordered"),
+                                       queue, drain)
         finally:
-            if drain:
-                drain.stop()
             if manager:
                 manager.shutdown()
 
@@ -148,24 +158,14 @@ class DaskRunner:
 
     def run(self, tasks: list[Task], progress: ProgressCallback | None) -> Iterator[Outcome]:
         from distributed import Client, Queue
-        from joblib import Parallel, delayed, parallel_config
+        from joblib import Parallel, parallel_config
 
         try:
             client = Client(self.scheduler, timeout="20s")
         except (OSError, TimeoutError, ValueError) as exc:
             raise InputError("--scheduler", self.scheduler, f"cannot connect ({exc.__class__.__name__})") from None
-        with client:
+        with client, parallel_config(backend="dask"):
             queue = Queue(client=client) if progress else None
             drain = _Drain(lambda: queue.get(batch=True), progress) if queue is not None else None
-
-            def batch(todo):
-                with parallel_config(backend="dask"):
-                    parallel = Parallel(n_jobs=-1, return_as="generator_unordered")
-                    yield from parallel(delayed(_call)(t, _QueueSink(t.label, queue) if queue is not None else None)
-                                        for t in todo)
-
-            try:
-                yield from _retrying(tasks, batch)
-            finally:
-                if drain:
-                    drain.stop()
+            yield from _joblib_batches(tasks, lambda: Parallel(n_jobs=-1, return_as="generator_unordered"),
+                                       queue, drain)
