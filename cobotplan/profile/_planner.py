@@ -5,8 +5,9 @@ and backward passes lower node velocities until every segment is feasible.
 Then each segment's profile is checked against V_lim on a dense sample set and
 corrected where it would exceed it:
   - a violation close to a node lowers that node's velocity;
-  - a violation at a segment's peak, where V_lim there is still above both ends,
-    lowers the segment's velocity cap (flat V_lim: arcs of constant curvature);
+  - a violation at a segment's peak, where V_lim there is still above both ends and
+    stays flat over the segment, lowers the segment's velocity cap (arcs of constant
+    curvature);
   - any other violation splits the segment with a new node at V_lim.
 Every correction only lowers velocities, so the loop converges; the round limit
 is a safety net reported through the status code.
@@ -36,6 +37,18 @@ def _vlim_bound(s, s_grid, v_grid):
     if k >= m:
         return v_grid[m - 1]
     return min(v_grid[k], v_grid[k - 1])
+
+
+@njit(cache=True)
+def _flat(s_grid, v_grid, s_a, s_b, level):
+    """Does V_lim stay within 2 % of level over [s_a, s_b]? Then a cap is the right fix (an arc of
+    constant curvature); where it rises again, a new node lets the profile rise with it."""
+    k0 = np.searchsorted(s_grid, s_a)
+    k1 = np.searchsorted(s_grid, s_b)
+    for k in range(k0, min(k1, s_grid.shape[0])):
+        if v_grid[k] > 1.02 * level:
+            return False
+    return True
 
 
 @njit(cache=True)
@@ -132,7 +145,7 @@ def plan_path(s_grid, vlim_grid, crit_s, crit_v, n_crit, v_max, a_max, j_max,
     node_s[n] = length
     node_v[n] = 0.0
     n += 1
-    delta = 1.0 * length / max(s_grid.shape[0] - 1, 1)
+    delta = 0.25 * length / max(s_grid.shape[0] - 1, 1)  # closer violations lower the node; farther ones split
     dur = np.empty(7)
     jerk = np.empty(7)
     status = ROUND_LIMIT
@@ -165,7 +178,8 @@ def plan_path(s_grid, vlim_grid, crit_s, crit_v, n_crit, v_max, a_max, j_max,
                 lowered[i + 1] += 1.0
                 node_v[i + 1] *= scale ** lowered[i + 1]
                 dirty[i] = dirty[i + 1] = True
-            elif 2 <= wp <= 4 and ww >= max(node_v[i], node_v[i + 1]):
+            elif 2 <= wp <= 4 and ww >= max(node_v[i], node_v[i + 1]) and \
+                    _flat(s_grid, vlim_grid, node_s[i], node_s[i + 1], ww):
                 cap[i] = ww
                 dirty[i] = True
             elif n < max_nodes:

@@ -72,7 +72,7 @@ def test_never_faster_than_topp(rng, j_max):
 
 
 @pytest.mark.xfail(strict=True, reason="known gap (issue 2): nodes at a = 0 cannot ride a flat V_lim; "
-                   "the corrected profile is 1-10 % slower than TOPP at j_max = 1000")
+                   "the corrected profile is 0.5-2 % slower than TOPP at j_max = 1000")
 def test_converges_to_topp_as_jerk_grows(rng):
     lim = PAPER.replace(j_max=1000.0)
     for path in _topp_paths(rng):
