@@ -69,3 +69,30 @@ def test_several_cells_one_batch(tmp_path):
     a = (tmp_path / "out" / "paper_cell" / "report.csv").read_text()
     b = (tmp_path / "out" / "variant" / "report.csv").read_text()
     assert a == b and "A5-6" in a
+
+
+def test_a_move_without_feasible_path_exits_1_and_keeps_the_others(tmp_path):
+    """A wall across the whole search space: that move is reported infeasible, the other is written."""
+    cell = {
+        "name": "walled",
+        "robot": {"base": [0.0, 0.0, 0.0], "min_distance": 0.1, "max_reach": 1.5},
+        "bounds": {"x": [-1.0, 1.0], "y": [-1.0, 1.0], "z": [0.0, 1.0]},
+        "obstacles": [{"shape": "box", "name": "wall", "min": [0.55, -1.5, -0.5], "max": [0.6, 1.5, 1.5],
+                       "margin": 0.01}],
+        "points": {"a": [0.4, 0.3, 0.3], "b": [0.75, 0.3, 0.3], "c": [0.4, -0.3, 0.3]},
+        "sequences": [{"name": "S", "moves": [{"start": "a", "end": "c"}, {"start": "a", "end": "b"}]}],
+        "optimizer": {"iterations": 30, "nelder_mead_evaluations": 50},
+    }
+    import yaml
+
+    (tmp_path / "walled.yaml").write_text(yaml.safe_dump(cell))
+    res = CliRunner().invoke(app, ["optimize", str(tmp_path / "walled.yaml"), "-o", str(tmp_path / "out"),
+                                   "--jobs", "1", "--no-figures", "--json"])
+    assert res.exit_code == 1, res.output
+    summary = json.loads(res.stdout)
+    assert summary["moves"]["S1-2"]["feasible"] and not summary["moves"]["S2-3"]["feasible"]
+    assert summary["moves"]["S2-3"]["outcome"] == "infeasible" and not summary["all_feasible"]
+    assert (tmp_path / "out" / "trajectories" / "S1-2.csv").exists()
+    assert not (tmp_path / "out" / "trajectories" / "S2-3.csv").exists()
+    rows = (tmp_path / "out" / "report.csv").read_text().splitlines()
+    assert any(r.startswith("S2-3,optimal,nan") for r in rows)
