@@ -40,6 +40,18 @@ def rows_for(plan: MovePlan) -> list[dict]:
     return rows
 
 
+def _versions() -> dict:
+    from importlib.metadata import PackageNotFoundError, version
+
+    out = {"cobotplan": __version__, "python": platform.python_version()}
+    for package in ("numpy", "scipy", "numba", "pydantic"):
+        try:
+            out[package] = version(package)
+        except PackageNotFoundError:
+            out[package] = None
+    return out
+
+
 def _fmt(value) -> str:
     if isinstance(value, float):
         return "nan" if not np.isfinite(value) else f"{value:.6g}"
@@ -94,7 +106,7 @@ def write_reports(out: Path, cell: Cell, plans: list[MovePlan], settings: dict, 
         "paper_cycle_s": PAPER_CYCLE_S,
         "all_feasible": all(p.feasible for p in plans),
         "verification": verified,
-        "versions": {"cobotplan": __version__, "python": platform.python_version(), "numpy": np.__version__},
+        "versions": _versions(),
     }
     write_json(out / "summary.json", summary)
     write_atomic(out / "report.md", _markdown(cell, rows, totals, summary))
