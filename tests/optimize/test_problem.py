@@ -1,0 +1,53 @@
+"""The compiled objective against plain references: the reported profile and numpy signed distances."""
+import numpy as np
+import pytest
+
+from cobotplan.cell import load_cell
+from cobotplan.optimize.problem import MoveProblem
+
+CELL = load_cell("configs/paper_cell.yaml")
+
+
+def _sdf(kind, p, x):
+    """Plain numpy signed distances (negative inside), written independently of geometry/_sdf.py."""
+    if kind == 0:  # sphere
+        return np.linalg.norm(x - p[:3], axis=1) - p[3]
+    if kind == 1:  # box
+        q = np.maximum(p[:3] - x, x - p[3:6])
+        return np.linalg.norm(np.maximum(q, 0), axis=1) + np.minimum(q.max(axis=1), 0)
+    if kind == 2:  # vertical cylinder
+        dr = np.linalg.norm(x[:, :2] - p[:2], axis=1) - p[2]
+        dz = np.maximum(p[3] - x[:, 2], x[:, 2] - p[4])
+        q = np.column_stack([dr, dz])
+        return np.linalg.norm(np.maximum(q, 0), axis=1) + np.minimum(q.max(axis=1), 0)
+    return p[3] - np.linalg.norm(x - p[:3], axis=1)  # inside the reach sphere
+
+
+def _reference_violation(move, points):
+    ko = move.keepouts
+    return sum(np.maximum(m - _sdf(k, p, points), 0).sum() for k, p, m in zip(ko.kinds, ko.params, ko.margins))
+
+
+@pytest.mark.parametrize("name", ["A2-3", "B4-5", "A1-2"])
+def test_batch_objective_matches_the_references(name, rng):
+    move = next(m for m in CELL.moves if m.name == name)
+    problem = MoveProblem(move, 8, 4, CELL.bounds, 50)
+    base = problem.route_seed(move.route) if move.waypoints.size else problem.straight_seed()
+    X = np.vstack([base + rng.normal(0, s, problem.dim) for s in (0.0, 0.005, 0.02, 0.05) for _ in range(25)])
+    X = np.clip(X, problem.lower, problem.upper)
+    ev = problem.evaluate(X)
+    u = np.linspace(0, 1, 50)
+    rel = []
+    for x, t, v in zip(X, ev.times, ev.violations):
+        path = problem.path(x)
+        ref_v = _reference_violation(move, path.evaluate(u))
+        assert v == pytest.approx(ref_v, rel=1e-9, abs=1e-12)
+        if v == 0:
+            reported = problem.grid.profile(path.ctrl, move.limits).duration
+            rel.append(abs(t - reported) / reported)
+        else:
+            assert t == np.inf
+    # The hot path's arc lengths are 4th order (~1e-7), the reported profile's exact; the planner's
+    # corrections are discrete, so on a few wild candidates the gap grows, never beyond 0.5 %.
+    assert len(rel) >= 10
+    assert np.median(rel) <= 1e-6 and max(rel) <= 5e-3, (np.median(rel), max(rel))
