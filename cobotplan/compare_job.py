@@ -19,6 +19,7 @@ from cobotplan.optimize_job import BatchOptions, optimise_cells
 from cobotplan.profile.setpoints import COLUMNS
 from cobotplan.profile.shapes import ProfileShape, motion_indicators, shaped_trajectory
 from cobotplan.quality import path_length, smoothness_deg
+from cobotplan.report import fmt_value, manual_outcome, method_row, sequence_totals, trajectory_file
 from cobotplan.verify_job import verify_files
 
 METHODS = ("optimal", "manual", "rrtstar", "rrtstar+shortcut")
@@ -40,31 +41,17 @@ def rrt_seed(root: int, move_index: int) -> int:
     return int(np.random.SeedSequence(root, spawn_key=(move_index, 1)).generate_state(1)[0]) | 1
 
 
-def _min_clearance(report) -> float:
-    if report is None or not report.clearances:
-        return float("nan")
-    return min(c["min_distance_m"] - c["margin_m"] for c in report.clearances)
-
-
 def _row(move, method, traj, report, evaluations, wall_s, feasible, outcome, waypoints=None) -> dict:
-    row = {"move": move, "method": method, "evaluations": evaluations, "wall_s": wall_s,
-           "feasible": bool(feasible), "outcome": outcome, "min_clearance_m": _min_clearance(report),
-           "time_s": traj.duration if traj is not None else float("nan"),
-           "length_m": path_length(traj.xyz) if traj is not None else float("nan"),
-           "smoothness_deg": smoothness_deg(traj.xyz) if traj is not None else float("nan"),
-           "waypoint_length_m": float("nan"), "waypoint_smoothness_deg": float("nan")}
-    if waypoints is not None:
-        row["waypoint_length_m"] = path_length(waypoints)
-        row["waypoint_smoothness_deg"] = smoothness_deg(waypoints)
+    """report.method_row plus feasibility and, for manual, Table 2's measures over the waypoints."""
+    row = method_row(move, method, traj, report, evaluations, wall_s, outcome)
+    row["feasible"] = bool(feasible)
+    row["waypoint_length_m"] = path_length(waypoints) if waypoints is not None else float("nan")
+    row["waypoint_smoothness_deg"] = smoothness_deg(waypoints) if waypoints is not None else float("nan")
     return row
 
 
 def _fmt(value) -> str:
-    if isinstance(value, bool):
-        return str(value).lower()
-    if isinstance(value, float):
-        return "nan" if not np.isfinite(value) else f"{value:.6g}"
-    return str(value).replace(",", ";")
+    return fmt_value(value).replace(",", ";")  # a CSV cell
 
 
 def run_compare(cell: Cell, out: Path, runner, options: CompareOptions, view=None) -> dict:
@@ -78,8 +65,8 @@ def run_compare(cell: Cell, out: Path, runner, options: CompareOptions, view=Non
                          p.outcome))
         trajectories[("optimal", p.move)] = p.trajectory
         manual_ok = bool(p.manual_verification and p.manual_verification.ok)
-        rows.append(_row(p.move, "manual", p.manual, p.manual_verification, 0, 0.0, manual_ok,
-                         "verified" if manual_ok else "collides or breaks a limit", moves[p.move].route))
+        rows.append(_row(p.move, "manual", p.manual, p.manual_verification, 0, 0.0, manual_ok, manual_outcome(p),
+                         moves[p.move].route))
         trajectories[("manual", p.move)] = p.manual
     rrt_cfg = cell.config.rrt
     if options.rrt:
@@ -112,18 +99,14 @@ def run_compare(cell: Cell, out: Path, runner, options: CompareOptions, view=Non
             written.append(f)
         elif traj is None:
             (cdir / "trajectories" / method / f"{move}.csv").unlink(missing_ok=True)
-    optimal_files = [out / "trajectories" / f"{p.move}.csv" for p in run.plans if p.trajectory is not None]
+    optimal_files = [trajectory_file(out, p.move) for p in run.plans if p.trajectory is not None]
     verification = verify_files(optimal_files + written, cell)
     failures = {k: v.failures() for k, v in verification.items() if not v.ok}
     # a manual route that collides is reported, and counted as a failed baseline, never as a pass
     manual_collisions = [r["move"] for r in rows if r["method"] == "manual" and not r["feasible"]]
     expected_failures = {k for k in failures if any(k == f"{m} (manual)" for m in manual_collisions)}
-    seq_of = {m.name: m.sequence for m in cell.moves}
     methods = [m for m in METHODS if any(r["method"] == m for r in rows)]
-    totals = {m: {} for m in methods}
-    for r in rows:
-        t = totals[r["method"]]
-        t[seq_of[r["move"]]] = t.get(seq_of[r["move"]], 0.0) + r["time_s"]
+    totals = sequence_totals(rows, cell)
     cycle = {m: sum(t.values()) for m, t in totals.items()}
     reductions = {m: 100.0 * (1.0 - cycle["optimal"] / cycle[m]) for m in methods if m != "optimal"}
     table3 = _table3(cell, run, options.shape_move)

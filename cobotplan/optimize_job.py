@@ -15,7 +15,7 @@ from cobotplan.cell import Cell
 from cobotplan.io import sweep_temporaries
 from cobotplan.planning import MovePlan, failed_plan
 from cobotplan.report import write_move_files, write_reports
-from cobotplan.verify_job import trajectory_files, verify_files
+from cobotplan.verify_job import verify_files
 
 
 @dataclass(frozen=True)
@@ -91,10 +91,7 @@ def optimise_cells(cells: list[tuple[Cell, Path]], runner: Runner, options: Batc
         if not cell_tasks:  # --moves selected none of this cell's moves
             continue
         cell_plans = [plans[t.key] for t in cell_tasks]
-        write_move_files(out, cell_plans)
-        written = {f"{p.move}.csv" for p in cell_plans if p.trajectory is not None}
-        files = [f for f in trajectory_files(out) if f.name in written and f.parent.name == "trajectories"]
-        verification = verify_files(files, cell)
+        verification = verify_files(write_move_files(out, cell_plans), cell)
         summary = write_reports(out, cell, cell_plans, _settings(cell, cell_tasks[0], seed), verification,
                                 options.figures, options.timing)
         runs.append(CellRun(cell, out, cell_plans, summary, tuple(t.move.name for t in cell_tasks if t.key in hits)))

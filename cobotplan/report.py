@@ -21,23 +21,37 @@ def _min_clearance(report) -> float:
     return min(c["min_distance_m"] - c["margin_m"] for c in report.clearances)
 
 
+def method_row(move: str, method: str, traj, verification, evaluations: int, wall_s: float, outcome: str) -> dict:
+    """One Table 2 row; a method without a trajectory gets nan measures."""
+    nan = float("nan")
+    return {"move": move, "method": method, "time_s": traj.duration if traj is not None else nan,
+            "length_m": path_length(traj.xyz) if traj is not None else nan,
+            "smoothness_deg": smoothness_deg(traj.xyz) if traj is not None else nan,
+            "min_clearance_m": _min_clearance(verification), "evaluations": evaluations, "wall_s": wall_s,
+            "outcome": outcome}
+
+
+def manual_outcome(plan: MovePlan) -> str:
+    return "verified" if plan.manual_verification and plan.manual_verification.ok else "collides or breaks a limit"
+
+
 def rows_for(plan: MovePlan) -> list[dict]:
-    rows = []
-    if plan.trajectory is not None:
-        rows.append({"move": plan.move, "method": "optimal", "time_s": plan.time_s,
-                     "length_m": path_length(plan.trajectory.xyz), "smoothness_deg": smoothness_deg(plan.trajectory.xyz),
-                     "min_clearance_m": _min_clearance(plan.verification), "evaluations": plan.evaluations,
-                     "wall_s": plan.wall_s, "outcome": plan.outcome})
-    else:
-        rows.append({"move": plan.move, "method": "optimal", "time_s": float("nan"), "length_m": float("nan"),
-                     "smoothness_deg": float("nan"), "min_clearance_m": float("nan"), "evaluations": plan.evaluations,
-                     "wall_s": plan.wall_s, "outcome": plan.outcome})
+    rows = [method_row(plan.move, "optimal", plan.trajectory, plan.verification, plan.evaluations, plan.wall_s,
+                       plan.outcome)]
     if plan.manual is not None:
-        rows.append({"move": plan.move, "method": "manual", "time_s": plan.manual.duration,
-                     "length_m": path_length(plan.manual.xyz), "smoothness_deg": smoothness_deg(plan.manual.xyz),
-                     "min_clearance_m": _min_clearance(plan.manual_verification), "evaluations": 0, "wall_s": 0.0,
-                     "outcome": "verified" if plan.manual_verification.ok else "collides or breaks a limit"})
+        rows.append(method_row(plan.move, "manual", plan.manual, plan.manual_verification, 0, 0.0,
+                               manual_outcome(plan)))
     return rows
+
+
+def sequence_totals(rows: list[dict], cell: Cell) -> dict[str, dict[str, float]]:
+    """Time per method and sequence [s], methods in the order the rows first name them."""
+    seq_of = {m.name: m.sequence for m in cell.moves}
+    totals: dict[str, dict[str, float]] = {}
+    for r in rows:
+        t = totals.setdefault(r["method"], {})
+        t[seq_of[r["move"]]] = t.get(seq_of[r["move"]], 0.0) + r["time_s"]
+    return totals
 
 
 def _versions() -> dict:
@@ -52,23 +66,34 @@ def _versions() -> dict:
     return out
 
 
-def _fmt(value) -> str:
+def fmt_value(value) -> str:
+    """A report cell: floats to 6 significant digits, booleans in lower case."""
+    if isinstance(value, bool):
+        return str(value).lower()
     if isinstance(value, float):
         return "nan" if not np.isfinite(value) else f"{value:.6g}"
     return str(value)
 
 
-def write_move_files(out: Path, plans: list[MovePlan]) -> None:
-    """trajectories/<move>.csv and control_points/<move>.csv; stale files of moves without a result go."""
+def trajectory_file(out: Path, move: str) -> Path:
+    return Path(out) / "trajectories" / f"{move}.csv"
+
+
+def write_move_files(out: Path, plans: list[MovePlan]) -> list[Path]:
+    """trajectories/<move>.csv and control_points/<move>.csv; stale files of moves without a result go.
+    Returns the trajectory files written."""
     out = Path(out)
+    written = []
     for p in plans:
-        traj, ctrl = out / "trajectories" / f"{p.move}.csv", out / "control_points" / f"{p.move}.csv"
+        traj, ctrl = trajectory_file(out, p.move), out / "control_points" / f"{p.move}.csv"
         if p.trajectory is not None:
             write_atomic(traj, table_csv(COLUMNS, p.trajectory.table()))
             write_atomic(ctrl, table_csv(("x", "y", "z"), p.control_points))
+            written.append(traj)
         else:
             traj.unlink(missing_ok=True)
             ctrl.unlink(missing_ok=True)
+    return written
 
 
 def verification_summary(results: dict) -> dict:
@@ -84,13 +109,9 @@ def write_reports(out: Path, cell: Cell, plans: list[MovePlan], settings: dict, 
     if not timing:
         for r in rows:
             r["wall_s"] = ""
-    csv = ",".join(REPORT_COLUMNS) + "\n" + "".join(",".join(_fmt(r[c]) for c in REPORT_COLUMNS) + "\n" for r in rows)
+    csv = ",".join(REPORT_COLUMNS) + "\n" + "".join(",".join(fmt_value(r[c]) for c in REPORT_COLUMNS) + "\n" for r in rows)
     write_atomic(out / "report.csv", csv)
-    seq_of = {m.name: m.sequence for m in cell.moves}
-    totals: dict[str, dict[str, float]] = {}
-    for r in rows:
-        t = totals.setdefault(r["method"], {})
-        t[seq_of[r["move"]]] = t.get(seq_of[r["move"]], 0.0) + r["time_s"]
+    totals = sequence_totals(rows, cell)
     cycle = {m: sum(t.values()) for m, t in totals.items()}
     verified = verification_summary(verification)
     summary = {
@@ -133,7 +154,7 @@ def _markdown(cell: Cell, rows, totals, summary) -> str:
              + f" ({summary['verification']['trajectories']} trajectories).", "",
              "| " + " | ".join(REPORT_COLUMNS + ("outcome",)) + " |", "|" + "---|" * (len(REPORT_COLUMNS) + 1)]
     for r in rows:
-        lines.append("| " + " | ".join(_fmt(r[c]) for c in REPORT_COLUMNS + ("outcome",)) + " |")
+        lines.append("| " + " | ".join(fmt_value(r[c]) for c in REPORT_COLUMNS + ("outcome",)) + " |")
     lines += ["", "| method | " + " | ".join(sorted({s for t in totals.values() for s in t})) + " | cycle |", "|---|---|---|---|"]
     for method, t in totals.items():
         lines.append(f"| {method} | " + " | ".join(f"{t[s]:.3f}" for s in sorted(t)) + f" | {sum(t.values()):.3f} |")
