@@ -72,7 +72,7 @@ def summary(run: ProfileRun) -> dict:
         return {
             "shape": run.shape.value, "duration_s": traj.duration, "length_m": run.path.length,
             "peak_v_m_s": float(np.max(np.abs(traj.v))), "peak_a_m_s2": float(np.max(np.abs(traj.a))),
-            "peak_j_m_s3": float(np.max(np.abs(traj.j))), "status": "-", "feedrate_error": 0.0,
+            "peak_j_m_s3": float(np.max(np.abs(traj.j))), "status": "-", "segmentation": "-", "feedrate_error": 0.0,
             "critical_points": [], "segments": [], "verified": run.verification.ok,
             "verification_failures": run.verification.failures(),
             "limits_honoured": [c.name for c in run.verification.checks if c.limit < 1e200],
@@ -86,6 +86,7 @@ def summary(run: ProfileRun) -> dict:
         "peak_a_m_s2": float(np.max(np.abs(traj.a))),
         "peak_j_m_s3": float(np.max(np.abs(traj.j))),
         "status": prof.status.name,
+        "segmentation": prof.segmentation.name.lower(),
         "correction_rounds": prof.rounds,
         "feedrate_error": traj.feedrate_error,
         "critical_points": [

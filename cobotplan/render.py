@@ -11,7 +11,8 @@ def profile_summary(s: dict) -> None:
     for key, label, fmt in (("duration_s", "duration [s]", "{:.3f}"), ("length_m", "length [m]", "{:.6f}"),
                             ("peak_v_m_s", "peak v [m/s]", "{:.6f}"), ("peak_a_m_s2", "peak a [m/s^2]", "{:.6f}"),
                             ("peak_j_m_s3", "peak j [m/s^3]", "{:.6f}"), ("feedrate_error", "feedrate error", "{:.2e}"),
-                            ("status", "planner status", "{}"), ("verified", "setpoints verified", "{}")):
+                            ("status", "planner status", "{}"), ("segmentation", "segmentation", "{}"),
+                            ("verified", "setpoints verified", "{}")):
         t.add_row(label, fmt.format(s[key]))
     console.print(t)
     if s["critical_points"]:
@@ -21,15 +22,37 @@ def profile_summary(s: dict) -> None:
         for p in s["critical_points"]:
             c.add_row(f"{p['u']:.6f}", f"{p['s_m']:.6f}", f"{p['v_lim_m_s']:.6f}", p["binding"])
         console.print(c)
-    g = Table(title="segments")
-    for col in ("s start [m]", "s end [m]", "v start", "v peak", "v end [m/s]", "time [s]", "binds"):
+    runs = _segment_runs(s["segments"])
+    title = "segments" if len(runs) == len(s["segments"]) else "segments (consecutive ones that bind alike merged)"
+    g = Table(title=title)
+    for col in ("s start [m]", "s end [m]", "v start", "v peak", "v end [m/s]", "time [s]", "binds", "count"):
         g.add_column(col)
-    for seg in s["segments"]:
+    for seg, count in runs:
         g.add_row(*(f"{seg[k]:.4f}" for k in ("s_start_m", "s_end_m", "v_start_m_s", "v_peak_m_s", "v_end_m_s",
-                                                "duration_s")), seg["binding"])
+                                                "duration_s")), seg["binding"], str(count))
     console.print(g)
     for failure in s["verification_failures"]:
         err_console.print(f"[red]verification failed:[/red] {failure}")
+
+
+MAX_SEGMENT_ROWS = 24
+
+
+def _segment_runs(segments: list[dict]) -> list[tuple[dict, int]]:
+    """The segments, or, when there are too many to read (a grid plan has one per cell), runs of
+    consecutive segments with the same binding limit merged into one row."""
+    if len(segments) <= MAX_SEGMENT_ROWS:
+        return [(seg, 1) for seg in segments]
+    runs: list[tuple[dict, int]] = []
+    for seg in segments:
+        if runs and runs[-1][0]["binding"] == seg["binding"]:
+            last, count = runs[-1]
+            runs[-1] = ({**last, "s_end_m": seg["s_end_m"], "v_end_m_s": seg["v_end_m_s"],
+                         "v_peak_m_s": max(last["v_peak_m_s"], seg["v_peak_m_s"]),
+                         "duration_s": last["duration_s"] + seg["duration_s"]}, count + 1)
+        else:
+            runs.append((dict(seg), 1))
+    return runs
 
 
 class BatchProgress:

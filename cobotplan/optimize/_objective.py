@@ -14,7 +14,7 @@ UNTRUSTED_PROFILE_VIOLATION = 1e-9  # a profile the planner could not certify co
 @njit(cache=True)
 def evaluate_batch(X, start, end, c_spans, c_basis, kinds, params, margins, lipschitz,
                    knots, order, u_grid, g_spans, g_basis, gl_x, gl_w,
-                   lim, tol, max_rounds, max_nodes, k_samples, max_crit):
+                   lim, cfg):
     n, d = X.shape
     n_ctrl = d // 3 + 2
     times = np.full(n, math.inf)
@@ -43,7 +43,7 @@ def evaluate_batch(X, start, end, c_spans, c_basis, kinds, params, margins, lips
         if v > 0.0:
             viol[r] = v
             continue
-        t, status, length = profile_time(knots, order, ctrl, u_grid, g_spans, g_basis, gl_x, gl_w, lim, tol, max_rounds, max_nodes, k_samples, max_crit)
+        t, status, length = profile_time(knots, order, ctrl, u_grid, g_spans, g_basis, gl_x, gl_w, lim, cfg)
         if status >= 2:
             viol[r] = UNTRUSTED_PROFILE_VIOLATION
         else:

@@ -51,10 +51,9 @@ class MoveProblem:
         X = np.ascontiguousarray(np.atleast_2d(X), dtype=float)
         self.nfev += X.shape[0]
         ko = self.move.keepouts
-        st = self.grid.settings
         t, v = evaluate_batch(X, self.move.start, self.move.end, self.c_spans, self.c_basis, ko.kinds, ko.params,
-                              ko.margins, self.conservative, *self.grid.kernel_args, self.limits_array, st.tolerance, st.max_rounds,
-                              st.max_nodes, st.samples_per_phase, st.max_critical)
+                              ko.margins, self.conservative, *self.grid.kernel_args, self.limits_array,
+                              self.grid.settings.kernel_tuple)
         return Evaluation(t, v)
 
     # -- seeds ---------------------------------------------------------------

@@ -2,14 +2,16 @@
 import numpy as np
 from numba import njit
 
-from cobotplan.profile._planner import plan_path, total_time
+from cobotplan.profile._plan import plan_profile
 from cobotplan.profile._sampling import sample_path
 
 
 @njit(cache=True)
 def profile_time(knots, order, ctrl, u_grid, g_spans, g_basis, gl_x, gl_w,
-                 lim, tol, max_rounds, max_nodes, k_samples, max_crit):
-    """(duration [s], PlanStatus code, path length [m]) of the planned profile."""
+                 lim, cfg):
+    """(duration [s], PlanStatus code, path length [m]) of the planned profile.
+    cfg: ProfilerSettings.kernel_tuple."""
+    max_crit = cfg[4]
     m = u_grid.shape[0]
     s = np.empty(m)
     kappa = np.empty(m)
@@ -19,6 +21,5 @@ def profile_time(knots, order, ctrl, u_grid, g_spans, g_basis, gl_x, gl_w,
     cv = np.empty(max_crit)
     n_crit = sample_path(knots, order, ctrl, u_grid, g_spans, g_basis, gl_x, gl_w,
                          lim, s, kappa, vl, cu, cs, cv)
-    n, node_s, node_v, cap, vp, tc, status, rounds = plan_path(
-        s, vl, cs, cv, n_crit, lim[0], lim[1], lim[2], tol, max_rounds, max_nodes, k_samples)
-    return total_time(node_v, vp, tc, n, lim[1], lim[2]), status, s[m - 1]
+    out = plan_profile(knots, order, ctrl, lim, gl_x, gl_w, u_grid, s, vl, cu, cs, cv, n_crit, cfg)
+    return out[9], out[6], s[m - 1]

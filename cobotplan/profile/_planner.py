@@ -25,17 +25,27 @@ from cobotplan.profile._scurve import (
 
 # Status codes (see profile.types.PlanStatus).
 OK, CORRECTED, ROUND_LIMIT, NODE_LIMIT = 0, 1, 2, 3
+CUSP = 1e-3     # a critical point this far below its neighbours is a stop, not a bowl
 
 
 @njit(cache=True)
-def _vlim_bound(s, s_grid, v_grid):
-    """V_lim near s: the lower of the two grid samples around it (conservative between samples)."""
+def _vlim_bound(s, s_grid, v_grid, is_crit):
+    """V_lim near s. V_lim is monotone between samples: the lower sample bounds it, except next to
+    a critical point (a minimum), where that bound would flatten the whole cell to the minimum:
+    there the parabola with its vertex at the minimum (exact to second order). A minimum near
+    zero is a cusp, not a parabola (V_lim rises like a root): the profile stops there anyway."""
     m = s_grid.shape[0]
     k = np.searchsorted(s_grid, s)
     if k <= 0:
         return v_grid[0]
     if k >= m:
         return v_grid[m - 1]
+    c, o = (k - 1, k) if is_crit[k - 1] else (k, k - 1)
+    if is_crit[c] and not is_crit[o]:
+        if v_grid[c] <= CUSP * v_grid[o]:
+            return v_grid[o]
+        x = (s - s_grid[c]) / (s_grid[o] - s_grid[c])
+        return v_grid[c] + (v_grid[o] - v_grid[c]) * x * x
     return min(v_grid[k], v_grid[k - 1])
 
 
@@ -83,9 +93,10 @@ def _plan_segments(node_s, node_v, cap, n, v_max, a_max, j_max, seg_vp, seg_tc, 
 
 
 @njit(cache=True)
-def _check_segment(s_a, v_a, vp, v_b, tc, a_max, j_max, s_grid, v_grid, k_samples, dur, jerk):
+def _check_segment(s_a, v_a, vp, v_b, tc, a_max, j_max, s_grid, v_grid, is_crit, k_samples, dur, jerk):
     """Worst ratio v / V_lim over the segment: (ratio, s, v, w, phase)."""
     segment_phases(v_a, vp, v_b, tc, a_max, j_max, dur, jerk)
+    h_mean = s_grid[s_grid.shape[0] - 1] / max(s_grid.shape[0] - 1, 1)
     s, v, a = s_a, v_a, 0.0
     worst, ws, wv, ww, wp = 0.0, s_a, v_a, 1.0, -1
     for p in range(7):
@@ -105,11 +116,15 @@ def _check_segment(s_a, v_a, vp, v_b, tc, a_max, j_max, s_grid, v_grid, k_sample
                     worst, ws, wv, ww, wp = r, s_grid[k], v, w, p
             s = s_end
             continue
-        for q in range(1, k_samples + 1):
-            tau = T * q / k_samples
+        # about two samples per mean grid cell the phase crosses: long phases (low jerk) span many.
+        # (Counting the cells themselves would flip with rounding where a phase starts on a sample.)
+        dist = v * T + 0.5 * a * T * T + jp * T * T * T / 6.0
+        n_q = max(k_samples, int(2.0 * dist / h_mean) + 2)
+        for q in range(1, n_q + 1):
+            tau = T * q / n_q
             sq = s + v * tau + 0.5 * a * tau * tau + jp * tau * tau * tau / 6.0
             vq = v + a * tau + 0.5 * jp * tau * tau
-            w = _vlim_bound(sq, s_grid, v_grid)
+            w = _vlim_bound(sq, s_grid, v_grid, is_crit)
             r = vq / w if w > 0.0 else (np.inf if vq > 0.0 else 0.0)
             if r > worst:
                 worst, ws, wv, ww, wp = r, sq, vq, w, p
@@ -120,7 +135,7 @@ def _check_segment(s_a, v_a, vp, v_b, tc, a_max, j_max, s_grid, v_grid, k_sample
 
 
 @njit(cache=True)
-def plan_path(s_grid, vlim_grid, crit_s, crit_v, n_crit, v_max, a_max, j_max,
+def plan_path(s_grid, vlim_grid, is_crit, crit_s, crit_v, n_crit, v_max, a_max, j_max,
               tol, max_rounds, max_nodes, k_samples):
     """Returns (n_nodes, node_s, node_v, seg_cap, seg_vp, seg_tc, status, rounds)."""
     length = s_grid[s_grid.shape[0] - 1]
@@ -162,7 +177,7 @@ def plan_path(s_grid, vlim_grid, crit_s, crit_v, n_crit, v_max, a_max, j_max,
             if not check[i]:
                 continue
             r, ws, wv, ww, wp = _check_segment(node_s[i], node_v[i], seg_vp[i], node_v[i + 1], seg_tc[i],
-                                               a_max, j_max, s_grid, vlim_grid, k_samples, dur, jerk)
+                                               a_max, j_max, s_grid, vlim_grid, is_crit, k_samples, dur, jerk)
             if r <= 1.0 + tol:
                 continue
             violated = True

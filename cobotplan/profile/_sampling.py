@@ -23,6 +23,12 @@ def _vlim_at(knots, order, ctrl, u, lim, buf, b, ws):
 
 
 @njit(cache=True)
+def vlim_at(knots, order, ctrl, u, lim):
+    """V_lim at one parameter."""
+    return _vlim_at(knots, order, ctrl, u, lim, np.empty((3, 3)), np.empty((3, order)), workspace(order))
+
+
+@njit(cache=True)
 def brent_min(knots, order, ctrl, lim, a, b, x, fx, tol, max_iter):
     """Brent's method (golden section + parabolic steps) for min V_lim on [a, b] from x."""
     buf = np.empty((3, 3))

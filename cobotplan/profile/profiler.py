@@ -15,10 +15,10 @@ from cobotplan.path._kernels import grid_basis
 from cobotplan.profile import _scurve
 from cobotplan.profile._core import profile_time
 from cobotplan.profile._evaluate import sample_profile
-from cobotplan.profile._planner import plan_path, total_time
+from cobotplan.profile._plan import plan_profile
 from cobotplan.profile._sampling import sample_path
 from cobotplan.profile._vlimit import binding_component, vlim_component
-from cobotplan.profile.types import PlanStatus, ProfilerSettings, VLimitComponent
+from cobotplan.profile.types import PlanStatus, ProfilerSettings, Segmentation, VLimitComponent
 
 _N_GL = 3
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(_N_GL)
@@ -67,6 +67,7 @@ class Profile:
     seg_tc: np.ndarray
     status: PlanStatus
     rounds: int
+    segmentation: Segmentation
     duration: float
     samples: PathSamples = field(repr=False)
 
@@ -159,30 +160,24 @@ class PathGrid:
 
     def profile(self, ctrl: np.ndarray, limits: Limits) -> Profile:
         samples = self.sample(ctrl, limits)
-        return plan(samples, limits, self.settings)
+        n, ns, nv, cap, vp, tc, status, rounds, kind, duration = plan_profile(
+            self.knots, self.order, np.ascontiguousarray(ctrl, dtype=float), limits.as_array(), _GL_X, _GL_W,
+            samples.u, samples.s, samples.vlim, samples.crit_u, samples.crit_s, samples.crit_v,
+            samples.crit_s.size, self.settings.kernel_tuple)
+        m = n - 1
+        return Profile(limits, ns[:n].copy(), nv[:n].copy(), cap[:m].copy(), vp[:m].copy(),
+                       tc[:m].copy(), PlanStatus(status), int(rounds), Segmentation(kind), float(duration), samples)
 
     def time(self, ctrl: np.ndarray, limits_array: np.ndarray) -> tuple[float, int, float]:
         """The hot path: (duration, status code, length) without building result objects."""
         st = self.settings
         return profile_time(self.knots, self.order, ctrl, self.u, self.g_spans, self.g_basis,
-                            _GL_X, _GL_W, limits_array, st.tolerance,
-                            st.max_rounds, st.max_nodes, st.samples_per_phase, st.max_critical)
+                            _GL_X, _GL_W, limits_array, st.kernel_tuple)
 
     @property
     def kernel_args(self) -> tuple:
         """The grid arrays in the order the compiled kernels take them."""
         return (self.knots, self.order, self.u, self.g_spans, self.g_basis, _GL_X, _GL_W)
-
-
-def plan(samples: PathSamples, limits: Limits, settings: ProfilerSettings = ProfilerSettings()) -> Profile:
-    """Plan the S-curve profile on sampled path data."""
-    n, ns, nv, cap, vp, tc, status, rounds = plan_path(
-        samples.s, samples.vlim, samples.crit_s, samples.crit_v, samples.crit_s.size,
-        limits.v_max, limits.a_max, limits.j_max, settings.tolerance, settings.max_rounds,
-        settings.max_nodes, settings.samples_per_phase)
-    duration = total_time(nv, vp, tc, n, limits.a_max, limits.j_max)
-    return Profile(limits, ns[:n].copy(), nv[:n].copy(), cap[: n - 1].copy(), vp[: n - 1].copy(),
-                   tc[: n - 1].copy(), PlanStatus(status), int(rounds), float(duration), samples)
 
 
 def profile_path(path: BSpline, limits: Limits, settings: ProfilerSettings = ProfilerSettings()) -> Profile:

@@ -2,7 +2,7 @@
 from dataclasses import dataclass
 from enum import IntEnum
 
-from cobotplan.profile import _planner, _vlimit
+from cobotplan.profile import _plan, _planner, _vlimit
 
 
 class PlanStatus(IntEnum):
@@ -14,6 +14,11 @@ class PlanStatus(IntEnum):
     @property
     def trusted(self) -> bool:
         return self in (PlanStatus.OK, PlanStatus.CORRECTED)
+
+
+class Segmentation(IntEnum):
+    CRITICAL_POINTS = _plan.CRITICAL_POINTS  # the paper's: S-curves between critical points
+    GRID = _plan.GRID                        # a node per sample: rides V_lim where jerk is cheap
 
 
 class VLimitComponent(IntEnum):
@@ -34,3 +39,14 @@ class ProfilerSettings:
     max_nodes: int = 256            # nodes (ends, critical points and inserted ones)
     samples_per_phase: int = 6      # dense check: samples per S-curve phase (cruise: every grid sample)
     max_critical: int = 128         # critical points kept per path
+    grid_gate: float = 0.25         # try the grid plan where a_max / j_max [s] is below this part of a cell's time
+    refine_rounds: int = 2          # grid plan: rounds of splitting the cells it rides ...
+    refine_tolerance: float = 2e-3  # ... where V_lim changes by more than this fraction across one ...
+    max_subcells: int = 4           # ... into at most this many per round
+
+    @property
+    def kernel_tuple(self) -> tuple:
+        """The settings in the order the compiled profile_time takes them."""
+        return (float(self.tolerance), int(self.max_rounds), int(self.max_nodes), int(self.samples_per_phase),
+                int(self.max_critical), float(self.grid_gate), int(self.refine_rounds), float(self.refine_tolerance),
+                int(self.max_subcells))

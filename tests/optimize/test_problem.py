@@ -48,6 +48,6 @@ def test_batch_objective_matches_the_references(name, rng):
         else:
             assert t == np.inf
     # The hot path's arc lengths are 4th order (~1e-7), the reported profile's exact; the planner's
-    # corrections are discrete, so on a few wild candidates the gap grows, never beyond 0.5 %.
+    # corrections are discrete, so a wild candidate may amplify that a little (measured: 3e-6).
     assert len(rel) >= 10
-    assert np.median(rel) <= 1e-6 and max(rel) <= 5e-3, (np.median(rel), max(rel))
+    assert np.median(rel) <= 1e-6 and max(rel) <= 1e-4, (np.median(rel), max(rel))

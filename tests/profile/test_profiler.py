@@ -6,7 +6,7 @@ from cobotplan.path.bspline import BSpline
 from cobotplan.profile._vlimit import vlim
 from cobotplan.profile.profiler import profile_path
 from cobotplan.profile.setpoints import interpolate
-from cobotplan.profile.types import PlanStatus
+from cobotplan.profile.types import PlanStatus, ProfilerSettings, Segmentation
 
 PAPER = Limits()
 
@@ -30,13 +30,17 @@ def curved_paths(rng, n):
     yield BSpline.through(np.column_stack([0.2 * np.cos(th), 0.2 * np.sin(th), 0.0 * th]))
 
 
-def test_profile_stays_under_vlim_everywhere(rng):
+@pytest.mark.parametrize("j_max", [0.15, 1.0, 1000.0])
+def test_profile_stays_under_vlim_everywhere(rng, j_max):
+    """Both plans (critical points at low jerk, the grid at high jerk), next to critical points too:
+    at j_max = 1 a bound that ignored the minimum inside a cell let v exceed V_lim by 1.3 %."""
+    lim = PAPER.replace(j_max=j_max)
     for path in curved_paths(rng, 12):
-        prof = profile_path(path, PAPER)
+        prof = profile_path(path, lim)
         assert prof.status.trusted
         traj = interpolate(path, prof)
         kappa = path.curvature(traj.u)
-        cap = np.array([vlim(k, *PAPER.as_array()) for k in kappa])
+        cap = np.array([vlim(k, *lim.as_array()) for k in kappa])
         # independent of the planner's grid: V_lim at every setpoint's exact parameter
         assert np.all(traj.v <= cap * (1 + 1e-4) + 1e-9), np.max(traj.v / cap)
         assert np.all(np.isfinite(traj.table()))
@@ -71,12 +75,27 @@ def test_never_faster_than_topp(rng, j_max):
         assert profile_path(path, lim).duration >= topp_time(path, lim) * (1 - 1e-4)
 
 
-@pytest.mark.xfail(strict=True, reason="known gap (issue 2): nodes at a = 0 cannot ride a flat V_lim; "
-                   "the corrected profile is 0.5-2 % slower than TOPP at j_max = 1000")
 def test_converges_to_topp_as_jerk_grows(rng):
+    paths = _topp_paths(rng) + [BSpline(rng.uniform(-0.4, 0.4, size=(int(rng.integers(4, 12)), 3)))
+                                for _ in range(4)]
+    for path in paths:
+        ratio = {j: profile_path(path, PAPER.replace(j_max=j)).duration / topp_time(path, PAPER.replace(j_max=j))
+                 for j in (10.0, 100.0, 1000.0)}
+        assert ratio[1000.0] <= 1.005, ratio
+        assert ratio[1000.0] <= ratio[100.0] <= ratio[10.0], ratio
+
+
+def test_grid_plan_wins_where_jerk_is_cheap(rng):
+    """At j_max = 1000 the paper's critical-point plan alone is 0.5-2 % slower than TOPP."""
     lim = PAPER.replace(j_max=1000.0)
     for path in _topp_paths(rng):
-        assert profile_path(path, lim).duration <= topp_time(path, lim) * 1.005
+        chosen = profile_path(path, lim)
+        critical_only = profile_path(path, lim, ProfilerSettings(grid_gate=0.0))
+        assert chosen.segmentation is Segmentation.GRID
+        assert critical_only.segmentation is Segmentation.CRITICAL_POINTS
+        assert chosen.duration < critical_only.duration * (1 - 1e-3)
+        # the paper's limits: jerk binds, the grid plan is not even tried
+        assert profile_path(path, PAPER).segmentation is Segmentation.CRITICAL_POINTS
 
 
 def test_written_setpoints_respect_limits_by_finite_differences(rng):
