@@ -7,6 +7,7 @@ import subprocess
 import sys
 import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -17,7 +18,10 @@ from cobotplan.optimize.termination import Termination
 from cobotplan.optimize.problem import MoveProblem
 from cobotplan.path.bspline import BSpline
 from cobotplan.profile import _scurve
-from cobotplan.profile.profiler import PathGrid
+from cobotplan.profile.profiler import PathGrid, profile_path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+from support import topp_paths, topp_time  # noqa: E402 - the tests' independent TOPP reference
 
 LIM = Limits()
 CTRL = np.array([[0, 0, 0.2], [0.15, 0.05, 0.25], [0.3, 0.2, 0.3], [0.35, 0.4, 0.3], [0.5, 0.5, 0.25],
@@ -86,6 +90,14 @@ def main(quick: bool):
     print(f"  full-path profile, 8-point cubic:   {t_profile * 1e6:9.1f} us   | toppra on the same path: "
           f"{t_toppra * 1e6:9.1f} us   -> {t_toppra / t_profile:6.1f}x faster (target >= 10x)")
     print(f"  S-curve segments per second:        {1 / t_seg:12,.0f}")
+    print("  profile time / TOPP (acceleration-limited, exact v^2 passes) on the issue's test paths:")
+    for j_max in (0.15, 1.0, 10.0, 100.0, 1000.0):
+        lim = LIM.replace(j_max=j_max)
+        cells = []
+        for p in topp_paths(np.random.default_rng(20240816)):
+            prof = profile_path(p, lim)
+            cells.append(f"{prof.duration / topp_time(p, lim):.5f} ({prof.segmentation.name.lower()})")
+        print(f"    j_max = {j_max:7g} m/s^3: " + "   ".join(cells) + ("   (target <= 1.005)" if j_max == 1000 else ""))
     print(f"  objective evaluations per second:   {statistics.median(rates):12,.0f} (one core, ABC on A2-3 over "
           f"{iters} cycles; target >= 50,000)")
     if not quick:

@@ -7,6 +7,7 @@ kernel change start from a clean cache. Set NUMBA_CACHE_DIR to override.
 """
 import hashlib
 import os
+from functools import lru_cache
 from pathlib import Path
 
 PACKAGE = Path(__file__).parent
@@ -16,13 +17,24 @@ def kernel_sources() -> list[Path]:
     return sorted(p for p in PACKAGE.rglob("*.py") if "@njit" in p.read_text(encoding="utf-8"))
 
 
+def digest(paths: list[Path]) -> str:
+    """A hash of these package files' names and contents."""
+    h = hashlib.sha256()
+    for p in paths:
+        h.update(p.relative_to(PACKAGE).as_posix().encode())
+        h.update(p.read_bytes())
+    return h.hexdigest()[:16]
+
+
+@lru_cache(maxsize=1)
+def source_digest() -> str:
+    """A hash of every source file of the package: results computed by other code never match it."""
+    return digest(sorted(PACKAGE.rglob("*.py")))
+
+
 def cache_dir() -> Path:
-    digest = hashlib.sha256()
-    for p in kernel_sources():
-        digest.update(p.relative_to(PACKAGE).as_posix().encode())
-        digest.update(p.read_bytes())
     root = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "cobotplan"
-    return root / f"numba-{digest.hexdigest()[:16]}"
+    return root / f"numba-{digest(kernel_sources())}"
 
 
 def configure() -> None:

@@ -1,4 +1,5 @@
-"""Helpers shared by the test packages (tests/ is on pytest's pythonpath)."""
+"""Helpers shared by the test packages (tests/ is on pytest's pythonpath) and the benchmarks."""
+import numpy as np
 import pytest
 
 
@@ -31,3 +32,28 @@ def batch_runs(tmp_path_factory):
         assert res.exit_code == 0, res.output
         out[jobs] = d
     return out
+
+
+def topp_time(path, limits, n=40000):
+    """Exact acceleration-limited time-optimal parameterization (v^2 passes over arc length)."""
+    s = np.linspace(0, path.length, n)
+    kappa = path.curvature(path.parameter_at(s))
+    cap2 = np.minimum(limits.v_max**2, limits.a_max / np.maximum(kappa, 1e-300))
+    v2 = cap2.copy()
+    v2[0] = v2[-1] = 0.0
+    ds = np.diff(s)
+    for k in range(n - 1):
+        v2[k + 1] = min(v2[k + 1], v2[k] + 2 * limits.a_max * ds[k])
+    for k in range(n - 2, -1, -1):
+        v2[k] = min(v2[k], v2[k + 1] + 2 * limits.a_max * ds[k])
+    v = np.sqrt(v2)
+    return float(np.sum(2 * ds / (v[1:] + v[:-1])))
+
+
+def topp_paths(rng):
+    """The paths the profile is compared with TOPP on (a fixed one, a random one)."""
+    from cobotplan.path.bspline import BSpline
+
+    return [BSpline(np.array([[0, 0, 0], [0.2, 0.0, 0], [0.3, 0.25, 0], [0.1, 0.35, 0.05],
+                               [0.25, 0.55, 0.1], [0.5, 0.5, 0.1], [0.6, 0.3, 0.1], [0.8, 0.3, 0.1]])),
+             BSpline(rng.uniform(-0.4, 0.4, size=(8, 3)))]

@@ -7,6 +7,7 @@ from typing import Iterable
 import numpy as np
 
 from cobotplan import __version__
+from cobotplan._kernel_cache import source_digest
 from cobotplan.cell import Cell, Move
 from cobotplan.optimize.abc import ABCSettings
 from cobotplan.planning import MovePlan, PlanSettings, ProgressFn, plan_move
@@ -19,7 +20,7 @@ class Task:
     bounds: np.ndarray
     settings: PlanSettings
     seed: np.random.SeedSequence
-    key: str  # hash of the cell, the move, the settings, the seed and the version
+    key: str  # hash of the cell, the move, the settings, the seed, the version and the source code
 
     @property
     def label(self) -> str:
@@ -37,7 +38,8 @@ def plan_settings(cell: Cell, iterations: int | None = None) -> PlanSettings:
 
 def _key(cell: Cell, move: Move, settings: PlanSettings, seed: np.random.SeedSequence) -> str:
     text = json.dumps({"cell": cell.fingerprint(), "move": move.name, "settings": asdict(settings),
-                       "seed": [seed.entropy, list(seed.spawn_key)], "version": __version__}, sort_keys=True)
+                       "seed": [seed.entropy, list(seed.spawn_key)], "version": __version__,
+                       "source": source_digest()}, sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()[:20]
 
 

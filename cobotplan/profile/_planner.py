@@ -2,8 +2,9 @@
 
 Nodes are the path's ends (v = 0) and its critical points (v = V_lim). Forward
 and backward passes lower node velocities until every segment is feasible.
-Then each segment's profile is checked against V_lim on a dense sample set and
-corrected where it would exceed it:
+Then each segment's profile is checked against a conservative envelope of V_lim
+(the samples with the critical points merged in: see _vlim_bound) and corrected
+where it would exceed it:
   - a violation close to a node lowers that node's velocity;
   - a violation at a segment's peak, where V_lim there is still above both ends and
     stays flat over the segment, lowers the segment's velocity cap (arcs of constant
@@ -116,10 +117,18 @@ def _check_segment(s_a, v_a, vp, v_b, tc, a_max, j_max, s_grid, v_grid, is_crit,
                     worst, ws, wv, ww, wp = r, s_grid[k], v, w, p
             s = s_end
             continue
-        # about two samples per mean grid cell the phase crosses: long phases (low jerk) span many.
-        # (Counting the cells themselves would flip with rounding where a phase starts on a sample.)
         dist = v * T + 0.5 * a * T * T + jp * T * T * T / 6.0
-        n_q = max(k_samples, int(2.0 * dist / h_mean) + 2)
+        v_end = v + a * T + 0.5 * jp * T * T
+        # v is monotone within a phase and no sample around it is below its higher end: it cannot exceed
+        # the envelope (each sample bounds its cells from below). Most phases stop here.
+        k0 = max(np.searchsorted(s_grid, s) - 1, 0)
+        k1 = min(np.searchsorted(s_grid, s + dist), s_grid.shape[0] - 1)
+        if max(v, v_end) <= v_grid[k0:k1 + 1].min():
+            n_q = 0
+        else:
+            # about two samples per mean grid cell the phase crosses: long phases (low jerk) span many.
+            # (Counting the cells themselves would flip with rounding where a phase starts on a sample.)
+            n_q = max(k_samples, int(2.0 * dist / h_mean) + 2)
         for q in range(1, n_q + 1):
             tau = T * q / n_q
             sq = s + v * tau + 0.5 * a * tau * tau + jp * tau * tau * tau / 6.0

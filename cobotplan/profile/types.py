@@ -35,7 +35,7 @@ class ProfilerSettings:
     cells_per_span: int = 24        # coarse V_lim scan: grid cells per knot span
     min_cells: int = 120            # and at least this many cells over the whole path
     tolerance: float = 1e-6         # allowed relative excess of v over V_lim on the dense check
-    max_rounds: int = 64            # correction rounds of the dense check
+    max_rounds: int = 128           # correction rounds of the dense check (a safety net: most need < 20)
     max_nodes: int = 256            # nodes (ends, critical points and inserted ones)
     samples_per_phase: int = 6      # dense check: samples per S-curve phase (cruise: every grid sample)
     max_critical: int = 128         # critical points kept per path

@@ -7,6 +7,7 @@ from cobotplan.profile._vlimit import vlim
 from cobotplan.profile.profiler import profile_path
 from cobotplan.profile.setpoints import interpolate
 from cobotplan.profile.types import PlanStatus, ProfilerSettings, Segmentation
+from support import topp_paths, topp_time
 
 PAPER = Limits()
 
@@ -46,37 +47,15 @@ def test_profile_stays_under_vlim_everywhere(rng, j_max):
         assert np.all(np.isfinite(traj.table()))
 
 
-def topp_time(path, limits, n=40000):
-    """Exact acceleration-limited time-optimal parameterization (v^2 passes over arc length)."""
-    s = np.linspace(0, path.length, n)
-    kappa = path.curvature(path.parameter_at(s))
-    cap2 = np.minimum(limits.v_max**2, limits.a_max / np.maximum(kappa, 1e-300))
-    v2 = cap2.copy()
-    v2[0] = v2[-1] = 0.0
-    ds = np.diff(s)
-    for k in range(n - 1):
-        v2[k + 1] = min(v2[k + 1], v2[k] + 2 * limits.a_max * ds[k])
-    for k in range(n - 2, -1, -1):
-        v2[k] = min(v2[k], v2[k + 1] + 2 * limits.a_max * ds[k])
-    v = np.sqrt(v2)
-    return float(np.sum(2 * ds / (v[1:] + v[:-1])))
-
-
-def _topp_paths(rng):
-    return [BSpline(np.array([[0, 0, 0], [0.2, 0.0, 0], [0.3, 0.25, 0], [0.1, 0.35, 0.05],
-                               [0.25, 0.55, 0.1], [0.5, 0.5, 0.1], [0.6, 0.3, 0.1], [0.8, 0.3, 0.1]])),
-             BSpline(rng.uniform(-0.4, 0.4, size=(8, 3)))]
-
-
 @pytest.mark.parametrize("j_max", [0.15, 1.0, 10.0, 1000.0])
 def test_never_faster_than_topp(rng, j_max):
     lim = PAPER.replace(j_max=j_max)
-    for path in _topp_paths(rng):
+    for path in topp_paths(rng):
         assert profile_path(path, lim).duration >= topp_time(path, lim) * (1 - 1e-4)
 
 
 def test_converges_to_topp_as_jerk_grows(rng):
-    paths = _topp_paths(rng) + [BSpline(rng.uniform(-0.4, 0.4, size=(int(rng.integers(4, 12)), 3)))
+    paths = topp_paths(rng) + [BSpline(rng.uniform(-0.4, 0.4, size=(int(rng.integers(4, 12)), 3)))
                                 for _ in range(4)]
     for path in paths:
         ratio = {j: profile_path(path, PAPER.replace(j_max=j)).duration / topp_time(path, PAPER.replace(j_max=j))
@@ -88,7 +67,7 @@ def test_converges_to_topp_as_jerk_grows(rng):
 def test_grid_plan_wins_where_jerk_is_cheap(rng):
     """At j_max = 1000 the paper's critical-point plan alone is 0.5-2 % slower than TOPP."""
     lim = PAPER.replace(j_max=1000.0)
-    for path in _topp_paths(rng):
+    for path in topp_paths(rng):
         chosen = profile_path(path, lim)
         critical_only = profile_path(path, lim, ProfilerSettings(grid_gate=0.0))
         assert chosen.segmentation is Segmentation.GRID
