@@ -77,11 +77,13 @@ def test_grid_plan_wins_where_jerk_is_cheap(rng):
         assert profile_path(path, PAPER).segmentation is Segmentation.CRITICAL_POINTS
 
 
-def test_written_setpoints_respect_limits_by_finite_differences(rng):
+@pytest.mark.parametrize("j_max", [0.15, 1000.0])
+def test_written_setpoints_respect_limits_by_finite_differences(rng, j_max):
     """Independent of cobotplan.verify: plain differences of the positions, 2 % slack."""
+    lim = PAPER.replace(j_max=j_max)
     for path in curved_paths(rng, 4):
-        traj = interpolate(path, profile_path(path, PAPER))
-        p, dt, h = traj.xyz, PAPER.dt, 20
+        traj = interpolate(path, profile_path(path, lim))
+        p, dt, h = traj.xyz, lim.dt, 20
         speed = np.linalg.norm(np.diff(p, axis=0), axis=1) / dt
         acc = (speed[h:] - speed[:-h]) / (h * dt)
         jerk = (acc[h:] - acc[:-h]) / (h * dt)
@@ -89,10 +91,10 @@ def test_written_setpoints_respect_limits_by_finite_differences(rng):
         tan = p[2 * h:] - p[:-2 * h]
         tan /= np.maximum(np.linalg.norm(tan, axis=1), 1e-300)[:, None]
         a_n = np.linalg.norm(a_vec - (a_vec * tan).sum(axis=1)[:, None] * tan, axis=1)
-        assert speed.max() <= PAPER.v_max * 1.02
-        assert np.abs(acc).max() <= PAPER.a_max * 1.02
-        assert np.abs(jerk).max() <= PAPER.j_max * 1.02
-        assert a_n.max() <= PAPER.a_max * 1.02
+        assert speed.max() <= lim.v_max * 1.02
+        assert np.abs(acc).max() <= lim.a_max * 1.02
+        assert np.abs(jerk).max() <= lim.j_max * 1.02
+        assert a_n.max() <= lim.a_max * 1.02
         # chord error: largest distance of the path between two setpoints from their chord
         u_mid = 0.5 * (traj.u[1:] + traj.u[:-1])
         mid = path.evaluate(u_mid)
@@ -100,7 +102,7 @@ def test_written_setpoints_respect_limits_by_finite_differences(rng):
         ab = b - a
         t = np.clip(((mid - a) * ab).sum(axis=1) / np.maximum((ab * ab).sum(axis=1), 1e-300), 0, 1)
         dev = np.linalg.norm(mid - (a + t[:, None] * ab), axis=1)
-        assert dev.max() <= PAPER.chord_error * 1.02
+        assert dev.max() <= lim.chord_error * 1.02
 
 
 def test_end_point_and_whole_periods():
