@@ -21,5 +21,5 @@ def profile_time(knots, order, ctrl, u_grid, g_spans, g_basis, gl_x, gl_w,
     cv = np.empty(max_crit)
     n_crit = sample_path(knots, order, ctrl, u_grid, g_spans, g_basis, gl_x, gl_w,
                          lim, s, kappa, vl, cu, cs, cv)
-    out = plan_profile(knots, order, ctrl, lim, gl_x, gl_w, u_grid, s, vl, cu, cs, cv, n_crit, cfg)
+    out = plan_profile(knots, order, ctrl, lim, u_grid, s, vl, cu, cs, cv, n_crit, cfg)
     return out[9], out[6], s[m - 1]

@@ -21,7 +21,8 @@ import math
 import numpy as np
 from numba import njit
 
-from cobotplan.profile._sampling import arc_length_between, vlim_at
+from cobotplan.path._kernels import workspace
+from cobotplan.profile._sampling import hermite_length, speed_and_vlim
 from cobotplan.profile._scurve import INFEASIBLE, plan_segment, reach_velocity, segment_duration
 
 
@@ -85,18 +86,26 @@ def subdivisions(v, caps, node_v, n, tol, max_sub, sub):
 
 
 @njit(cache=True)
-def refine(knots, order, ctrl, lim, gl_x, gl_w, u, s, v, n, sub, out_u, out_s, out_v):
-    """Samples with each cell k split into sub[k] equal steps in u; returns the new count."""
+def refine(knots, order, ctrl, lim, u, s, v, n, sub, out_u, out_s, out_v):
+    """Samples with each cell k split into sub[k] equal steps in u; returns the new count.
+    Arc length from the cell's start by the Hermite rule: one path evaluation per new sample."""
+    buf, b, ws = np.empty((3, 3)), np.empty((3, order)), workspace(order)
     q_out = 0
     for k in range(n - 1):
         out_u[q_out], out_s[q_out], out_v[q_out] = u[k], s[k], v[k]
         q_out += 1
         r = sub[k]
+        if r <= 1:
+            continue
+        h = (u[k + 1] - u[k]) / r
+        sp0, dsp0, _ = speed_and_vlim(knots, order, ctrl, u[k], lim, buf, b, ws)
+        s_q = s[k]
         for q in range(1, r):
             uq = u[k] + (u[k + 1] - u[k]) * q / r
-            out_u[q_out] = uq
-            out_s[q_out] = s[k] + arc_length_between(knots, order, ctrl, u[k], uq, gl_x, gl_w)
-            out_v[q_out] = vlim_at(knots, order, ctrl, uq, lim)
+            sp1, dsp1, vq = speed_and_vlim(knots, order, ctrl, uq, lim, buf, b, ws)
+            s_q += hermite_length(h, sp0, dsp0, sp1, dsp1)
+            out_u[q_out], out_s[q_out], out_v[q_out] = uq, s_q, vq
+            sp0, dsp0 = sp1, dsp1
             q_out += 1
     out_u[q_out], out_s[q_out], out_v[q_out] = u[n - 1], s[n - 1], v[n - 1]
     return q_out + 1

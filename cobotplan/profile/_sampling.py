@@ -23,9 +23,20 @@ def _vlim_at(knots, order, ctrl, u, lim, buf, b, ws):
 
 
 @njit(cache=True)
-def vlim_at(knots, order, ctrl, u, lim):
-    """V_lim at one parameter."""
-    return _vlim_at(knots, order, ctrl, u, lim, np.empty((3, 3)), np.empty((3, order)), workspace(order))
+def speed_and_vlim(knots, order, ctrl, u, lim, buf, b, ws):
+    """(|C'|, d|C'|/du, V_lim) at one parameter: what the Hermite arc-length rule and the envelope need."""
+    eval_ders_ws(knots, order, ctrl, u, 2, buf, b, ws)
+    d1, d2 = buf[1], buf[2]
+    speed = math.sqrt(d1[0] * d1[0] + d1[1] * d1[1] + d1[2] * d1[2])
+    dspeed = (d1[0] * d2[0] + d1[1] * d2[1] + d1[2] * d2[2]) / speed if speed > 0.0 else 0.0
+    k = curvature(d1[0], d1[1], d1[2], d2[0], d2[1], d2[2])
+    return speed, dspeed, vlim(k, lim[0], lim[1], lim[2], lim[3], lim[4])
+
+
+@njit(cache=True)
+def hermite_length(h, speed0, dspeed0, speed1, dspeed1):
+    """Arc length over a step h in u: the trapezoid on |C'| corrected by its derivative (4th order)."""
+    return 0.5 * h * (speed0 + speed1) + h * h / 12.0 * (dspeed0 - dspeed1)
 
 
 @njit(cache=True)
@@ -124,7 +135,7 @@ def sample_path(knots, order, ctrl, u_grid, g_spans, g_basis, gl_x, gl_w, lim,
             s_out[0] = 0.0
         else:
             h = u_grid[i] - u_grid[i - 1]
-            s_out[i] = s_out[i - 1] + 0.5 * h * (speed_prev + speed) + h * h / 12.0 * (dspeed_prev - dspeed)
+            s_out[i] = s_out[i - 1] + hermite_length(h, speed_prev, dspeed_prev, speed, dspeed)
         speed_prev, dspeed_prev = speed, dspeed
         k = curvature(d1[0], d1[1], d1[2], d2[0], d2[1], d2[2])
         kappa_out[i] = k

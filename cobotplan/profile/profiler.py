@@ -161,7 +161,7 @@ class PathGrid:
     def profile(self, ctrl: np.ndarray, limits: Limits) -> Profile:
         samples = self.sample(ctrl, limits)
         n, ns, nv, cap, vp, tc, status, rounds, kind, duration = plan_profile(
-            self.knots, self.order, np.ascontiguousarray(ctrl, dtype=float), limits.as_array(), _GL_X, _GL_W,
+            self.knots, self.order, np.ascontiguousarray(ctrl, dtype=float), limits.as_array(),
             samples.u, samples.s, samples.vlim, samples.crit_u, samples.crit_s, samples.crit_v,
             samples.crit_s.size, self.settings.kernel_tuple)
         m = n - 1
