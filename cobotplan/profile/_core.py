@@ -22,4 +22,4 @@ def profile_time(knots, order, ctrl, u_grid, g_spans, g_basis, gl_x, gl_w,
     n_crit = sample_path(knots, order, ctrl, u_grid, g_spans, g_basis, gl_x, gl_w,
                          lim, s, kappa, vl, cu, cs, cv)
     out = plan_profile(knots, order, ctrl, lim, u_grid, s, vl, cu, cs, cv, n_crit, cfg)
-    return out[9], out[6], s[m - 1]
+    return out[10], out[7], s[m - 1]

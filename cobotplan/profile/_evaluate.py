@@ -6,7 +6,7 @@ from cobotplan.profile._scurve import segment_phases
 
 
 @njit(cache=True)
-def sample_profile(node_s, node_v, seg_vp, seg_tc, n, a_max, j_max, times):
+def sample_profile(node_s, node_v, seg_vp, seg_tc, seg_a, n, j_max, times):
     """s, v, a, j at sorted times (clamped to the end beyond the profile's duration)."""
     m = times.shape[0]
     out = np.zeros((m, 4))
@@ -15,7 +15,7 @@ def sample_profile(node_s, node_v, seg_vp, seg_tc, n, a_max, j_max, times):
     k = 0
     t0 = 0.0
     for i in range(n - 1):
-        segment_phases(node_v[i], seg_vp[i], node_v[i + 1], seg_tc[i], a_max, j_max, dur, jerk)
+        segment_phases(node_v[i], seg_vp[i], node_v[i + 1], seg_tc[i], seg_a[i], j_max, dur, jerk)
         s, v, a = node_s[i], node_v[i], 0.0
         for p in range(7):
             T = dur[p]

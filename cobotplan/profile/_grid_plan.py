@@ -23,7 +23,13 @@ from numba import njit
 
 from cobotplan.path._kernels import workspace
 from cobotplan.profile._sampling import hermite_length, speed_and_vlim
-from cobotplan.profile._scurve import INFEASIBLE, plan_segment, reach_velocity, segment_duration
+from cobotplan.profile._scurve import (
+    INFEASIBLE,
+    gentlest_acceleration,
+    plan_segment,
+    reach_velocity,
+    segment_duration,
+)
 
 
 @njit(cache=True)
@@ -112,10 +118,14 @@ def refine(knots, order, ctrl, lim, u, s, v, n, sub, out_u, out_s, out_v):
 
 
 @njit(cache=True)
-def plan_cells(s, v, n, v_max, a_max, j_max, caps, node_v, seg_cap, seg_vp, seg_tc):
+def plan_cells(s, v, n, v_max, a_max, j_max, gentle, caps, node_v, seg_cap, seg_a, seg_vp, seg_tc):
     """Fills node caps and velocities and one change per cell on these samples; returns the
     duration (inf if the path cannot be crossed: a zero cap on both ends of a cell). A cell's
-    cap is its higher node velocity where that node rides V_lim, else v_max."""
+    cap is its higher node velocity where that node rides V_lim, else v_max.
+
+    A small change (at most the fraction gentle of the speed) is spread over its whole cell at
+    the gentlest acceleration: where the plan rides V_lim, consecutive cells then share one
+    smooth acceleration instead of switching between 0 and a_max in every cell."""
     node_caps(v, n, v_max, caps)
     _passes(s, caps, n, v_max, a_max, j_max, node_v)
     t = 0.0
@@ -124,12 +134,17 @@ def plan_cells(s, v, n, v_max, a_max, j_max, caps, node_v, seg_cap, seg_vp, seg_
         if v0 + v1 <= 0.0:
             if h > 0.0:
                 return math.inf
-            seg_cap[k], seg_vp[k], seg_tc[k] = v_max, 0.0, 0.0
+            seg_cap[k], seg_a[k], seg_vp[k], seg_tc[k] = v_max, a_max, 0.0, 0.0
             continue
-        # the change at full acceleration, then cruise at the higher end (or cruise, then the change)
-        vp, tc = plan_segment(v0, v1, h, max(v0, v1), a_max, j_max)
-        seg_vp[k], seg_tc[k] = max(v0, v1), tc if vp != INFEASIBLE else 0.0
+        seg_vp[k] = max(v0, v1)
+        if abs(v1 - v0) <= gentle * seg_vp[k]:
+            seg_a[k] = gentlest_acceleration(v0, v1, h, a_max, j_max)
+            seg_tc[k] = h / v0 if v0 == v1 else 0.0
+        else:
+            # the change at full acceleration, then cruise at the higher end (or cruise, then the change)
+            vp, tc = plan_segment(v0, v1, h, seg_vp[k], a_max, j_max)
+            seg_a[k], seg_tc[k] = a_max, tc if vp != INFEASIBLE else 0.0
         high = k if v0 >= v1 else k + 1
         seg_cap[k] = seg_vp[k] if node_v[high] >= caps[high] * (1.0 - 1e-12) else v_max
-        t += segment_duration(v0, seg_vp[k], v1, seg_tc[k], a_max, j_max)
+        t += segment_duration(v0, seg_vp[k], v1, seg_tc[k], seg_a[k], j_max)
     return t

@@ -15,14 +15,15 @@ CRITICAL_POINTS, GRID = 0, 1
 
 
 @njit(cache=True)
-def _grid_plan(knots, order, ctrl, lim, u, s, v, refine_rounds, refine_tol, max_sub):
+def _grid_plan(knots, order, ctrl, lim, u, s, v, refine_rounds, refine_tol, max_sub, gentle):
     """The grid plan after refine_rounds rounds of subdividing the cells it rides."""
     v_max, a_max, j_max = lim[0], lim[1], lim[2]
     n = s.shape[0]
     for rnd in range(refine_rounds + 1):
         caps, node_v, seg_cap = np.empty(n), np.empty(n), np.empty(n)
-        seg_vp, seg_tc = np.empty(n), np.empty(n)
-        duration = grid.plan_cells(s, v, n, v_max, a_max, j_max, caps, node_v, seg_cap, seg_vp, seg_tc)
+        seg_a, seg_vp, seg_tc = np.empty(n), np.empty(n), np.empty(n)
+        duration = grid.plan_cells(s, v, n, v_max, a_max, j_max, gentle, caps, node_v, seg_cap, seg_a,
+                                   seg_vp, seg_tc)
         if rnd == refine_rounds:
             break
         sub = np.empty(n, dtype=np.int64)
@@ -32,14 +33,14 @@ def _grid_plan(knots, order, ctrl, lim, u, s, v, refine_rounds, refine_tol, max_
         ru, rs, rv = np.empty(n_new), np.empty(n_new), np.empty(n_new)
         n = grid.refine(knots, order, ctrl, lim, u, s, v, n, sub, ru, rs, rv)
         u, s, v = ru, rs, rv
-    return n, s, node_v, seg_cap, seg_vp, seg_tc, duration
+    return n, s, node_v, seg_cap, seg_a, seg_vp, seg_tc, duration
 
 
 @njit(cache=True)
 def plan_profile(knots, order, ctrl, lim, u, s, v, crit_u, crit_s, crit_v, n_crit, cfg):
-    """(n_nodes, node_s, node_v, seg_cap, seg_vp, seg_tc, status, rounds, kind, duration).
+    """(n_nodes, node_s, node_v, seg_cap, seg_a, seg_vp, seg_tc, status, rounds, kind, duration).
     cfg: ProfilerSettings.kernel_tuple."""
-    tol, max_rounds, max_nodes, k_samples, _, gate, refine_rounds, refine_tol, max_sub = cfg
+    tol, max_rounds, max_nodes, k_samples, _, gate, refine_rounds, refine_tol, max_sub, gentle = cfg
     v_max, a_max, j_max = lim[0], lim[1], lim[2]
     # V_lim is monotone between consecutive merged samples: the envelope both plans are held under
     m = s.shape[0]
@@ -51,8 +52,8 @@ def plan_profile(knots, order, ctrl, lim, u, s, v, crit_u, crit_s, crit_v, n_cri
         ms, mv, is_crit, crit_s, crit_v, n_crit, v_max, a_max, j_max, tol, max_rounds, max_nodes, k_samples)
     duration = total_time(node_v, seg_vp, seg_tc, n, a_max, j_max)
     if grid.worth_trying(s[m - 1], m, v_max, a_max, j_max, gate):
-        g_n, g_s, g_v, g_cap, g_vp, g_tc, g_time = _grid_plan(knots, order, ctrl, lim, mu, ms, mv,
-                                                              refine_rounds, refine_tol, max_sub)
+        g_n, g_s, g_v, g_cap, g_a, g_vp, g_tc, g_time = _grid_plan(knots, order, ctrl, lim, mu, ms, mv,
+                                                                   refine_rounds, refine_tol, max_sub, gentle)
         if g_time < duration:
-            return g_n, g_s, g_v, g_cap, g_vp, g_tc, OK, 1, GRID, g_time
-    return n, node_s, node_v, cap, seg_vp, seg_tc, status, rounds, CRITICAL_POINTS, duration
+            return g_n, g_s, g_v, g_cap, g_a, g_vp, g_tc, OK, 1, GRID, g_time
+    return n, node_s, node_v, cap, np.full(n, a_max), seg_vp, seg_tc, status, rounds, CRITICAL_POINTS, duration

@@ -118,3 +118,20 @@ def segment_phases(v0, vp, v1, t_cruise, a_max, j_max, dur, jerk):
 @njit(cache=True)
 def segment_duration(v0, vp, v1, t_cruise, a_max, j_max):
     return change_time(vp - v0, a_max, j_max) + t_cruise + change_time(vp - v1, a_max, j_max)
+
+
+@njit(cache=True)
+def gentlest_acceleration(v0, v1, distance, a_max, j_max):
+    """The plateau acceleration whose change v0 -> v1 (no cruise) covers exactly distance.
+
+    The change lasts T = 2 distance / (v0 + v1) and, with plateau a, dv / a + a / j_max:
+    a is the smaller root of a^2 - T j a + dv j = 0 (at most sqrt(dv j), where the plateau
+    vanishes), in the form that keeps its digits. Clamped to a_max (rounding at the shortest
+    distance the change needs)."""
+    dv = abs(v1 - v0)
+    if dv <= 0.0 or v0 + v1 <= 0.0:
+        return a_max
+    b = 2.0 * distance / (v0 + v1) * j_max
+    disc = b * b - 4.0 * dv * j_max
+    a = 2.0 * dv * j_max / (b + math.sqrt(disc)) if disc > 0.0 else math.sqrt(dv * j_max)
+    return min(a, a_max)

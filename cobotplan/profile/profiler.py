@@ -63,6 +63,7 @@ class Profile:
     node_s: np.ndarray
     node_v: np.ndarray
     seg_cap: np.ndarray
+    seg_a: np.ndarray   # plateau acceleration of each segment's changes (m/s^2): a_max, or gentler (grid plan)
     seg_vp: np.ndarray
     seg_tc: np.ndarray
     status: PlanStatus
@@ -80,12 +81,14 @@ class Profile:
         lim = self.limits
         out = []
         for i in range(self.node_s.size - 1):
-            v0, vp, v1, tc = self.node_v[i], self.seg_vp[i], self.node_v[i + 1], self.seg_tc[i]
-            dur = _scurve.segment_duration(v0, vp, v1, tc, lim.a_max, lim.j_max)
+            v0, vp, v1, tc, a = self.node_v[i], self.seg_vp[i], self.node_v[i + 1], self.seg_tc[i], self.seg_a[i]
+            dur = _scurve.segment_duration(v0, vp, v1, tc, a, lim.j_max)
             if vp >= lim.v_max * (1 - 1e-12):
                 binding = "v_max"
             elif self.seg_cap[i] < lim.v_max and vp >= self.seg_cap[i] * (1 - 1e-12):
                 binding = "cap"
+            elif a < lim.a_max * (1 - 1e-12):
+                binding = "cap"  # a change spread over its cell: its pace is set by V_lim at the nodes
             elif max(vp - v0, vp - v1) * lim.j_max >= lim.a_max**2:
                 binding = "a_max"
             else:
@@ -97,8 +100,8 @@ class Profile:
     def evaluate(self, times) -> np.ndarray:
         """Columns s, v, a, j (tangential) at the given sorted times."""
         t = np.ascontiguousarray(np.atleast_1d(np.asarray(times, dtype=float)))
-        return sample_profile(self.node_s, self.node_v, self.seg_vp, self.seg_tc, self.node_s.size,
-                              self.limits.a_max, self.limits.j_max, t)
+        return sample_profile(self.node_s, self.node_v, self.seg_vp, self.seg_tc, self.seg_a, self.node_s.size,
+                              self.limits.j_max, t)
 
     def vlim_components(self) -> dict[VLimitComponent, np.ndarray]:
         """Each component of V_lim on the grid (for reports and figures)."""
@@ -160,12 +163,12 @@ class PathGrid:
 
     def profile(self, ctrl: np.ndarray, limits: Limits) -> Profile:
         samples = self.sample(ctrl, limits)
-        n, ns, nv, cap, vp, tc, status, rounds, kind, duration = plan_profile(
+        n, ns, nv, cap, sa, vp, tc, status, rounds, kind, duration = plan_profile(
             self.knots, self.order, np.ascontiguousarray(ctrl, dtype=float), limits.as_array(),
             samples.u, samples.s, samples.vlim, samples.crit_u, samples.crit_s, samples.crit_v,
             samples.crit_s.size, self.settings.kernel_tuple)
         m = n - 1
-        return Profile(limits, ns[:n].copy(), nv[:n].copy(), cap[:m].copy(), vp[:m].copy(),
+        return Profile(limits, ns[:n].copy(), nv[:n].copy(), cap[:m].copy(), sa[:m].copy(), vp[:m].copy(),
                        tc[:m].copy(), PlanStatus(status), int(rounds), Segmentation(kind), float(duration), samples)
 
     def time(self, ctrl: np.ndarray, limits_array: np.ndarray) -> tuple[float, int, float]:

@@ -43,10 +43,11 @@ class ProfilerSettings:
     refine_rounds: int = 2          # grid plan: rounds of splitting the cells it rides ...
     refine_tolerance: float = 2e-3  # ... where V_lim changes by more than this fraction across one ...
     max_subcells: int = 4           # ... into at most this many per round
+    gentle_change: float = 0.02     # grid plan: a cell changing speed by at most this fraction spreads it over the cell
 
     @property
     def kernel_tuple(self) -> tuple:
         """The settings in the order the compiled profile_time takes them."""
         return (float(self.tolerance), int(self.max_rounds), int(self.max_nodes), int(self.samples_per_phase),
                 int(self.max_critical), float(self.grid_gate), int(self.refine_rounds), float(self.refine_tolerance),
-                int(self.max_subcells))
+                int(self.max_subcells), float(self.gentle_change))
