@@ -3,6 +3,12 @@
 CYCLE_S = {"optimal": 117.2, "manual": 132.1, "rrtstar": 276.0}
 REDUCTION_PCT = {"manual": 11.28, "rrtstar": 57.5}  # optimal cycle shorter than ... by
 
+
+def cycle_comparison() -> str:
+    """The paper's optimal and manual cycles in words, for summaries."""
+    return (f"{CYCLE_S['optimal']} s optimal vs {CYCLE_S['manual']} s manual, "
+            f"{REDUCTION_PCT['manual']} % shorter")
+
 # Table 3, item "none": max |v| [mm/s], |a| [mm/s^2], |j| [mm/s^3] and their smoothness S, measured on a Kinova Gen3.
 TABLE3 = {
     ("max", "rectangular"): (114.83, 2460.26, 110573.93),

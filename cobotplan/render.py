@@ -2,6 +2,8 @@
 from rich.console import Console
 from rich.table import Table
 
+from cobotplan import paper
+
 console = Console(stderr=False)
 err_console = Console(stderr=True)
 
@@ -104,7 +106,7 @@ def summary_table(summary: dict) -> None:
                   m["outcome"], str(m["verified"]))
     console.print(t)
     console.print(f"cycle: {summary['cycle_time_s']:.3f} s optimal, {summary['manual_cycle_time_s']:.3f} s manual "
-                  f"({summary['reduction_vs_manual_pct']:.2f} % shorter; the paper: 117.2 s vs 132.1 s, 11.28 %)")
+                  f"({summary['reduction_vs_manual_pct']:.2f} % shorter; the paper: {paper.cycle_comparison()})")
     v = summary["verification"]
     console.print(f"verify: {'passed' if v['passed'] else '[red]FAILED[/red]'} on {v['trajectories']} written "
                   f"trajectories" + "".join(f"\n  {k}: {', '.join(f)}" for k, f in v["failures"].items()))

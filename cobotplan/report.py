@@ -146,7 +146,7 @@ def write_reports(out: Path, cell: Cell, plans: list[MovePlan], settings: dict, 
 def _markdown(cell: Cell, rows, totals, summary) -> str:
     lines = [f"# {cell.name}: optimised cycle", "",
              f"Cycle time: **{summary['cycle_time_s']:.3f} s** optimal, {summary['manual_cycle_time_s']:.3f} s manual "
-             f"({summary['reduction_vs_manual_pct']:.2f} % shorter). The paper: 117.2 s optimal, 132.1 s manual (11.28 %).",
+             f"({summary['reduction_vs_manual_pct']:.2f} % shorter). The paper: {paper.cycle_comparison()}.",
              "", "Every trajectory was checked at every setpoint (limits and clearance) before it was reported, "
              "and `cobotplan verify` re-checked the written files from their positions: "
              + ("**passed**" if summary["verification"]["passed"] else "**FAILED** "
