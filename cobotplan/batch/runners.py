@@ -134,8 +134,6 @@ class LocalRunner:
             return
         import multiprocessing
 
-        from joblib import Parallel, delayed
-
         from joblib import Parallel
 
         manager = multiprocessing.Manager() if progress else None

@@ -23,14 +23,20 @@ def _vlim_at(knots, order, ctrl, u, lim, buf, b, ws):
 
 
 @njit(cache=True)
-def speed_and_vlim(knots, order, ctrl, u, lim, buf, b, ws):
-    """(|C'|, d|C'|/du, V_lim) at one parameter: what the Hermite arc-length rule and the envelope need."""
-    eval_ders_ws(knots, order, ctrl, u, 2, buf, b, ws)
-    d1, d2 = buf[1], buf[2]
+def _speed_terms(d):
+    """(|C'|, d|C'|/du) from rows C, C', C'' at one parameter."""
+    d1, d2 = d[1], d[2]
     speed = math.sqrt(d1[0] * d1[0] + d1[1] * d1[1] + d1[2] * d1[2])
     dspeed = (d1[0] * d2[0] + d1[1] * d2[1] + d1[2] * d2[2]) / speed if speed > 0.0 else 0.0
-    k = curvature(d1[0], d1[1], d1[2], d2[0], d2[1], d2[2])
-    return speed, dspeed, vlim(k, lim[0], lim[1], lim[2], lim[3], lim[4])
+    return speed, dspeed
+
+
+@njit(cache=True)
+def speed_and_vlim(knots, order, ctrl, u, lim, buf, b, ws):
+    """(|C'|, d|C'|/du, V_lim) at one parameter: what the Hermite arc-length rule and the envelope need."""
+    v = _vlim_at(knots, order, ctrl, u, lim, buf, b, ws)
+    speed, dspeed = _speed_terms(buf)
+    return speed, dspeed, v
 
 
 @njit(cache=True)
@@ -129,8 +135,7 @@ def sample_path(knots, order, ctrl, u_grid, g_spans, g_basis, gl_x, gl_w, lim,
     for i in range(m):
         d1 = ders[i, 1]
         d2 = ders[i, 2]
-        speed = math.sqrt(d1[0] * d1[0] + d1[1] * d1[1] + d1[2] * d1[2])
-        dspeed = (d1[0] * d2[0] + d1[1] * d2[1] + d1[2] * d2[2]) / speed if speed > 0.0 else 0.0
+        speed, dspeed = _speed_terms(ders[i])
         if i == 0:
             s_out[0] = 0.0
         else:

@@ -85,10 +85,8 @@ class Profile:
             dur = _scurve.segment_duration(v0, vp, v1, tc, a, lim.j_max)
             if vp >= lim.v_max * (1 - 1e-12):
                 binding = "v_max"
-            elif self.seg_cap[i] < lim.v_max and vp >= self.seg_cap[i] * (1 - 1e-12):
-                binding = "cap"
-            elif a < lim.a_max * (1 - 1e-12):
-                binding = "cap"  # a change spread over its cell: its pace is set by V_lim at the nodes
+            elif self.seg_cap[i] < lim.v_max and vp >= self.seg_cap[i] * (1 - 1e-12) or a < lim.a_max * (1 - 1e-12):
+                binding = "cap"  # capped by V_lim, or a change spread over its cell at V_lim's pace
             elif max(vp - v0, vp - v1) * lim.j_max >= lim.a_max**2:
                 binding = "a_max"
             else:
