@@ -11,11 +11,11 @@ from pathlib import Path
 
 import numpy as np
 
-from cobotplan.cell import load_cell
-from cobotplan.limits import Limits
+from cobotplan.model.cell import load_cell
+from cobotplan.profile.limits import Limits
 from cobotplan.optimize.abc import ABCSettings, abc_minimize
 from cobotplan.optimize.termination import Termination
-from cobotplan.optimize.problem import MoveProblem
+from cobotplan.planning.problem import MoveProblem
 from cobotplan.path.bspline import BSpline
 from cobotplan.profile import _scurve
 from cobotplan.profile.profiler import PathGrid, profile_path

@@ -5,7 +5,3 @@ try:
     __version__ = version("cobotplan")
 except PackageNotFoundError:  # running from a source tree that is not installed
     __version__ = "0+unknown"
-
-from cobotplan import _kernel_cache
-
-_kernel_cache.configure()  # before numba is first imported

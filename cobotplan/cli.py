@@ -30,14 +30,14 @@ def _root(version: bool = typer.Option(False, "--version", help="Print the versi
 
 
 def _fail_input(exc: InputError) -> None:
-    from cobotplan.render import err_console
+    from cobotplan.output.console import err_console
 
     err_console.print(f"error: {exc}", markup=False, highlight=False, soft_wrap=True)
     raise typer.Exit(EXIT_BAD_INPUT)
 
 
 def _limits(limits_file: Optional[Path], **flags):
-    from cobotplan.config.limits import LimitsConfig
+    from cobotplan.config.limits_schema import LimitsConfig
     from cobotplan.config.loading import load_yaml, validate
 
     base = validate(LimitsConfig, load_yaml(limits_file), str(limits_file)) if limits_file else LimitsConfig()
@@ -64,9 +64,9 @@ def profile(
 ):
     """Profile one path: the fastest jerk-limited motion along it."""
     try:
-        from cobotplan.io import table_csv, write_atomic
+        from cobotplan.output.files import table_csv, write_atomic
         from cobotplan.profile.setpoints import COLUMNS
-        from cobotplan.profile_job import path_from_csv, run_profile, summary
+        from cobotplan.jobs.profile import path_from_csv, run_profile, summary
 
         from cobotplan.profile.shapes import ProfileShape
 
@@ -82,13 +82,13 @@ def profile(
     if output:
         write_atomic(output, table_csv(COLUMNS, run.trajectory.table()))
     if plot:
-        from cobotplan.plots import plot_kinematics
+        from cobotplan.output.figures import plot_kinematics
 
         plot_kinematics({chosen.value: run.trajectory}, plot, profile=run.profile)
     if as_json:
         typer.echo(json.dumps(data, indent=2))
     else:
-        from cobotplan.render import profile_summary
+        from cobotplan.output.console import profile_summary
 
         profile_summary(data)
     raise typer.Exit(EXIT_OK if run.verification.ok else EXIT_FAILED)
@@ -155,8 +155,8 @@ def optimize(
 ):
     """Optimise every move of one or more cells; write trajectories, report and figures, then verify them."""
     try:
-        from cobotplan.cell import load_cell
-        from cobotplan.optimize_job import BatchOptions, optimise_cells
+        from cobotplan.model.cell import load_cell
+        from cobotplan.jobs.optimize import BatchOptions, optimise_cells
 
         loaded = [load_cell(f) for f in _cell_files(cells)]
         names = [c.name for c in loaded]
@@ -174,7 +174,7 @@ def optimize(
             outs = [out_dir] if len(loaded) == 1 else [out_dir / c.name for c in loaded]
         runner = _runner(backend, jobs, scheduler)
         options = BatchOptions(seed, iterations, selected, force, timing, figures)
-        from cobotplan.render import BatchProgress, summary_table
+        from cobotplan.output.console import BatchProgress, summary_table
 
         with BatchProgress(quiet=as_json) as view:
             runs = optimise_cells(list(zip(loaded, outs)), runner, options, view)
@@ -205,8 +205,8 @@ def compare(
 ):
     """Compare the optimal cycle with manual moves (and RRT*): Table 2 and Table 3 analogues."""
     try:
-        from cobotplan.cell import load_cell
-        from cobotplan.compare_job import CompareOptions, run_compare
+        from cobotplan.model.cell import load_cell
+        from cobotplan.jobs.compare import CompareOptions, run_compare
 
         cell = load_cell(cell_yaml)
         if rrt:
@@ -214,7 +214,7 @@ def compare(
         if shape_move is not None and shape_move not in {m.name for m in cell.moves}:
             raise InputError("--shape-move", shape_move, "no such move in the cell")
         from cobotplan.batch.runners import LocalRunner
-        from cobotplan.render import BatchProgress, compare_table
+        from cobotplan.output.console import BatchProgress, compare_table
 
         with BatchProgress(quiet=as_json) as view:
             summary = run_compare(cell, results or Path("results") / cell.name, LocalRunner(jobs),
@@ -236,8 +236,8 @@ def check(
 ):
     """Validate cells without optimising; show which straight moves and manual routes are blocked."""
     try:
-        from cobotplan.cell import load_cell
-        from cobotplan.check_job import check_cell
+        from cobotplan.model.cell import load_cell
+        from cobotplan.jobs.check import check_cell
 
         found = [check_cell(load_cell(f)) for f in _cell_files(cells)]
     except InputError as exc:
@@ -245,7 +245,7 @@ def check(
     if as_json:
         typer.echo(json.dumps(found if len(found) > 1 else found[0], indent=2))
     else:
-        from cobotplan.render import check_table
+        from cobotplan.output.console import check_table
 
         for f in found:
             check_table(f)
@@ -260,12 +260,12 @@ def verify(
 ):
     """Re-check written trajectories from their positions alone; exit 1 on any violation."""
     try:
-        from cobotplan.verify_job import verify_target
+        from cobotplan.jobs.verify import verify_target
 
         results = verify_target(target, cell_yaml, _limits(limits_file) if not cell_yaml else None)
     except InputError as exc:
         _fail_input(exc)
-    from cobotplan.render import verify_table
+    from cobotplan.output.console import verify_table
 
     verify_table(results)
     raise typer.Exit(EXIT_OK if all(r.ok for r in results.values()) else EXIT_FAILED)

@@ -3,7 +3,7 @@ import os
 import numpy as np
 import pytest
 
-from cobotplan.limits import Limits
+from cobotplan.profile.limits import Limits
 
 # Size of the seeded random suites: COBOTPLAN_SUITE_SIZE=100000 make test for a longer run.
 SUITE_SIZE = int(os.environ.get("COBOTPLAN_SUITE_SIZE", "10000"))

@@ -11,12 +11,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from cobotplan.cell import Move
+from cobotplan.model.cell import Move
 from cobotplan.path.bspline import BSpline
 from cobotplan.profile.profiler import profile_path
 from cobotplan.profile.setpoints import Trajectory, interpolate
 from cobotplan.profile.types import ProfilerSettings
-from cobotplan.verify import VerifyReport, verify_setpoints
+from cobotplan.verification.checks import VerifyReport, verify_setpoints
 
 CHECK_STEP_M = 2.5e-4
 REFINEMENTS = 6

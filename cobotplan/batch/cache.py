@@ -7,8 +7,8 @@ killed write are swept by the next run (io.sweep_temporaries).
 import pickle
 from pathlib import Path
 
-from cobotplan.io import write_atomic
-from cobotplan.planning import MovePlan
+from cobotplan.output.files import write_atomic
+from cobotplan.planning.plan import MovePlan
 
 
 class MoveCache:

@@ -15,7 +15,7 @@ from typing import Callable, Iterator, Protocol
 
 from cobotplan.batch.tasks import Task, run_task
 from cobotplan.errors import InputError
-from cobotplan.planning import MovePlan
+from cobotplan.planning.plan import MovePlan
 
 ProgressCallback = Callable[[str, str, int, int, float, bool], None]  # (label, stage, nit, total, best, ok)
 ATTEMPTS = 2
@@ -29,8 +29,6 @@ class Outcome:
 
 
 class Runner(Protocol):
-    name: str
-
     def run(self, tasks: list[Task], progress: ProgressCallback | None) -> Iterator[Outcome]: ...
 
 
@@ -124,7 +122,6 @@ class LocalRunner:
 
     def __init__(self, jobs: int):
         self.jobs = jobs
-        self.name = "serial" if jobs == 1 else f"loky ({jobs} jobs)"
 
     def run(self, tasks: list[Task], progress: ProgressCallback | None) -> Iterator[Outcome]:
         if self.jobs == 1:
@@ -152,7 +149,6 @@ class DaskRunner:
 
     def __init__(self, scheduler: str):
         self.scheduler = scheduler
-        self.name = f"dask ({scheduler})"
 
     def run(self, tasks: list[Task], progress: ProgressCallback | None) -> Iterator[Outcome]:
         from distributed import Client, Queue

@@ -8,9 +8,9 @@ import numpy as np
 
 from cobotplan import __version__
 from cobotplan._kernel_cache import source_digest
-from cobotplan.cell import Cell, Move
+from cobotplan.model.cell import Cell, Move
 from cobotplan.optimize.abc import ABCSettings
-from cobotplan.planning import MovePlan, PlanSettings, ProgressFn, plan_move
+from cobotplan.planning.plan import MovePlan, PlanSettings, ProgressFn, plan_move
 
 
 @dataclass(frozen=True)

@@ -2,10 +2,12 @@
 import math
 
 import numpy as np
-from numba import njit
+from cobotplan._jit import njit
 
-# Shape kinds (see geometry.shapes.ShapeKind).
-SPHERE, BOX, CYLINDER, REACH = 0, 1, 2, 3
+from cobotplan.geometry.kinds import ShapeKind
+
+SPHERE, BOX = int(ShapeKind.SPHERE), int(ShapeKind.BOX)
+CYLINDER, REACH = int(ShapeKind.CYLINDER), int(ShapeKind.REACH)
 
 
 @njit(cache=True)

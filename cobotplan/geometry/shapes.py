@@ -1,23 +1,18 @@
 """Keep-out shapes of a cell, packed for the compiled kernels."""
 from dataclasses import dataclass
-from enum import IntEnum
 
 import numpy as np
 
-from cobotplan.geometry import _sdf
+from cobotplan.geometry.kinds import Role, ShapeKind
+
+__all__ = ["KeepOuts", "Role", "Shape", "ShapeKind"]
 
 
-class ShapeKind(IntEnum):
-    SPHERE = _sdf.SPHERE
-    BOX = _sdf.BOX
-    CYLINDER = _sdf.CYLINDER   # vertical
-    REACH = _sdf.REACH         # the inside of the robot's reach sphere
+def _sdf():
+    """The compiled signed distances, loaded (with numba) on first use."""
+    from cobotplan.geometry import _sdf as kernels
 
-
-class Role(IntEnum):
-    OBSTACLE = 0
-    ROBOT = 1
-    SAFETY_AREA = 2
+    return kernels
 
 
 @dataclass(frozen=True)
@@ -32,7 +27,7 @@ class Shape:
         prm = np.zeros(6)
         prm[: len(self.params)] = self.params
         pts = np.atleast_2d(points)
-        return np.array([_sdf.signed_distance(int(self.kind), prm, *p) for p in pts])
+        return np.array([_sdf().signed_distance(int(self.kind), prm, *p) for p in pts])
 
 
 @dataclass(frozen=True)
@@ -50,13 +45,13 @@ class KeepOuts:
         object.__setattr__(self, "margins", np.array([s.margin for s in self.shapes], dtype=float))
 
     def violation(self, points: np.ndarray) -> float:
-        return float(_sdf.violation(np.ascontiguousarray(points, dtype=float), self.kinds, self.params, self.margins))
+        return float(_sdf().violation(np.ascontiguousarray(points, dtype=float), self.kinds, self.params, self.margins))
 
     def min_distances(self, points: np.ndarray) -> np.ndarray:
         """Per shape, the smallest signed distance to it over the points [m]."""
         if not self.shapes:
             return np.zeros(0)
-        return np.array(_sdf.min_distances(np.ascontiguousarray(points, dtype=float), self.kinds, self.params))
+        return np.array(_sdf().min_distances(np.ascontiguousarray(points, dtype=float), self.kinds, self.params))
 
     def clearance_report(self, points: np.ndarray) -> list[dict]:
         d = self.min_distances(points)

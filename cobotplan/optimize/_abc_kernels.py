@@ -1,5 +1,5 @@
 """Compiled bookkeeping of one ABC phase: Deb's rules over a batch of candidates."""
-from numba import njit
+from cobotplan._jit import njit
 
 
 @njit(cache=True)

@@ -5,7 +5,7 @@ last k knots repeat. Every function here is pure and allocation-light, because
 the optimiser calls them hundreds of thousands of times per move.
 """
 import numpy as np
-from numba import njit
+from cobotplan._jit import njit
 
 
 @njit(cache=True)

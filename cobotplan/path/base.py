@@ -4,7 +4,7 @@ from typing import Protocol
 import numpy as np
 
 
-class Path(Protocol):
+class GeometricPath(Protocol):
     """A geometric path C(u) in R^3 over `interval`."""
 
     @property

@@ -3,7 +3,7 @@ from functools import cached_property
 
 import numpy as np
 
-from cobotplan.path._kernels import clamped_uniform_knots, eval_many, grid_basis
+from cobotplan.path._kernels import clamped_uniform_knots, eval_many
 
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(8)
 _GL_X = 0.5 * (_GL_X + 1.0)
@@ -158,7 +158,3 @@ def span_grid(knots: np.ndarray, order: int, cells_per_span: int) -> np.ndarray:
     parts = [np.linspace(a, b, cells_per_span + 1)[:-1] for a, b in zip(distinct[:-1], distinct[1:])]
     return np.concatenate(parts + [distinct[-1:]])
 
-
-def grid_for(path: BSpline, u: np.ndarray, n_der: int):
-    """Spans and basis derivatives of `path`'s knot vector at parameters u."""
-    return grid_basis(path.knots, path.order, path.ctrl.shape[0], np.ascontiguousarray(u), n_der)

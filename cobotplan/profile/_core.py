@@ -1,6 +1,6 @@
 """Compiled path -> time: sampling, critical points and planning in one call (the hot path)."""
 import numpy as np
-from numba import njit
+from cobotplan._jit import njit
 
 from cobotplan.profile._plan import plan_profile
 from cobotplan.profile._sampling import sample_path

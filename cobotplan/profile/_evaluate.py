@@ -1,6 +1,6 @@
 """Compiled evaluation of a planned profile at given times."""
 import numpy as np
-from numba import njit
+from cobotplan._jit import njit
 
 from cobotplan.profile._scurve import segment_phases
 

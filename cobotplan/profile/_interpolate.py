@@ -10,7 +10,7 @@ removes the difference, so each setpoint lies at its commanded s to ~1e-12.
 import math
 
 import numpy as np
-from numba import njit
+from cobotplan._jit import njit
 
 from cobotplan.path._kernels import eval_ders_ws, workspace
 

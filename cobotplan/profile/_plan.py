@@ -5,13 +5,14 @@ critical-point plan (the paper's) wins where jerk binds, the grid plan where
 jerk is cheap and the profile should ride V_lim.
 """
 import numpy as np
-from numba import njit
+from cobotplan._jit import njit
 
 from cobotplan.profile import _grid_plan as grid
 from cobotplan.profile._planner import OK, plan_path, total_time
 
-# Plan kinds (see profile.types.Segmentation).
-CRITICAL_POINTS, GRID = 0, 1
+from cobotplan.profile.types import Segmentation
+
+CRITICAL_POINTS, GRID = int(Segmentation.CRITICAL_POINTS), int(Segmentation.GRID)
 
 
 @njit(cache=True)

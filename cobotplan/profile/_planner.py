@@ -14,7 +14,7 @@ Every correction only lowers velocities, so the loop converges; the round limit
 is a safety net reported through the status code.
 """
 import numpy as np
-from numba import njit
+from cobotplan._jit import njit
 
 from cobotplan.profile._scurve import (
     INFEASIBLE,
@@ -24,8 +24,10 @@ from cobotplan.profile._scurve import (
     segment_phases,
 )
 
-# Status codes (see profile.types.PlanStatus).
-OK, CORRECTED, ROUND_LIMIT, NODE_LIMIT = 0, 1, 2, 3
+from cobotplan.profile.types import PlanStatus
+
+OK, CORRECTED = int(PlanStatus.OK), int(PlanStatus.CORRECTED)
+ROUND_LIMIT, NODE_LIMIT = int(PlanStatus.ROUND_LIMIT), int(PlanStatus.NODE_LIMIT)
 CUSP = 1e-3     # a critical point this far below its neighbours is a stop, not a bowl
 
 

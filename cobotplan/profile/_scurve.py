@@ -7,7 +7,7 @@ Phase layout (7 durations, 7 jerks): +j, 0, -j | cruise | -j, 0, +j.
 """
 import math
 
-from numba import njit
+from cobotplan._jit import njit
 
 INFEASIBLE = -1.0
 

@@ -1,10 +1,12 @@
 """Compiled velocity limit along a path (NOTES.md Eq. 3) and its components."""
 import math
 
-from numba import njit
+from cobotplan._jit import njit
 
-# Component indices, in the order Eq. 3 lists them (see profile.types.VLimitComponent).
-V_MAX, CHORD, CENTRIPETAL_ACC, CENTRIPETAL_JERK = 0, 1, 2, 3
+from cobotplan.profile.types import VLimitComponent
+
+V_MAX, CHORD = int(VLimitComponent.V_MAX), int(VLimitComponent.CHORD)
+CENTRIPETAL_ACC, CENTRIPETAL_JERK = int(VLimitComponent.CENTRIPETAL_ACC), int(VLimitComponent.CENTRIPETAL_JERK)
 
 
 @njit(cache=True)

@@ -9,7 +9,7 @@ from functools import cached_property
 
 import numpy as np
 
-from cobotplan.limits import Limits
+from cobotplan.profile.limits import Limits
 from cobotplan.path.bspline import BSpline, span_grid
 from cobotplan.path._kernels import grid_basis
 from cobotplan.profile import _scurve

@@ -12,8 +12,8 @@ from enum import Enum
 
 import numpy as np
 
-from cobotplan.limits import Limits
-from cobotplan.path.base import Path
+from cobotplan.profile.limits import Limits
+from cobotplan.path.base import GeometricPath
 from cobotplan.profile._vlimit import CENTRIPETAL_ACC, CHORD, vlim_component
 from cobotplan.profile.setpoints import Trajectory, interpolate
 
@@ -34,7 +34,7 @@ def _caps(kappa: np.ndarray, lim: Limits) -> np.ndarray:
 CELL_M = 1e-4  # speed-cap samples every 0.1 mm (at least 4000 per path)
 
 
-def _table(path: Path, lim: Limits, cells: int):
+def _table(path: GeometricPath, lim: Limits, cells: int):
     s = np.linspace(0.0, path.length, cells + 1)
     u = path.parameter_at(s)
     cap = _caps(np.asarray(path.curvature(u)), lim)
@@ -43,7 +43,7 @@ def _table(path: Path, lim: Limits, cells: int):
     return s, u, cap
 
 
-def _setpoints(path: Path, s_grid, u_grid, t_grid, s_of_t, lim: Limits) -> Trajectory:
+def _setpoints(path: GeometricPath, s_grid, u_grid, t_grid, s_of_t, lim: Limits) -> Trajectory:
     """Setpoints at every period: s(t) from the shape, positions on the path at u(s)."""
     dt = lim.dt
     n = max(int(np.ceil(t_grid[-1] / dt - 1e-9)), 1)
@@ -59,11 +59,11 @@ def _setpoints(path: Path, s_grid, u_grid, t_grid, s_of_t, lim: Limits) -> Traje
     return Trajectory(t, xyz, s, v, a, j, u, 0.0, 0.0)
 
 
-def _cells(path: Path) -> int:
+def _cells(path: GeometricPath) -> int:
     return max(4000, int(np.ceil(path.length / CELL_M)))
 
 
-def rectangular(path: Path, lim: Limits, cells: int | None = None) -> Trajectory:
+def rectangular(path: GeometricPath, lim: Limits, cells: int | None = None) -> Trajectory:
     cells = cells or _cells(path)
     s, u, cap = _table(path, lim, cells)
     v_cell = np.minimum(cap[:-1], cap[1:])
@@ -71,7 +71,7 @@ def rectangular(path: Path, lim: Limits, cells: int | None = None) -> Trajectory
     return _setpoints(path, s, u, t_grid, lambda t: np.interp(t, t_grid, s), lim)
 
 
-def trapezoidal(path: Path, lim: Limits, cells: int | None = None) -> Trajectory:
+def trapezoidal(path: GeometricPath, lim: Limits, cells: int | None = None) -> Trajectory:
     cells = cells or _cells(path)
     s, u, cap = _table(path, lim, cells)
     ds = np.diff(s)
@@ -93,7 +93,7 @@ def trapezoidal(path: Path, lim: Limits, cells: int | None = None) -> Trajectory
     return _setpoints(path, s, u, t_grid, s_of_t, lim)
 
 
-def shaped_trajectory(path: Path, lim: Limits, shape: ProfileShape) -> Trajectory:
+def shaped_trajectory(path: GeometricPath, lim: Limits, shape: ProfileShape) -> Trajectory:
     if shape is ProfileShape.SCURVE:
         from cobotplan.profile.profiler import profile_path
 

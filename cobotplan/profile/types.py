@@ -1,15 +1,13 @@
-"""Typed codes and settings of the profiler."""
+"""Typed codes and settings of the profiler. Plain Python, no numba: the kernels take their values from here."""
 from dataclasses import dataclass
 from enum import IntEnum
 
-from cobotplan.profile import _plan, _planner, _vlimit
-
 
 class PlanStatus(IntEnum):
-    OK = _planner.OK                    # first plan already under V_lim everywhere
-    CORRECTED = _planner.CORRECTED      # the dense check lowered the profile where it exceeded V_lim
-    ROUND_LIMIT = _planner.ROUND_LIMIT  # corrections did not converge: may exceed V_lim
-    NODE_LIMIT = _planner.NODE_LIMIT    # too many nodes: may exceed V_lim
+    OK = 0            # first plan already under V_lim everywhere
+    CORRECTED = 1     # the dense check lowered the profile where it exceeded V_lim
+    ROUND_LIMIT = 2   # corrections did not converge: may exceed V_lim
+    NODE_LIMIT = 3    # too many nodes: may exceed V_lim
 
     @property
     def trusted(self) -> bool:
@@ -17,15 +15,43 @@ class PlanStatus(IntEnum):
 
 
 class Segmentation(IntEnum):
-    CRITICAL_POINTS = _plan.CRITICAL_POINTS  # the paper's: S-curves between critical points
-    GRID = _plan.GRID                        # a node per sample: rides V_lim where jerk is cheap
+    CRITICAL_POINTS = 0  # the paper's: S-curves between critical points
+    GRID = 1             # a node per sample: rides V_lim where jerk is cheap
 
 
 class VLimitComponent(IntEnum):
-    V_MAX = _vlimit.V_MAX
-    CHORD = _vlimit.CHORD
-    CENTRIPETAL_ACC = _vlimit.CENTRIPETAL_ACC
-    CENTRIPETAL_JERK = _vlimit.CENTRIPETAL_JERK
+    """The components of V_lim, in the order Eq. 3 lists them."""
+
+    V_MAX = 0
+    CHORD = 1
+    CENTRIPETAL_ACC = 2
+    CENTRIPETAL_JERK = 3
+
+
+class Phase(IntEnum):
+    """The seven phases of an S-curve segment: rise v0 -> vp, cruise at vp, fall vp -> v1."""
+
+    RISE_JERK_UP = 0
+    RISE_PLATEAU = 1
+    RISE_JERK_DOWN = 2   # the rise's end: at the peak speed
+    CRUISE = 3
+    FALL_JERK_UP = 4     # the fall's start: still at the peak speed
+    FALL_PLATEAU = 5
+    FALL_JERK_DOWN = 6
+    NONE = -1            # no phase (a segment that never exceeds its envelope)
+
+
+class SegmentBinding(IntEnum):
+    """The limit that shapes a segment (profile --json `binding`)."""
+
+    V_MAX = 0   # cruises at v_max
+    CAP = 1     # cruises at a V_lim cap below v_max
+    A_MAX = 2   # its changes reach a_max
+    J_MAX = 3   # too short for a plateau: jerk limits it
+
+    @property
+    def label(self) -> str:
+        return self.name.lower()
 
 
 @dataclass(frozen=True)

@@ -69,7 +69,7 @@ class Recorder:
 
 
 def _options():
-    from cobotplan.optimize_job import BatchOptions
+    from cobotplan.jobs.optimize import BatchOptions
 
     return BatchOptions(seed=11, iterations=1500, moves=("A1-2", "A2-3", "A6-7", "B4-5", "B6-7"), timing=False,
                         figures=False)
@@ -77,8 +77,8 @@ def _options():
 
 def test_progress_arrives_from_the_workers(cluster, tmp_path):
     from cobotplan.batch.runners import DaskRunner
-    from cobotplan.cell import load_cell
-    from cobotplan.optimize_job import optimise_cells
+    from cobotplan.model.cell import load_cell
+    from cobotplan.jobs.optimize import optimise_cells
 
     view = Recorder()
     runs = optimise_cells([(load_cell("configs/paper_cell.yaml"), tmp_path)], DaskRunner(cluster.scheduler_address),
@@ -90,8 +90,8 @@ def test_progress_arrives_from_the_workers(cluster, tmp_path):
 
 def test_a_worker_killed_mid_move_loses_nothing(cluster, batch_runs, tmp_path):
     from cobotplan.batch.runners import DaskRunner
-    from cobotplan.cell import load_cell
-    from cobotplan.optimize_job import optimise_cells
+    from cobotplan.model.cell import load_cell
+    from cobotplan.jobs.optimize import optimise_cells
 
     client = distributed.Client(cluster.scheduler_address)
     pids = list(client.run(os.getpid).values())

@@ -79,8 +79,8 @@ def _children(pid: int) -> list[int]:
 def test_a_local_worker_killed_mid_move_loses_nothing(batch_runs, tmp_path):
     """loky: the batch call breaks, finished moves are kept, the rest run again: same results."""
     from cobotplan.batch.runners import LocalRunner
-    from cobotplan.cell import load_cell
-    from cobotplan.optimize_job import BatchOptions, optimise_cells
+    from cobotplan.model.cell import load_cell
+    from cobotplan.jobs.optimize import BatchOptions, optimise_cells
 
     killed = []
 

@@ -1,6 +1,6 @@
 """Cache keys: the same inputs give the same key; other code or another seed never does."""
 from cobotplan.batch import tasks
-from cobotplan.cell import load_cell
+from cobotplan.model.cell import load_cell
 
 CELL = load_cell("configs/paper_cell.yaml")
 

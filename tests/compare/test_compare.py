@@ -7,10 +7,10 @@ import pytest
 import yaml
 from typer.testing import CliRunner
 
-from cobotplan.cell import load_cell
+from cobotplan.model.cell import load_cell
 from cobotplan.cli import app
-from cobotplan.io import read_table
-from cobotplan.verify import verify_setpoints
+from cobotplan.output.files import read_table
+from cobotplan.verification.checks import verify_setpoints
 
 
 @pytest.fixture(scope="module")

@@ -5,9 +5,9 @@ import pytest
 import yaml
 from typer.testing import CliRunner
 
-from cobotplan.cell import build_cell, load_cell
+from cobotplan.model.cell import build_cell, load_cell
 from cobotplan.cli import app
-from cobotplan.config.cell import CellConfig
+from cobotplan.config.cell_schema import CellConfig
 from cobotplan.errors import InputError
 
 PAPER = "configs/paper_cell.yaml"

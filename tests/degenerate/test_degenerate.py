@@ -8,7 +8,7 @@ import yaml
 from typer.testing import CliRunner
 
 from cobotplan.cli import app
-from cobotplan.io import read_table
+from cobotplan.output.files import read_table
 
 CASES = yaml.safe_load((Path(__file__).parent / "cases.yaml").read_text())
 

@@ -5,10 +5,10 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from cobotplan.cell import load_cell
+from cobotplan.model.cell import load_cell
 from cobotplan.cli import app
-from cobotplan.io import read_table
-from cobotplan.verify import verify_setpoints
+from cobotplan.output.files import read_table
+from cobotplan.verification.checks import verify_setpoints
 from support import BATCH_MOVES
 
 STRAIGHT_TIME = {"A1-2": 6.268}

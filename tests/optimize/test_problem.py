@@ -2,8 +2,8 @@
 import numpy as np
 import pytest
 
-from cobotplan.cell import load_cell
-from cobotplan.optimize.problem import MoveProblem
+from cobotplan.model.cell import load_cell
+from cobotplan.planning.problem import MoveProblem
 
 CELL = load_cell("configs/paper_cell.yaml")
 

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from cobotplan.limits import Limits
+from cobotplan.profile.limits import Limits
 from cobotplan.path.bspline import BSpline
 from cobotplan.profile import _grid_plan as grid
 from cobotplan.profile._scurve import segment_phases

@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from cobotplan.limits import Limits
+from cobotplan.profile.limits import Limits
 from cobotplan.path.bspline import BSpline
 from cobotplan.profile._vlimit import vlim
 from cobotplan.profile.profiler import profile_path
@@ -79,7 +79,7 @@ def test_grid_plan_wins_where_jerk_is_cheap(rng):
 
 @pytest.mark.parametrize("j_max", [0.15, 1000.0])
 def test_written_setpoints_respect_limits_by_finite_differences(rng, j_max):
-    """Independent of cobotplan.verify: plain differences of the positions, 2 % slack."""
+    """Independent of cobotplan.verification.checks: plain differences of the positions, 2 % slack."""
     lim = PAPER.replace(j_max=j_max)
     for path in curved_paths(rng, 4):
         traj = interpolate(path, profile_path(path, lim))

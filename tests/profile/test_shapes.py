@@ -4,10 +4,10 @@ import pytest
 from typer.testing import CliRunner
 
 from cobotplan.cli import app
-from cobotplan.limits import Limits
+from cobotplan.profile.limits import Limits
 from cobotplan.path.bspline import BSpline
 from cobotplan.profile.shapes import ProfileShape, honoured_limits, motion_indicators, shaped_trajectory
-from cobotplan.verify import verify_setpoints
+from cobotplan.verification.checks import verify_setpoints
 
 LIM = Limits()
 CURVED = BSpline.through(np.array([[0, 0, 0], [0.2, 0.1, 0], [0.4, 0, 0.1]], dtype=float))

@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from cobotplan.geometry.shapes import KeepOuts
-from cobotplan.limits import Limits
+from cobotplan.profile.limits import Limits
 
 
 @dataclass(frozen=True)

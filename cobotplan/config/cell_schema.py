@@ -6,7 +6,7 @@ from typing import Annotated, Literal, Union
 
 from pydantic import BaseModel, ConfigDict, Field
 
-from cobotplan.config.limits import LimitsConfig, LimitsOverride
+from cobotplan.config.limits_schema import LimitsConfig, LimitsOverride
 
 Vec3 = tuple[float, float, float]
 Finite = Annotated[float, Field(allow_inf_nan=False)]

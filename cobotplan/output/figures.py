@@ -3,7 +3,7 @@ from pathlib import Path
 
 import numpy as np
 
-from cobotplan.io import write_atomic
+from cobotplan.output.files import write_atomic
 
 
 def _pyplot():

@@ -6,11 +6,11 @@ from pathlib import Path
 
 import numpy as np
 
-from cobotplan.config.cell import BoxConfig, CellConfig, CylinderConfig, SphereConfig
+from cobotplan.config.cell_schema import BoxConfig, CellConfig, CylinderConfig, SphereConfig
 from cobotplan.config.loading import load_yaml, validate
 from cobotplan.errors import InputError
 from cobotplan.geometry.shapes import KeepOuts, Role, Shape, ShapeKind
-from cobotplan.limits import Limits
+from cobotplan.profile.limits import Limits
 
 
 @dataclass(frozen=True)

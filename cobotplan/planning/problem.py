@@ -3,12 +3,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from cobotplan.cell import Move
+from cobotplan.model.cell import Move
 from cobotplan.path._kernels import clamped_uniform_knots, grid_basis
 from cobotplan.path.bspline import BSpline
 from cobotplan.profile.profiler import PathGrid
 from cobotplan.profile.types import ProfilerSettings
-from cobotplan.optimize._objective import evaluate_batch
+from cobotplan.planning._objective import evaluate_batch
 
 
 @dataclass(frozen=True)
@@ -34,7 +34,6 @@ class MoveProblem:
         self.c_spans, self.c_basis = grid_basis(knots, order, n_ctrl, u_check, 0)
         self.limits_array = move.limits.as_array()
         self.conservative = conservative  # inflate margins by half the largest check-point gap
-        self.nfev = 0
 
     def densified(self, check_points: int) -> "MoveProblem":
         """The same problem with more check points and the conservative (Lipschitz) clearance test."""
@@ -49,7 +48,6 @@ class MoveProblem:
 
     def evaluate(self, X: np.ndarray) -> Evaluation:
         X = np.ascontiguousarray(np.atleast_2d(X), dtype=float)
-        self.nfev += X.shape[0]
         ko = self.move.keepouts
         t, v = evaluate_batch(X, self.move.start, self.move.end, self.c_spans, self.c_basis, ko.kinds, ko.params,
                               ko.margins, self.conservative, *self.grid.kernel_args, self.limits_array,

@@ -11,11 +11,11 @@ from typing import Protocol
 from cobotplan.batch.cache import MoveCache
 from cobotplan.batch.runners import Runner
 from cobotplan.batch.tasks import Task, tasks_for
-from cobotplan.cell import Cell
-from cobotplan.io import sweep_temporaries
-from cobotplan.planning import MovePlan, failed_plan
-from cobotplan.report import write_move_files, write_reports
-from cobotplan.verify_job import verify_files
+from cobotplan.model.cell import Cell
+from cobotplan.output.files import sweep_temporaries
+from cobotplan.planning.plan import MovePlan, failed_plan
+from cobotplan.output.report import write_move_files, write_reports
+from cobotplan.jobs.verify import verify_files
 
 
 @dataclass(frozen=True)

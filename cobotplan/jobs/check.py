@@ -1,7 +1,7 @@
 """`cobotplan check`: validate cells without optimising, and say what each move faces."""
 import numpy as np
 
-from cobotplan.cell import Cell
+from cobotplan.model.cell import Cell
 
 SAMPLES_PER_M = 20_000  # 0.05 mm between samples: finer than any clearance margin
 

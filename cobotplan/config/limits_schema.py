@@ -1,7 +1,7 @@
 """The limits block (shared by `profile --limits` and the cell config)."""
 from pydantic import BaseModel, ConfigDict, Field
 
-from cobotplan.limits import Limits
+from cobotplan.profile.limits import Limits
 
 _PAPER = Limits()
 

@@ -2,7 +2,7 @@
 from rich.console import Console
 from rich.table import Table
 
-from cobotplan import paper
+from cobotplan.output import paper
 
 console = Console(stderr=False)
 err_console = Console(stderr=True)
@@ -145,7 +145,7 @@ def compare_table(summary: dict) -> None:
     c = Table(title="cycle")
     for col in ("method", "cycle [s]", "optimal shorter by", "the paper's cycle [s]", "the paper's reduction"):
         c.add_column(col)
-    from cobotplan import paper
+    from cobotplan.output import paper
 
     for m in summary["methods"]:
         red = summary["reduction_pct"].get(m)

@@ -4,9 +4,9 @@ from pathlib import Path
 import numpy as np
 
 from cobotplan.errors import InputError
-from cobotplan.io import read_table
-from cobotplan.limits import Limits
-from cobotplan.verify import VerifyReport, verify_setpoints
+from cobotplan.output.files import read_table
+from cobotplan.profile.limits import Limits
+from cobotplan.verification.checks import VerifyReport, verify_setpoints
 
 
 def trajectory_files(target: Path) -> list[Path]:
@@ -43,7 +43,7 @@ def verify_target(target: Path, cell_yaml: Path | None, limits: Limits | None) -
         raise InputError(str(target), str(target), "no trajectory CSV found")
     cell = None
     if cell_yaml is not None:
-        from cobotplan.cell import load_cell
+        from cobotplan.model.cell import load_cell
 
         cell = load_cell(cell_yaml)
     return verify_files(files, cell, limits)

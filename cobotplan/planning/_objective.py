@@ -2,7 +2,7 @@
 import math
 
 import numpy as np
-from numba import njit
+from cobotplan._jit import njit
 
 from cobotplan.geometry._sdf import violation
 from cobotplan.path._kernels import eval_grid

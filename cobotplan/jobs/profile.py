@@ -5,13 +5,13 @@ from pathlib import Path
 import numpy as np
 
 from cobotplan.errors import InputError
-from cobotplan.io import read_points
-from cobotplan.limits import Limits
+from cobotplan.output.files import read_points
+from cobotplan.profile.limits import Limits
 from cobotplan.path.bspline import BSpline
 from cobotplan.profile.profiler import Profile, profile_path
 from cobotplan.profile.setpoints import Trajectory, interpolate
 from cobotplan.profile.shapes import ProfileShape, honoured_limits, shaped_trajectory
-from cobotplan.verify import VerifyReport, verify_setpoints
+from cobotplan.verification.checks import VerifyReport, verify_setpoints
 
 
 MAX_COORDINATE_M = 100.0

@@ -4,12 +4,13 @@ from pathlib import Path
 
 import numpy as np
 
-from cobotplan import __version__, paper
-from cobotplan.cell import Cell
-from cobotplan.io import table_csv, write_atomic, write_json
-from cobotplan.planning import MovePlan
+from cobotplan import __version__
+from cobotplan.output import paper
+from cobotplan.model.cell import Cell
+from cobotplan.output.files import table_csv, write_atomic, write_json
+from cobotplan.planning.plan import MovePlan
 from cobotplan.profile.setpoints import COLUMNS
-from cobotplan.quality import path_length, smoothness_deg
+from cobotplan.output.quality import path_length, smoothness_deg
 
 REPORT_COLUMNS = ("move", "method", "time_s", "length_m", "smoothness_deg", "min_clearance_m", "evaluations", "wall_s")
 PAPER_CYCLE_S = paper.CYCLE_S
@@ -132,7 +133,7 @@ def write_reports(out: Path, cell: Cell, plans: list[MovePlan], settings: dict, 
     write_json(out / "summary.json", summary)
     write_atomic(out / "report.md", _markdown(cell, rows, totals, summary))
     if figures:
-        from cobotplan.plots import plot_cell, plot_kinematics
+        from cobotplan.output.figures import plot_cell, plot_kinematics
 
         paths = {f"{p.move}": p.trajectory.xyz[::50] for p in plans if p.trajectory is not None}
         plot_cell(cell, paths, out / "figures" / "cell.png", title=f"{cell.name}: optimal paths")

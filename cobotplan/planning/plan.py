@@ -9,14 +9,14 @@ from typing import Callable
 import numpy as np
 
 from cobotplan.baselines.manual import manual_trajectory
-from cobotplan.cell import Move
+from cobotplan.model.cell import Move
 from cobotplan.optimize.abc import ABCSettings, abc_minimize
 from cobotplan.optimize.neldermead import refine
-from cobotplan.optimize.problem import MoveProblem
+from cobotplan.planning.problem import MoveProblem
 from cobotplan.optimize.result import Status, deb_better
 from cobotplan.optimize.termination import Termination
 from cobotplan.profile.setpoints import Trajectory, interpolate
-from cobotplan.verify import VerifyReport, verify_setpoints
+from cobotplan.verification.checks import VerifyReport, verify_setpoints
 
 
 @dataclass(frozen=True)

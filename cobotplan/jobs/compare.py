@@ -10,17 +10,17 @@ from pathlib import Path
 
 import numpy as np
 
-from cobotplan import paper
+from cobotplan.output import paper
 from cobotplan.baselines.fit import BaselineRun, baseline_run
 from cobotplan.baselines.rrt import RRTQuery, RRTSettings, plan_all
-from cobotplan.cell import Cell
-from cobotplan.io import table_csv, write_atomic, write_json
-from cobotplan.optimize_job import BatchOptions, optimise_cells
+from cobotplan.model.cell import Cell
+from cobotplan.output.files import table_csv, write_atomic, write_json
+from cobotplan.jobs.optimize import BatchOptions, optimise_cells
 from cobotplan.profile.setpoints import COLUMNS
 from cobotplan.profile.shapes import ProfileShape, motion_indicators, shaped_trajectory
-from cobotplan.quality import path_length, smoothness_deg
-from cobotplan.report import fmt_value, manual_outcome, method_row, sequence_totals, trajectory_file
-from cobotplan.verify_job import verify_files
+from cobotplan.output.quality import path_length, smoothness_deg
+from cobotplan.output.report import fmt_value, manual_outcome, method_row, sequence_totals, trajectory_file
+from cobotplan.jobs.verify import verify_files
 
 METHODS = ("optimal", "manual", "rrtstar", "rrtstar+shortcut")
 COMPARE_COLUMNS = ("move", "method", "time_s", "length_m", "smoothness_deg", "min_clearance_m", "evaluations",
@@ -193,7 +193,7 @@ def _markdown(cell: Cell, rows, summary) -> str:
 
 
 def _figures(cell: Cell, fig_dir: Path, trajectories: dict) -> None:
-    from cobotplan.plots import plot_cell, plot_kinematics
+    from cobotplan.output.figures import plot_cell, plot_kinematics
 
     for move in [m.name for m in cell.moves]:
         per = {meth: tr for (meth, mv), tr in trajectories.items() if mv == move and tr is not None}

@@ -1,0 +1,15 @@
+"""Kinds and roles of keep-out shapes. Plain enums, no numba: the kernels take their values from here."""
+from enum import IntEnum
+
+
+class ShapeKind(IntEnum):
+    SPHERE = 0
+    BOX = 1
+    CYLINDER = 2   # vertical
+    REACH = 3      # the inside of the robot's reach sphere
+
+
+class Role(IntEnum):
+    OBSTACLE = 0
+    ROBOT = 1
+    SAFETY_AREA = 2

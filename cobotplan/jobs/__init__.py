@@ -1,0 +1,1 @@
+"""What the CLI runs: optimize, compare, check, verify, profile. Jobs compute and write; they never print."""

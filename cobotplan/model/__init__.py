@@ -1,0 +1,1 @@
+"""The checked cell, its moves and their limits: plain data the core receives."""

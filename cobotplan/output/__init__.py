@@ -1,0 +1,1 @@
+"""Files (atomic writes), reports, figures, console rendering and quality indicators."""

@@ -1,0 +1,1 @@
+"""One move as a problem and its stages: seed, search, densify, fall back."""

@@ -1,0 +1,1 @@
+"""The independent setpoint checker: every trajectory is judged from its positions alone."""
