@@ -38,11 +38,8 @@ def _fail_input(exc: InputError) -> None:
 
 def _limits(limits_file: Optional[Path], **flags):
     from cobotplan.config.limits_schema import LimitsConfig
-    from cobotplan.config.loading import load_yaml, validate
 
-    base = validate(LimitsConfig, load_yaml(limits_file), str(limits_file)) if limits_file else LimitsConfig()
-    merged = base.model_dump() | {k: v for k, v in flags.items() if v is not None}
-    return validate(LimitsConfig, merged, "limits").to_limits()
+    return LimitsConfig.resolve(limits_file, **flags)
 
 
 @app.command()
@@ -99,17 +96,9 @@ class Backend(str, Enum):
     dask = "dask"
 
 
-def _cell_files(paths: list[Path]) -> list[Path]:
-    files = []
-    for p in paths:
-        if p.is_dir():
-            found = sorted(list(p.glob("*.yaml")) + list(p.glob("*.yml")))
-            if not found:
-                raise InputError("CELL", str(p), "directory holds no *.yaml cell")
-            files += found
-        else:
-            files.append(p)
-    return files
+def _names(text: Optional[str]) -> Optional[tuple[str, ...]]:
+    """A comma-separated list, as typed."""
+    return tuple(m.strip() for m in text.split(",") if m.strip()) if text else None
 
 
 def _require(module: str, extra: str, option: str) -> None:
@@ -155,33 +144,20 @@ def optimize(
 ):
     """Optimise every move of one or more cells; write trajectories, report and figures, then verify them."""
     try:
-        from cobotplan.model.cell import load_cell
-        from cobotplan.jobs.optimize import BatchOptions, optimise_cells
-
-        loaded = [load_cell(f) for f in _cell_files(cells)]
-        names = [c.name for c in loaded]
-        for name in names:
-            if names.count(name) > 1:
-                raise InputError("name", name, "two cells in one batch share this name")
-        selected = tuple(m.strip() for m in moves.split(",") if m.strip()) if moves else None
-        known = {m.name for c in loaded for m in c.moves}
-        for name in selected or ():
-            if name not in known:
-                raise InputError("--moves", name, f"no such move (the cell has {', '.join(sorted(known))})")
-        if out_dir is None:
-            outs = [Path("results") / c.name for c in loaded]
-        else:
-            outs = [out_dir] if len(loaded) == 1 else [out_dir / c.name for c in loaded]
-        runner = _runner(backend, jobs, scheduler)
-        options = BatchOptions(seed, iterations, selected, force, timing, figures)
+        from cobotplan.jobs.optimize import BatchOptions, load_batch, optimise_cells
         from cobotplan.output.console import BatchProgress, summary_table
 
+        selected = _names(moves)
+        batch = load_batch(cells, out_dir, selected)
+        runner = _runner(backend, jobs, scheduler)
+        options = BatchOptions(seed=seed, iterations=iterations, moves=selected, force=force, timing=timing,
+                               figures=figures)
         with BatchProgress(quiet=as_json) as view:
-            runs = optimise_cells(list(zip(loaded, outs)), runner, options, view)
+            runs = optimise_cells(batch, runner, options, view)
     except InputError as exc:
         _fail_input(exc)
     if as_json:
-        data = runs[0].summary if len(runs) == 1 else {r.cell.name: r.summary for r in runs}
+        data = runs[0].summary.to_json() if len(runs) == 1 else {r.cell.name: r.summary.to_json() for r in runs}
         typer.echo(json.dumps(data, indent=2))
     else:
         for r in runs:
@@ -211,22 +187,20 @@ def compare(
         cell = load_cell(cell_yaml)
         if rrt:
             _require("ompl", "rrt", "--rrt")
-        if shape_move is not None and shape_move not in {m.name for m in cell.moves}:
-            raise InputError("--shape-move", shape_move, "no such move in the cell")
         from cobotplan.batch.runners import LocalRunner
         from cobotplan.output.console import BatchProgress, compare_table
 
         with BatchProgress(quiet=as_json) as view:
-            summary = run_compare(cell, results or Path("results") / cell.name, LocalRunner(jobs),
-                                  CompareOptions(rrt, jobs, figures, timing, shape_move), view)
+            run = run_compare(cell, results or Path("results") / cell.name, LocalRunner(jobs),
+                              CompareOptions(rrt=rrt, jobs=jobs, figures=figures, timing=timing,
+                                             shape_move=shape_move), view)
     except InputError as exc:
         _fail_input(exc)
     if as_json:
-        typer.echo(json.dumps({k: v for k, v in summary.items() if k != "rows"}, indent=2))
+        typer.echo(json.dumps(run.summary.to_json(), indent=2))
     else:
-        compare_table(summary)
-    ok = summary["all_feasible"]["optimal"] and summary["verification"]["passed"]
-    raise typer.Exit(EXIT_OK if ok else EXIT_FAILED)
+        compare_table(run)
+    raise typer.Exit(EXIT_OK if run.ok else EXIT_FAILED)
 
 
 @app.command()
@@ -236,10 +210,11 @@ def check(
 ):
     """Validate cells without optimising; show which straight moves and manual routes are blocked."""
     try:
-        from cobotplan.model.cell import load_cell
+        from cobotplan.config.loading import cell_files
         from cobotplan.jobs.check import check_cell
+        from cobotplan.model.cell import load_cell
 
-        found = [check_cell(load_cell(f)) for f in _cell_files(cells)]
+        found = [check_cell(load_cell(f)) for f in cell_files(cells)]
     except InputError as exc:
         _fail_input(exc)
     if as_json:
@@ -268,7 +243,7 @@ def verify(
     from cobotplan.output.console import verify_table
 
     verify_table(results)
-    raise typer.Exit(EXIT_OK if all(r.ok for r in results.values()) else EXIT_FAILED)
+    raise typer.Exit(EXIT_OK if all(r.ok for r in results) else EXIT_FAILED)
 
 
 def main() -> None:

@@ -10,14 +10,13 @@ OMPL seeds one process-wide generator once, before its first use, so each
 planning query runs in a fresh process: the same seed then gives the same path
 whatever else ran before.
 """
-import os
 import time
 from dataclasses import dataclass
 
 import numpy as np
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class RRTSettings:
     iterations: int = 20_000      # RRT* iterations per move
     range_m: float = 0.05         # longest tree edge [m]
@@ -112,16 +111,8 @@ def plan(query: RRTQuery) -> RRTResult:
                      time.perf_counter() - t0)
 
 
-def _quiet() -> None:
-    """Planning processes write nothing to the terminal (OMPL's bindings report at exit)."""
-    devnull = os.open(os.devnull, os.O_WRONLY)
-    os.dup2(devnull, 2)
-
-
 def plan_all(queries: list[RRTQuery], jobs: int):
     """Each query in its own fresh process, `jobs` at a time; yields RRTResults as they finish."""
-    import multiprocessing
+    from cobotplan.batch.runners import fresh_process_map
 
-    ctx = multiprocessing.get_context("spawn")
-    with ctx.Pool(processes=max(1, min(jobs, len(queries) or 1)), initializer=_quiet, maxtasksperchild=1) as pool:
-        yield from pool.imap_unordered(plan, queries)
+    yield from fresh_process_map(plan, queries, jobs)

@@ -15,9 +15,9 @@ from typing import Callable, Iterator, Protocol
 
 from cobotplan.batch.tasks import Task, run_task
 from cobotplan.errors import InputError
-from cobotplan.planning.plan import MovePlan
+from cobotplan.planning.plan import MovePlan, ProgressFn
 
-ProgressCallback = Callable[[str, str, int, int, float, bool], None]  # (label, stage, nit, total, best, ok)
+ProgressCallback = ProgressFn  # the same message, with the task's label in place of the move's name
 ATTEMPTS = 2
 
 
@@ -163,3 +163,23 @@ class DaskRunner:
             drain = _Drain(lambda: queue.get(batch=True), progress) if queue is not None else None
             yield from _joblib_batches(tasks, lambda: Parallel(n_jobs=-1, return_as="generator_unordered"),
                                        queue, drain)
+
+
+def _quiet() -> None:
+    """Worker processes write nothing to the terminal (OMPL's bindings report at exit)."""
+    import os
+
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, 2)
+
+
+def fresh_process_map(fn: Callable, items: list, jobs: int) -> Iterator:
+    """fn over items, each call in a fresh spawned process (`jobs` at a time), results as they finish.
+
+    For libraries with process-wide state seeded once (OMPL's generator): a fresh process per call
+    makes the same input give the same result whatever ran before."""
+    import multiprocessing
+
+    ctx = multiprocessing.get_context("spawn")
+    with ctx.Pool(processes=max(1, min(jobs, len(items) or 1)), initializer=_quiet, maxtasksperchild=1) as pool:
+        yield from pool.imap_unordered(fn, items)

@@ -31,9 +31,12 @@ def plan_settings(cell: Cell, iterations: int | None = None) -> PlanSettings:
     o, sp = cell.config.optimizer, cell.config.spline
     fn = o.colony_size // 2
     iterations = iterations or o.iterations
-    return PlanSettings(sp.control_points, sp.order, cell.config.check_points, iterations,
-                        ABCSettings(fn, o.modification_rate, o.limit, o.scout_period), o.restarts,
-                        o.nelder_mead_evaluations, densify_iterations=max(iterations // 10, 1))
+    return PlanSettings(n_ctrl=sp.control_points, order=sp.order, check_points=cell.config.check_points,
+                        iterations=iterations,
+                        abc=ABCSettings(food_sources=fn, modification_rate=o.modification_rate, limit=o.limit,
+                                        scout_period=o.scout_period),
+                        restarts=o.restarts, nelder_mead_evaluations=o.nelder_mead_evaluations,
+                        densify_iterations=max(iterations // 10, 1))
 
 
 def _key(cell: Cell, move: Move, settings: PlanSettings, seed: np.random.SeedSequence) -> str:

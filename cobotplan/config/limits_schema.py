@@ -1,4 +1,6 @@
 """The limits block (shared by `profile --limits` and the cell config)."""
+from pathlib import Path
+
 from pydantic import BaseModel, ConfigDict, Field
 
 from cobotplan.profile.limits import Limits
@@ -26,6 +28,15 @@ class LimitsConfig(BaseModel):
 
     def to_limits(self) -> Limits:
         return Limits(**self.model_dump())
+
+    @classmethod
+    def resolve(cls, limits_file: Path | None = None, **flags: float | None) -> Limits:
+        """The limits of a file (or the paper's), with the flags that are given on top."""
+        from cobotplan.config.loading import load_yaml, validate
+
+        base = validate(cls, load_yaml(limits_file), str(limits_file)) if limits_file else cls()
+        merged = base.model_dump() | {k: v for k, v in flags.items() if v is not None}
+        return validate(cls, merged, "limits").to_limits()
 
 
 class LimitsOverride(BaseModel):

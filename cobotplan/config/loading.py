@@ -60,3 +60,17 @@ def validate(model: type[BaseModel], data: dict, source: str):
         if err["type"] == "extra_forbidden":
             msg = "unknown key"
         raise InputError(f"{source}: {loc}", err.get("input"), msg) from None
+
+
+def cell_files(paths: list[Path]) -> list[Path]:
+    """Cell configs named directly, or every *.yaml / *.yml in a named directory."""
+    files = []
+    for p in map(Path, paths):
+        if p.is_dir():
+            found = sorted(list(p.glob("*.yaml")) + list(p.glob("*.yml")))
+            if not found:
+                raise InputError("CELL", str(p), "directory holds no *.yaml cell")
+            files += found
+        else:
+            files.append(p)
+    return files

@@ -11,14 +11,17 @@ from typing import Protocol
 from cobotplan.batch.cache import MoveCache
 from cobotplan.batch.runners import Runner
 from cobotplan.batch.tasks import Task, tasks_for
-from cobotplan.model.cell import Cell
+from cobotplan.config.loading import cell_files
+from cobotplan.errors import InputError
+from cobotplan.model.cell import Cell, load_cell
 from cobotplan.output.files import sweep_temporaries
 from cobotplan.planning.plan import MovePlan, failed_plan
 from cobotplan.output.report import write_move_files, write_reports
+from cobotplan.output.summary import CellSummary, RunSettings
 from cobotplan.jobs.verify import verify_files
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class BatchOptions:
     seed: int | None = None         # root seed; None: each cell's own
     iterations: int | None = None   # ABC cycles; None: each cell's own
@@ -33,12 +36,13 @@ class CellRun:
     cell: Cell
     out: Path
     plans: list[MovePlan]
-    summary: dict
+    summary: CellSummary
     cached: tuple[str, ...] = ()   # moves taken from the cache, not recomputed
 
     @property
     def ok(self) -> bool:
-        return self.summary["all_feasible"] and self.summary["verification"]["passed"]
+        """Every move feasible and every written trajectory verified."""
+        return self.summary.ok
 
 
 class BatchView(Protocol):
@@ -47,12 +51,31 @@ class BatchView(Protocol):
     def finished(self, task: Task, plan: MovePlan) -> None: ...
 
 
-def _settings(cell: Cell, task: Task, seed: int) -> dict:
+def load_batch(paths: list[Path], out_dir: Path | None, moves: tuple[str, ...] | None = None,
+               default_root: Path = Path("results")) -> list[tuple[Cell, Path]]:
+    """The cells of a batch, each with its results directory: out_dir for one cell, out_dir/<cell name>
+    for several (default results/<cell name>). Names shared by two cells and unknown moves are bad input."""
+    cells = [load_cell(f) for f in cell_files(paths)]
+    seen: set[str] = set()
+    for c in cells:
+        if c.name in seen:
+            raise InputError("name", c.name, "two cells in one batch share this name")
+        seen.add(c.name)
+    known = {m.name for c in cells for m in c.moves}
+    for name in moves or ():
+        if name not in known:
+            raise InputError("--moves", name, f"no such move (the cell has {', '.join(sorted(known))})")
+    if out_dir is None:
+        return [(c, default_root / c.name) for c in cells]
+    return [(cells[0], Path(out_dir))] if len(cells) == 1 else [(c, Path(out_dir) / c.name) for c in cells]
+
+
+def _settings(cell: Cell, task: Task, seed: int) -> RunSettings:
     o = cell.config.optimizer
-    return {"seed": seed, "iterations": task.settings.iterations, "jobs_independent": True,
-            "colony_size": o.colony_size, "check_points": cell.config.check_points, "restarts": o.restarts,
-            "nelder_mead_evaluations": o.nelder_mead_evaluations,
-            "densify_iterations": task.settings.densify_iterations}
+    return RunSettings(seed=seed, iterations=task.settings.iterations, jobs_independent=True,
+                       colony_size=o.colony_size, check_points=cell.config.check_points, restarts=o.restarts,
+                       nelder_mead_evaluations=o.nelder_mead_evaluations,
+                       densify_iterations=task.settings.densify_iterations)
 
 
 def optimise_cells(cells: list[tuple[Cell, Path]], runner: Runner, options: BatchOptions,
@@ -93,6 +116,6 @@ def optimise_cells(cells: list[tuple[Cell, Path]], runner: Runner, options: Batc
         cell_plans = [plans[t.key] for t in cell_tasks]
         verification = verify_files(write_move_files(out, cell_plans), cell)
         summary = write_reports(out, cell, cell_plans, _settings(cell, cell_tasks[0], seed), verification,
-                                options.figures, options.timing)
+                                figures=options.figures, timing=options.timing)
         runs.append(CellRun(cell, out, cell_plans, summary, tuple(t.move.name for t in cell_tasks if t.key in hits)))
     return runs

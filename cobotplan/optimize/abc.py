@@ -6,24 +6,17 @@ evaluation. Greedy selection then applies Deb's rules candidate by candidate.
 The algorithm owns its Generator; the termination rule is a separate object.
 """
 from dataclasses import dataclass
-from typing import Callable, Protocol
+from typing import Callable
 
 import numpy as np
 
 from cobotplan.optimize._abc_kernels import greedy_select
+from cobotplan.optimize.problem import Problem
 from cobotplan.optimize.result import OptimizeResult, Status, deb_better
 from cobotplan.optimize.termination import Termination
 
 
-class Problem(Protocol):
-    dim: int
-    lower: np.ndarray
-    upper: np.ndarray
-
-    def evaluate(self, X: np.ndarray): ...
-
-
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class ABCSettings:
     food_sources: int = 16          # FN = NP / 2
     modification_rate: float = 0.8  # MR

@@ -1,8 +1,12 @@
-"""Optimiser results and Deb's rules."""
+"""Optimiser results (Deb's rules are compiled, in _abc_kernels, and re-exported here)."""
 from dataclasses import dataclass, field
 from enum import Enum
 
 import numpy as np
+
+from cobotplan.optimize._abc_kernels import deb_better
+
+__all__ = ["OptimizeResult", "Status", "deb_better"]
 
 
 class Status(Enum):
@@ -11,7 +15,7 @@ class Status(Enum):
     INFEASIBLE = "infeasible"
 
 
-@dataclass
+@dataclass(frozen=True)
 class OptimizeResult:
     """Like scipy's: x, fun, nfev, nit, status, message; plus the constraint violation."""
 
@@ -29,11 +33,3 @@ class OptimizeResult:
     def feasible(self) -> bool:
         return self.status is not Status.INFEASIBLE
 
-
-def deb_better(f_a: float, v_a: float, f_b: float, v_b: float) -> bool:
-    """Deb's rules: feasible beats infeasible; two infeasible, less violation; two feasible, lower objective."""
-    if v_a == 0.0 and v_b == 0.0:
-        return f_a < f_b
-    if v_a == 0.0 or v_b == 0.0:
-        return v_a == 0.0
-    return v_a < v_b

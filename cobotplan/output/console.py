@@ -97,28 +97,33 @@ class BatchProgress:
                                    f"{plan.evaluations} evaluations")
 
 
-def summary_table(summary: dict) -> None:
-    t = Table(title=f"{summary['cell']}: optimised moves")
+def summary_table(summary) -> None:
+    """A CellSummary."""
+    t = Table(title=f"{summary.cell}: optimised moves")
     for col in ("move", "time [s]", "manual [s]", "outcome", "verified"):
         t.add_column(col)
-    for name, m in summary["moves"].items():
-        t.add_row(name, f"{m['time_s']:.3f}", f"{m['manual_time_s']:.3f}" if m["manual_time_s"] else "-",
-                  m["outcome"], str(m["verified"]))
+    for name, m in summary.moves.items():
+        t.add_row(name, f"{m.time_s:.3f}", f"{m.manual_time_s:.3f}" if m.manual_time_s else "-",
+                  m.outcome, str(m.verified))
     console.print(t)
-    console.print(f"cycle: {summary['cycle_time_s']:.3f} s optimal, {summary['manual_cycle_time_s']:.3f} s manual "
-                  f"({summary['reduction_vs_manual_pct']:.2f} % shorter; the paper: {paper.cycle_comparison()})")
-    v = summary["verification"]
-    console.print(f"verify: {'passed' if v['passed'] else '[red]FAILED[/red]'} on {v['trajectories']} written "
-                  f"trajectories" + "".join(f"\n  {k}: {', '.join(f)}" for k, f in v["failures"].items()))
+    console.print(f"cycle: {summary.cycle_time_s:.3f} s optimal, {summary.manual_cycle_time_s:.3f} s manual "
+                  f"({summary.reduction_vs_manual_pct:.2f} % shorter; the paper: {paper.cycle_comparison()})")
+    _verification_line(summary.verification, "written trajectories")
 
 
-def verify_table(results: dict) -> None:
+def _verification_line(v, what: str) -> None:
+    console.print(f"verify: {'passed' if v.passed else '[red]FAILED[/red]'} on {v.trajectories} {what}"
+                  + "".join(f"\n  {k}: {', '.join(f)}" for k, f in v.failures.items()))
+
+
+def verify_table(results: list) -> None:
+    """VerifiedFiles."""
     t = Table(title="verification")
     for col in ("trajectory", "check", "value", "limit", "ok"):
         t.add_column(col)
-    for name, rep in results.items():
-        for c in rep.checks:
-            t.add_row(name, c.name, f"{c.value:.6g} {c.unit}", f"{c.limit:.6g}", "ok" if c.ok else "[red]FAIL[/red]")
+    for r in results:
+        for c in r.report.checks:
+            t.add_row(r.label, c.name, f"{c.value:.6g} {c.unit}", f"{c.limit:.6g}", "ok" if c.ok else "[red]FAIL[/red]")
     console.print(t)
 
 
@@ -134,26 +139,25 @@ def check_table(found: dict) -> None:
     console.print(t)
 
 
-def compare_table(summary: dict) -> None:
-    t = Table(title=f"{summary['cell']}: optimal against the baselines")
+def compare_table(run) -> None:
+    """A CompareRun: its rows and its CompareSummary."""
+    summary = run.summary
+    t = Table(title=f"{summary.cell}: optimal against the baselines")
     for col in ("move", "method", "time [s]", "length [m]", "smoothness [deg]", "clearance [m]", "feasible"):
         t.add_column(col)
-    for r in summary["rows"]:
-        t.add_row(r["move"], r["method"], f"{r['time_s']:.3f}", f"{r['length_m']:.4f}", f"{r['smoothness_deg']:.3f}",
-                  f"{r['min_clearance_m']:.4f}", "yes" if r["feasible"] else "[red]no[/red]")
+    for r in run.rows:
+        t.add_row(r.move, r.method, f"{r.time_s:.3f}", f"{r.length_m:.4f}", f"{r.smoothness_deg:.3f}",
+                  f"{r.min_clearance_m:.4f}", "yes" if r.feasible else "[red]no[/red]")
     console.print(t)
     c = Table(title="cycle")
     for col in ("method", "cycle [s]", "optimal shorter by", "the paper's cycle [s]", "the paper's reduction"):
         c.add_column(col)
-    from cobotplan.output import paper
-
-    for m in summary["methods"]:
-        red = summary["reduction_pct"].get(m)
-        c.add_row(m, f"{summary['cycle_time_s'][m]:.3f}", f"{red:.2f} %" if red is not None else "-",
+    for m in summary.methods:
+        red = summary.reduction_pct.get(m)
+        c.add_row(m, f"{summary.cycle_time_s[m]:.3f}", f"{red:.2f} %" if red is not None else "-",
                   f"{paper.CYCLE_S[m]:.1f}" if m in paper.CYCLE_S else "-",
                   f"{paper.REDUCTION_PCT[m]:.2f} %" if m in paper.REDUCTION_PCT else "-")
     console.print(c)
-    if summary.get("optimal_reused_from_cache"):
-        console.print(f"optimal moves reused from the results cache: {len(summary['optimal_reused_from_cache'])}")
-    v = summary["verification"]
-    console.print(f"verify: {'passed' if v['passed'] else '[red]FAILED[/red]'} on {v['trajectories']} trajectories")
+    if summary.optimal_reused_from_cache:
+        console.print(f"optimal moves reused from the results cache: {len(summary.optimal_reused_from_cache)}")
+    _verification_line(summary.verification, "trajectories")

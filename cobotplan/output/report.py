@@ -1,19 +1,21 @@
 """Results on disk: trajectories, control points, report.md/csv, summary.json, figures."""
+import csv
+import io
 import platform
 from pathlib import Path
 
 import numpy as np
 
 from cobotplan import __version__
-from cobotplan.output import paper
 from cobotplan.model.cell import Cell
+from cobotplan.output import paper
 from cobotplan.output.files import table_csv, write_atomic, write_json
+from cobotplan.output.quality import path_length, smoothness_deg
+from cobotplan.output.summary import CellSummary, MoveSummary, ReportRow, RunSettings, VerificationSummary
 from cobotplan.planning.plan import MovePlan
 from cobotplan.profile.setpoints import COLUMNS
-from cobotplan.output.quality import path_length, smoothness_deg
 
 REPORT_COLUMNS = ("move", "method", "time_s", "length_m", "smoothness_deg", "min_clearance_m", "evaluations", "wall_s")
-PAPER_CYCLE_S = paper.CYCLE_S
 
 
 def _min_clearance(report) -> float:
@@ -22,36 +24,37 @@ def _min_clearance(report) -> float:
     return min(c["min_distance_m"] - c["margin_m"] for c in report.clearances)
 
 
-def method_row(move: str, method: str, traj, verification, evaluations: int, wall_s: float, outcome: str) -> dict:
+def method_row(move: str, method: str, traj, verification, *, evaluations: int, wall_s: float | None,
+               outcome: str) -> ReportRow:
     """One Table 2 row; a method without a trajectory gets nan measures."""
     nan = float("nan")
-    return {"move": move, "method": method, "time_s": traj.duration if traj is not None else nan,
-            "length_m": path_length(traj.xyz) if traj is not None else nan,
-            "smoothness_deg": smoothness_deg(traj.xyz) if traj is not None else nan,
-            "min_clearance_m": _min_clearance(verification), "evaluations": evaluations, "wall_s": wall_s,
-            "outcome": outcome}
+    return ReportRow(move=move, method=method, time_s=traj.duration if traj is not None else nan,
+                     length_m=path_length(traj.xyz) if traj is not None else nan,
+                     smoothness_deg=smoothness_deg(traj.xyz) if traj is not None else nan,
+                     min_clearance_m=_min_clearance(verification), evaluations=evaluations, wall_s=wall_s,
+                     outcome=outcome)
 
 
 def manual_outcome(plan: MovePlan) -> str:
     return "verified" if plan.manual_verification and plan.manual_verification.ok else "collides or breaks a limit"
 
 
-def rows_for(plan: MovePlan) -> list[dict]:
-    rows = [method_row(plan.move, "optimal", plan.trajectory, plan.verification, plan.evaluations, plan.wall_s,
-                       plan.outcome)]
+def rows_for(plan: MovePlan, timing: bool = True) -> list[ReportRow]:
+    rows = [method_row(plan.move, "optimal", plan.trajectory, plan.verification, evaluations=plan.evaluations,
+                       wall_s=plan.wall_s if timing else None, outcome=plan.outcome_text)]
     if plan.manual is not None:
-        rows.append(method_row(plan.move, "manual", plan.manual, plan.manual_verification, 0, 0.0,
-                               manual_outcome(plan)))
+        rows.append(method_row(plan.move, "manual", plan.manual, plan.manual_verification, evaluations=0,
+                               wall_s=0.0 if timing else None, outcome=manual_outcome(plan)))
     return rows
 
 
-def sequence_totals(rows: list[dict], cell: Cell) -> dict[str, dict[str, float]]:
+def sequence_totals(rows: list[ReportRow], cell: Cell) -> dict[str, dict[str, float]]:
     """Time per method and sequence [s], methods in the order the rows first name them."""
     seq_of = {m.name: m.sequence for m in cell.moves}
     totals: dict[str, dict[str, float]] = {}
     for r in rows:
-        t = totals.setdefault(r["method"], {})
-        t[seq_of[r["move"]]] = t.get(seq_of[r["move"]], 0.0) + r["time_s"]
+        t = totals.setdefault(r.method, {})
+        t[seq_of[r.move]] = t.get(seq_of[r.move], 0.0) + r.time_s
     return totals
 
 
@@ -68,12 +71,31 @@ def _versions() -> dict:
 
 
 def fmt_value(value) -> str:
-    """A report cell: floats to 6 significant digits, booleans in lower case."""
+    """A report cell: floats to 6 significant digits, booleans in lower case, None (left out) empty."""
+    if value is None:
+        return ""
     if isinstance(value, bool):
         return str(value).lower()
     if isinstance(value, float):
         return "nan" if not np.isfinite(value) else f"{value:.6g}"
     return str(value)
+
+
+def rows_csv(columns: tuple[str, ...], rows: list[ReportRow]) -> str:
+    """The rows as CSV (the csv module quotes what needs it), one formatted cell per column."""
+    buf = io.StringIO()
+    writer = csv.writer(buf, lineterminator="\n")
+    writer.writerow(columns)
+    for r in rows:
+        writer.writerow([fmt_value(r.cell(c)) for c in columns])
+    return buf.getvalue()
+
+
+def rows_markdown(columns: tuple[str, ...], rows: list[ReportRow]) -> list[str]:
+    """A markdown table of the rows ('|' inside a cell escaped)."""
+    lines = ["| " + " | ".join(columns) + " |", "|" + "---|" * len(columns)]
+    lines += ["| " + " | ".join(fmt_value(r.cell(c)).replace("|", "\\|") for c in columns) + " |" for r in rows]
+    return lines
 
 
 def trajectory_file(out: Path, move: str) -> Path:
@@ -97,40 +119,34 @@ def write_move_files(out: Path, plans: list[MovePlan]) -> list[Path]:
     return written
 
 
-def verification_summary(results: dict) -> dict:
-    failures = {name: rep.failures() for name, rep in results.items() if not rep.ok}
-    return {"passed": not failures, "trajectories": len(results), "failures": failures}
+def verification_summary(results: list, expected=lambda checked: False) -> VerificationSummary:
+    """Failures by label; an `expected` failure (a colliding manual route) is listed but does not fail the run."""
+    failed = [r for r in results if not r.ok]
+    return VerificationSummary(passed=all(expected(r) for r in failed), trajectories=len(results),
+                               failures={r.label: r.report.failures() for r in failed})
 
 
-def write_reports(out: Path, cell: Cell, plans: list[MovePlan], settings: dict, verification: dict,
-                  figures: bool = True, timing: bool = True) -> dict:
+def write_reports(out: Path, cell: Cell, plans: list[MovePlan], settings: RunSettings, verification: list,
+                  *, figures: bool = True, timing: bool = True) -> CellSummary:
     """report.csv, report.md, summary.json (and figures); `verification` is what `verify` found on disk."""
     out = Path(out)
-    rows = [r for p in plans for r in rows_for(p)]
-    if not timing:
-        for r in rows:
-            r["wall_s"] = ""
-    csv = ",".join(REPORT_COLUMNS) + "\n" + "".join(",".join(fmt_value(r[c]) for c in REPORT_COLUMNS) + "\n" for r in rows)
-    write_atomic(out / "report.csv", csv)
+    rows = [r for p in plans for r in rows_for(p, timing)]
+    write_atomic(out / "report.csv", rows_csv(REPORT_COLUMNS, rows))
     totals = sequence_totals(rows, cell)
     cycle = {m: sum(t.values()) for m, t in totals.items()}
-    verified = verification_summary(verification)
-    summary = {
-        "cell": cell.name, "cell_hash": cell.fingerprint(), "settings": settings,
-        "moves": {p.move: {"time_s": p.time_s, "feasible": p.feasible, "outcome": p.outcome,
-                           "verified": bool(p.verification and p.verification.ok), "evaluations": p.evaluations,
-                           "iterations": p.iterations, "seed": p.seed,
-                           "manual_time_s": p.manual.duration if p.manual else None} for p in plans},
-        "sequences": totals.get("optimal", {}),
-        "cycle_time_s": cycle.get("optimal", float("nan")),
-        "manual_cycle_time_s": cycle.get("manual", float("nan")),
-        "reduction_vs_manual_pct": 100 * (1 - cycle.get("optimal", np.nan) / cycle.get("manual", np.nan)),
-        "paper_cycle_s": PAPER_CYCLE_S,
-        "all_feasible": all(p.feasible for p in plans),
-        "verification": verified,
-        "versions": _versions(),
-    }
-    write_json(out / "summary.json", summary)
+    summary = CellSummary(
+        cell=cell.name, cell_hash=cell.fingerprint(), settings=settings,
+        moves={p.move: MoveSummary(time_s=p.time_s, feasible=p.feasible, outcome=p.outcome_text,
+                                   verified=bool(p.verification and p.verification.ok), evaluations=p.evaluations,
+                                   iterations=p.iterations, seed=p.seed,
+                                   manual_time_s=p.manual.duration if p.manual else None) for p in plans},
+        sequences=totals.get("optimal", {}),
+        cycle_time_s=cycle.get("optimal", float("nan")),
+        manual_cycle_time_s=cycle.get("manual", float("nan")),
+        reduction_vs_manual_pct=100 * (1 - cycle.get("optimal", np.nan) / cycle.get("manual", np.nan)),
+        paper_cycle_s=paper.CYCLE_S, all_feasible=all(p.feasible for p in plans),
+        verification=verification_summary(verification), versions=_versions())
+    write_json(out / "summary.json", summary.to_json())
     write_atomic(out / "report.md", _markdown(cell, rows, totals, summary))
     if figures:
         from cobotplan.output.figures import plot_cell, plot_kinematics
@@ -144,18 +160,17 @@ def write_reports(out: Path, cell: Cell, plans: list[MovePlan], settings: dict, 
     return summary
 
 
-def _markdown(cell: Cell, rows, totals, summary) -> str:
+def _markdown(cell: Cell, rows: list[ReportRow], totals, summary: CellSummary) -> str:
+    v = summary.verification
     lines = [f"# {cell.name}: optimised cycle", "",
-             f"Cycle time: **{summary['cycle_time_s']:.3f} s** optimal, {summary['manual_cycle_time_s']:.3f} s manual "
-             f"({summary['reduction_vs_manual_pct']:.2f} % shorter). The paper: {paper.cycle_comparison()}.",
+             f"Cycle time: **{summary.cycle_time_s:.3f} s** optimal, {summary.manual_cycle_time_s:.3f} s manual "
+             f"({summary.reduction_vs_manual_pct:.2f} % shorter). The paper: {paper.cycle_comparison()}.",
              "", "Every trajectory was checked at every setpoint (limits and clearance) before it was reported, "
              "and `cobotplan verify` re-checked the written files from their positions: "
-             + ("**passed**" if summary["verification"]["passed"] else "**FAILED** "
-                + "; ".join(f"{k}: {', '.join(v)}" for k, v in summary["verification"]["failures"].items()))
-             + f" ({summary['verification']['trajectories']} trajectories).", "",
-             "| " + " | ".join(REPORT_COLUMNS + ("outcome",)) + " |", "|" + "---|" * (len(REPORT_COLUMNS) + 1)]
-    for r in rows:
-        lines.append("| " + " | ".join(fmt_value(r[c]) for c in REPORT_COLUMNS + ("outcome",)) + " |")
+             + ("**passed**" if v.passed else "**FAILED** "
+                + "; ".join(f"{k}: {', '.join(f)}" for k, f in v.failures.items()))
+             + f" ({v.trajectories} trajectories).", ""]
+    lines += rows_markdown(REPORT_COLUMNS + ("outcome",), rows)
     lines += ["", "| method | " + " | ".join(sorted({s for t in totals.values() for s in t})) + " | cycle |", "|---|---|---|---|"]
     for method, t in totals.items():
         lines.append(f"| {method} | " + " | ".join(f"{t[s]:.3f}" for s in sorted(t)) + f" | {sum(t.values()):.3f} |")

@@ -1,25 +1,40 @@
-"""One move, end to end: seeds, ABC, Nelder-Mead, setpoints, verification, fallback.
+"""One move, end to end: seeds, search, setpoints, verification, densify or fall back.
 
 This module is what one worker runs; it never imports joblib (the runner is injected).
 """
 import time
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
+from enum import Enum
 from typing import Callable
 
 import numpy as np
 
 from cobotplan.baselines.manual import manual_trajectory
 from cobotplan.model.cell import Move
-from cobotplan.optimize.abc import ABCSettings, abc_minimize
-from cobotplan.optimize.neldermead import refine
-from cobotplan.planning.problem import MoveProblem
-from cobotplan.optimize.result import Status, deb_better
+from cobotplan.optimize.abc import ABCSettings
 from cobotplan.optimize.termination import Termination
+from cobotplan.planning.problem import MoveProblem
+from cobotplan.planning.stages import SearchSettings, Stage, StageResult, densify, search
 from cobotplan.profile.setpoints import Trajectory, interpolate
 from cobotplan.verification.checks import VerifyReport, verify_setpoints
 
+# No path beats the straight line's time (shortest, no curvature limits): reaching it ends the search.
+# The relative slack only absorbs rounding between two evaluations of the same time.
+LOWER_BOUND_SLACK = 1e-12
 
-@dataclass(frozen=True)
+
+class Outcome(str, Enum):
+    """How a move's reported trajectory was found."""
+
+    VERIFIED = "verified"                     # the search's best, verified at every setpoint
+    DENSIFIED = "densified"                   # after a densified search (the first collided between checks)
+    FALLBACK_STRAIGHT = "fallback-straight"   # no search result verified; the straight line did
+    FALLBACK_MANUAL = "fallback-manual"       # nor the straight line; the manual route did
+    INFEASIBLE = "infeasible"                 # nothing verified: no trajectory
+    FAILED = "failed"                         # the computation never finished (see MovePlan.failure)
+
+
+@dataclass(frozen=True, kw_only=True)
 class PlanSettings:
     n_ctrl: int
     order: int
@@ -30,16 +45,23 @@ class PlanSettings:
     nelder_mead_evaluations: int
     densify_factor: int = 8         # check points x this when a result collides between them
     densify_iterations: int = 1000  # warm-started cycles of the densified search
+    densify_attempts: int = 1       # densified searches before falling back
 
-# (move, stage, iteration, iterations in the stage, best time [s], feasible)
+    @property
+    def search(self) -> SearchSettings:
+        return SearchSettings(restarts=self.restarts, abc=self.abc,
+                              nelder_mead_evaluations=self.nelder_mead_evaluations)
+
+
+# (move, stage, cycle, cycles in the stage, best time [s], feasible): what workers report while they run
 ProgressFn = Callable[[str, str, int, int, float, bool], None]
 
 
-@dataclass
+@dataclass(frozen=True, kw_only=True)
 class MovePlan:
     move: str
     feasible: bool
-    outcome: str                 # verified | densified | fallback-straight | fallback-manual | infeasible
+    outcome: Outcome
     trajectory: Trajectory | None
     control_points: np.ndarray | None
     verification: VerifyReport | None
@@ -50,30 +72,42 @@ class MovePlan:
     manual: Trajectory | None = None
     manual_verification: VerifyReport | None = None
     history: list = field(default_factory=list)
+    failure: str | None = None      # why a FAILED move never finished
 
     @property
     def time_s(self) -> float:
         return self.trajectory.duration if self.trajectory is not None else float("nan")
+
+    @property
+    def outcome_text(self) -> str:
+        return f"{self.outcome.value}: {self.failure}" if self.outcome is Outcome.FAILED else self.outcome.value
+
+
+@dataclass(frozen=True)
+class _Verified:
+    trajectory: Trajectory
+    control_points: np.ndarray
+    report: VerifyReport
 
 
 def _verify(move: Move, traj: Trajectory) -> VerifyReport:
     return verify_setpoints(traj.t, traj.xyz, move.limits, move.keepouts, move.start, move.end)
 
 
-def _optimise(problem: MoveProblem, settings: PlanSettings, termination: Termination, rng: np.random.Generator,
-              seeds, progress=None):
-    best = None
-    for _ in range(settings.restarts):
-        res = abc_minimize(problem, settings.abc, termination, rng, seeds, progress)
-        if best is None or deb_better(res.fun, res.violation, best.fun, best.violation):
-            best = res
-        if best.status is Status.LOWER_BOUND:
-            return best  # nothing can beat it: no restart, no refinement
-    nm = refine(problem, best.x, settings.nelder_mead_evaluations)
-    if nm.feasible and nm.fun < best.fun:
-        best.x, best.fun = nm.x, nm.fun
-    best.nfev += nm.nfev
-    return best
+def _timed(problem: MoveProblem, x: np.ndarray) -> _Verified:
+    """The setpoints of the path x, checked at every one."""
+    path = problem.path(x)
+    traj = interpolate(path, problem.grid.profile(path.ctrl, problem.move.limits))
+    return _Verified(traj, path.ctrl, _verify(problem.move, traj))
+
+
+def _fallback(problem: MoveProblem, manual: Trajectory, manual_report: VerifyReport) -> tuple[Outcome, _Verified | None]:
+    straight = _timed(problem, problem.straight_seed())
+    if straight.report.ok:
+        return Outcome.FALLBACK_STRAIGHT, straight
+    if manual_report.ok:
+        return Outcome.FALLBACK_MANUAL, _Verified(manual, problem.move.route, manual_report)
+    return Outcome.INFEASIBLE, None
 
 
 def plan_move(move: Move, bounds: np.ndarray, settings: PlanSettings, seed: np.random.SeedSequence,
@@ -86,48 +120,37 @@ def plan_move(move: Move, bounds: np.ndarray, settings: PlanSettings, seed: np.r
     seeds = [problem.straight_seed()]
     if move.waypoints.size:
         seeds.append(problem.route_seed(move.route))
-    # no path beats the straight line's time (shortest, no curvature limits): a proven lower bound
-    termination = Termination(settings.iterations, problem.straight_time() * (1.0 + 1e-12))
+    termination = Termination(settings.iterations, problem.straight_time() * (1.0 + LOWER_BOUND_SLACK))
 
-    def reporter(stage: str, total: int):
-        return (lambda nit, best, ok: progress(move.name, stage, nit, total, best, ok)) if progress else None
+    def reporter(stage: Stage, total: int):
+        return (lambda nit, best, ok: progress(move.name, stage.value, nit, total, best, ok)) if progress else None
 
-    outcome = "verified"
-    res = _optimise(problem, settings, termination, rng, seeds, reporter("search", settings.iterations))
-    plan = None
-    for attempt in range(2):
-        if not res.feasible:
+    result: StageResult = search(problem, settings.search, termination, rng, seeds,
+                                 reporter(Stage.SEARCH, settings.iterations))
+    found, outcome = None, Outcome.VERIFIED
+    for attempt in range(settings.densify_attempts + 1):
+        if not result.feasible:
             break
-        path = problem.path(res.x)
-        traj = interpolate(path, problem.grid.profile(path.ctrl, move.limits))
-        report = _verify(move, traj)
-        if report.ok:
-            plan = (traj, path.ctrl, report)
+        candidate = _timed(result.problem, result.x)
+        if candidate.report.ok:
+            found = candidate
+            break
+        if attempt == settings.densify_attempts:
             break
         # collided between check points: densify the check and continue from the final colony
-        outcome = "densified"
-        problem = problem.densified(settings.check_points * settings.densify_factor)
-        warm = [res.x] + (list(res.population) if res.population is not None else [])
-        nfev_before, nit_before = res.nfev, res.nit
-        res = _optimise(problem, replace(settings, restarts=1),
-                        replace(termination, max_iterations=settings.densify_iterations), rng, warm,
-                        reporter("densified", settings.densify_iterations))
-        res.nfev += nfev_before
-        res.nit += nit_before
-    nfev, nit = res.nfev, res.nit
-    if plan is None:
-        straight = problem.path(problem.straight_seed())
-        traj = interpolate(straight, problem.grid.profile(straight.ctrl, move.limits))
-        report = _verify(move, traj)
-        if report.ok:
-            plan, outcome = (traj, straight.ctrl, report), "fallback-straight"
-        elif manual_report.ok:
-            plan, outcome = (manual, move.route, manual_report), "fallback-manual"
-        else:
-            outcome = "infeasible"
-    traj, ctrl, report = plan if plan else (None, None, None)
-    return MovePlan(move.name, plan is not None, outcome, traj, ctrl, report, nfev, nit,
-                    time.perf_counter() - start_time, seed_words(seed), manual, manual_report, res.history)
+        outcome = Outcome.DENSIFIED
+        result = densify(result, settings.search, termination, rng,
+                         check_points=settings.check_points * settings.densify_factor,
+                         iterations=settings.densify_iterations,
+                         progress=reporter(Stage.DENSIFIED, settings.densify_iterations))
+    if found is None:
+        outcome, found = _fallback(result.problem, manual, manual_report)
+    return MovePlan(move=move.name, feasible=found is not None, outcome=outcome,
+                    trajectory=found.trajectory if found else None,
+                    control_points=found.control_points if found else None,
+                    verification=found.report if found else None, evaluations=result.nfev, iterations=result.nit,
+                    wall_s=time.perf_counter() - start_time, seed=seed_words(seed), manual=manual,
+                    manual_verification=manual_report, history=result.search.history)
 
 
 def seed_words(seed: np.random.SeedSequence) -> list[int]:
@@ -138,4 +161,5 @@ def seed_words(seed: np.random.SeedSequence) -> list[int]:
 
 def failed_plan(move: Move, seed: np.random.SeedSequence, why: str) -> MovePlan:
     """A move whose computation never finished (its worker died, twice)."""
-    return MovePlan(move.name, False, f"failed: {why}", None, None, None, 0, 0, 0.0, seed_words(seed))
+    return MovePlan(move=move.name, feasible=False, outcome=Outcome.FAILED, trajectory=None, control_points=None,
+                    verification=None, evaluations=0, iterations=0, wall_s=0.0, seed=seed_words(seed), failure=why)

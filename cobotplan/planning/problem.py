@@ -1,6 +1,4 @@
 """One move as an optimisation problem: x = the inner control points (3 per point)."""
-from dataclasses import dataclass
-
 import numpy as np
 
 from cobotplan.model.cell import Move
@@ -8,13 +6,8 @@ from cobotplan.path._kernels import clamped_uniform_knots, grid_basis
 from cobotplan.path.bspline import BSpline
 from cobotplan.profile.profiler import PathGrid
 from cobotplan.profile.types import ProfilerSettings
+from cobotplan.optimize.problem import Evaluation
 from cobotplan.planning._objective import evaluate_batch
-
-
-@dataclass(frozen=True)
-class Evaluation:
-    times: np.ndarray       # T(x) [s]; inf where infeasible
-    violations: np.ndarray  # V(x) >= 0; 0 iff feasible
 
 
 class MoveProblem:

@@ -1,0 +1,68 @@
+"""compare/: report.csv, table3.csv, summary.json, report.md and the per-move figures."""
+from pathlib import Path
+
+from cobotplan.model.cell import Cell
+from cobotplan.output import paper
+from cobotplan.output.files import write_atomic, write_json
+from cobotplan.output.report import rows_csv, rows_markdown
+from cobotplan.output.summary import CompareSummary, ReportRow
+
+COMPARE_COLUMNS = ("move", "method", "time_s", "length_m", "smoothness_deg", "min_clearance_m", "evaluations",
+                   "wall_s", "feasible", "waypoint_length_m", "waypoint_smoothness_deg", "outcome")
+
+
+def write_compare_reports(cdir: Path, cell: Cell, rows: list[ReportRow], summary: CompareSummary) -> None:
+    write_atomic(cdir / "report.csv", rows_csv(COMPARE_COLUMNS, rows))
+    write_atomic(cdir / "table3.csv", _table3_csv(summary.table3))
+    write_json(cdir / "summary.json", summary.to_json())
+    write_atomic(cdir / "report.md", _markdown(cell, rows, summary))
+
+
+def _table3_csv(table3: dict) -> str:
+    lines = ["move,indicator,profile,vel_mm_s,acc_mm_s2,jerk_mm_s3,paper_vel_mm_s,paper_acc_mm_s2,paper_jerk_mm_s3"]
+    for shape, ind in table3.get("shapes", {}).items():
+        for k in ("max", "S"):
+            ours = [ind[f"{k}_{q}"] for q in ("vel_mm_s", "acc_mm_s2", "jerk_mm_s3")]
+            theirs = paper.TABLE3[(k, shape)]
+            lines.append(",".join([table3["move"], k, shape] + [f"{x:.6g}" for x in ours + list(theirs)]))
+    return "\n".join(lines) + "\n"
+
+
+def _markdown(cell: Cell, rows: list[ReportRow], summary: CompareSummary) -> str:
+    c, red = summary.cycle_time_s, summary.reduction_pct
+    pc, pr = paper.CYCLE_S, paper.REDUCTION_PCT
+    lines = [f"# {cell.name}: optimal against the baselines", "",
+             "Same limits, profiler, collision model and margins for every method; every trajectory "
+             "re-checked at its setpoints by `cobotplan verify`: "
+             + ("**passed**." if summary.verification.passed else "**FAILED**."), "",
+             "| method | cycle [s] | optimal shorter by | the paper's cycle [s] | the paper's reduction |",
+             "|---|---|---|---|---|"]
+    for m in summary.methods:
+        ours = f"{red[m]:.2f} %" if m in red else "-"
+        theirs = f"{pr[m]:.2f} %" if m in pr else "-"
+        lines.append(f"| {m} | {c[m]:.3f} | {ours} | {pc.get(m, float('nan')):.1f} | {theirs} |")
+    lines += [""] + rows_markdown(COMPARE_COLUMNS, rows)
+    t3 = summary.table3
+    if t3:
+        lines += ["", f"## Profile shapes on {t3['move']} (Table 3 analogue; ours from setpoint differences, "
+                      "the paper's measured on a Kinova Gen3)", "",
+                  "| profile | duration [s] | max v [mm/s] | max a [mm/s^2] | max j [mm/s^3] | S v | S a | S j | "
+                  "paper max v | paper max a | paper max j |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+        for shape, ind in t3["shapes"].items():
+            p = paper.TABLE3[("max", shape)]
+            lines.append(f"| {shape} | {ind['duration_s']:.3f} | {ind['max_vel_mm_s']:.2f} | {ind['max_acc_mm_s2']:.2f} "
+                         f"| {ind['max_jerk_mm_s3']:.2f} | {ind['S_vel_mm_s']:.3f} | {ind['S_acc_mm_s2']:.3f} | "
+                         f"{ind['S_jerk_mm_s3']:.2f} | {p[0]} | {p[1]} | {p[2]} |")
+    return "\n".join(lines) + "\n"
+
+
+def write_compare_figures(cell: Cell, fig_dir: Path, trajectories: dict) -> None:
+    from cobotplan.output.figures import plot_cell, plot_kinematics
+
+    for move in [m.name for m in cell.moves]:
+        per = {meth: tr for (meth, mv), tr in trajectories.items() if mv == move and tr is not None}
+        if not per:
+            continue
+        plot_cell(cell, {k: tr.xyz[::20] for k, tr in per.items()}, fig_dir / f"{move}_paths.png",
+                  title=f"{cell.name} {move}: every method")
+        plot_kinematics(per, fig_dir / f"{move}_kinematics.png")

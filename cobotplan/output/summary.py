@@ -1,0 +1,112 @@
+"""What a run writes to summary.json, as named types. `to_json()` gives the file's content."""
+from dataclasses import asdict, dataclass, field
+from enum import Enum
+
+
+def _plain(pairs) -> dict:
+    return {k: (v.value if isinstance(v, Enum) else v) for k, v in pairs}
+
+
+class _Json:
+    def to_json(self) -> dict:
+        return asdict(self, dict_factory=_plain)
+
+
+@dataclass(frozen=True, kw_only=True)
+class VerificationSummary(_Json):
+    """What `verify` found on the written files: failures by trajectory label."""
+
+    passed: bool
+    trajectories: int
+    failures: dict[str, list[str]] = field(default_factory=dict)
+
+
+@dataclass(frozen=True, kw_only=True)
+class RunSettings(_Json):
+    seed: int
+    iterations: int
+    jobs_independent: bool
+    colony_size: int
+    check_points: int
+    restarts: int
+    nelder_mead_evaluations: int
+    densify_iterations: int
+
+
+@dataclass(frozen=True, kw_only=True)
+class MoveSummary(_Json):
+    time_s: float
+    feasible: bool
+    outcome: str
+    verified: bool
+    evaluations: int
+    iterations: int
+    seed: list[int]
+    manual_time_s: float | None
+
+
+@dataclass(frozen=True, kw_only=True)
+class CellSummary(_Json):
+    """`optimize`: one cell's summary.json."""
+
+    cell: str
+    cell_hash: str
+    settings: RunSettings
+    moves: dict[str, MoveSummary]
+    sequences: dict[str, float]
+    cycle_time_s: float
+    manual_cycle_time_s: float
+    reduction_vs_manual_pct: float
+    paper_cycle_s: dict[str, float]
+    all_feasible: bool
+    verification: VerificationSummary
+    versions: dict[str, str | None]
+
+    @property
+    def ok(self) -> bool:
+        """Every move feasible and every written trajectory verified."""
+        return self.all_feasible and self.verification.passed
+
+
+@dataclass(frozen=True, kw_only=True)
+class CompareSummary(_Json):
+    """`compare`: compare/summary.json."""
+
+    cell: str
+    cell_hash: str
+    optimal_reused_from_cache: list[str]
+    methods: list[str]
+    sequences: dict[str, dict[str, float]]
+    cycle_time_s: dict[str, float]
+    reduction_pct: dict[str, float]
+    paper: dict
+    all_feasible: dict[str, bool]
+    verification: VerificationSummary
+    rrt: dict | None
+    table3: dict
+
+    @property
+    def ok(self) -> bool:
+        """The optimal moves all feasible and every trajectory verified (colliding manual routes excepted)."""
+        return self.all_feasible["optimal"] and self.verification.passed
+
+
+@dataclass(kw_only=True)
+class ReportRow:
+    """One row of Table 2's analogue: a method on a move. wall_s None: left out (--no-timing)."""
+
+    move: str
+    method: str
+    time_s: float
+    length_m: float
+    smoothness_deg: float
+    min_clearance_m: float
+    evaluations: int
+    wall_s: float | None
+    outcome: str
+    feasible: bool = False
+    waypoint_length_m: float = float("nan")
+    waypoint_smoothness_deg: float = float("nan")
+
+    def cell(self, column: str):
+        return getattr(self, column)

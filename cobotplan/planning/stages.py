@@ -1,0 +1,104 @@
+"""The stages of one move's plan. Each returns its own result; none edits another's.
+
+  search     ABC from the seeds (restarts), then Nelder-Mead from the best;
+  densify    the same search warm-started from the final colony, with more
+             check points and the conservative (Lipschitz) clearance test;
+  fall back  the straight line, then the manual route, when no search result verifies.
+"""
+from dataclasses import dataclass, replace
+from enum import Enum
+from typing import Callable
+
+import numpy as np
+
+from cobotplan.optimize.abc import ABCSettings, abc_minimize
+from cobotplan.optimize.neldermead import refine
+from cobotplan.optimize.result import OptimizeResult, Status, deb_better
+from cobotplan.optimize.termination import Termination
+from cobotplan.planning.problem import MoveProblem
+
+IterationCallback = Callable[[int, float, bool], None]  # (cycle, best time [s], feasible)
+
+
+class Stage(str, Enum):
+    SEARCH = "search"
+    DENSIFIED = "densified"
+
+
+@dataclass(frozen=True, kw_only=True)
+class SearchSettings:
+    restarts: int
+    abc: ABCSettings
+    nelder_mead_evaluations: int
+
+
+@dataclass(frozen=True, kw_only=True)
+class StageResult:
+    """One stage: its best ABC run and the Nelder-Mead refinement of it (None at the lower bound).
+
+    nfev and nit count this stage and the stages before it (prior_nfev, prior_nit)."""
+
+    stage: Stage
+    problem: MoveProblem              # the problem this stage solved (densify changes it)
+    search: OptimizeResult
+    refinement: OptimizeResult | None
+    prior_nfev: int = 0
+    prior_nit: int = 0
+
+    @property
+    def improved(self) -> bool:
+        r = self.refinement
+        return r is not None and r.feasible and r.fun < self.search.fun
+
+    @property
+    def x(self) -> np.ndarray:
+        return self.refinement.x if self.improved else self.search.x
+
+    @property
+    def fun(self) -> float:
+        return self.refinement.fun if self.improved else self.search.fun
+
+    @property
+    def feasible(self) -> bool:
+        return self.search.feasible
+
+    @property
+    def nfev(self) -> int:
+        return self.prior_nfev + self.search.nfev + (self.refinement.nfev if self.refinement else 0)
+
+    @property
+    def nit(self) -> int:
+        return self.prior_nit + self.search.nit
+
+    @property
+    def warm_start(self) -> list[np.ndarray]:
+        """The best point and the final colony: where a follow-up search starts."""
+        pop = self.search.population
+        return [self.x] + (list(pop) if pop is not None else [])
+
+
+def search(problem: MoveProblem, settings: SearchSettings, termination: Termination, rng: np.random.Generator,
+           seeds, progress: IterationCallback | None = None, *, stage: Stage = Stage.SEARCH,
+           prior: StageResult | None = None) -> StageResult:
+    """ABC `restarts` times (the Deb-best kept), then Nelder-Mead unless the lower bound was reached."""
+    best = None
+    for _ in range(settings.restarts):
+        res = abc_minimize(problem, settings.abc, termination, rng, seeds, progress)
+        if best is None or deb_better(res.fun, res.violation, best.fun, best.violation):
+            best = res
+        if best.status is Status.LOWER_BOUND:
+            break  # nothing can beat it: no restart, no refinement
+    refinement = None if best.status is Status.LOWER_BOUND else refine(problem, best.x,
+                                                                        settings.nelder_mead_evaluations)
+    return StageResult(stage=stage, problem=problem, search=best, refinement=refinement,
+                       prior_nfev=prior.nfev if prior else 0, prior_nit=prior.nit if prior else 0)
+
+
+def densify(previous: StageResult, settings: SearchSettings, termination: Termination,
+            rng: np.random.Generator, *, check_points: int, iterations: int,
+            progress: IterationCallback | None = None) -> StageResult:
+    """The search again on the previous problem with `check_points` and the conservative clearance test,
+    warm-started from the previous stage's best and colony, for `iterations` cycles, one restart."""
+    return search(previous.problem.densified(check_points), replace(settings, restarts=1),
+                  replace(termination, max_iterations=iterations), rng, previous.warm_start, progress,
+                  stage=Stage.DENSIFIED, prior=previous)
