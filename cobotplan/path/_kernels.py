@@ -4,7 +4,10 @@
 last k knots repeat. Every function here is pure and allocation-light, because
 the optimiser calls them hundreds of thousands of times per move.
 """
+import math
+
 import numpy as np
+
 from cobotplan._jit import njit
 
 
@@ -171,3 +174,15 @@ def eval_many(knots, order, ctrl, u, n_der):
         eval_ders_ws(knots, order, ctrl, min(max(u[i], 0.0), 1.0), n_der, buf, b, ws)
         out[i] = buf[n_der]
     return out
+
+
+@njit(cache=True)
+def arc_length(knots, order, ctrl, u0, u1, nodes, weights, buf, b, ws):
+    """Arc length from u0 to u1 by one Gauss rule (nodes, weights on [0, 1]); buf, b, ws: scratch of
+    eval_ders_ws with at least two rows."""
+    h = u1 - u0
+    acc = 0.0
+    for g in range(nodes.shape[0]):
+        eval_ders_ws(knots, order, ctrl, u0 + h * nodes[g], 1, buf, b, ws)
+        acc += weights[g] * math.sqrt(buf[1, 0] ** 2 + buf[1, 1] ** 2 + buf[1, 2] ** 2)
+    return acc * h

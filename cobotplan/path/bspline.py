@@ -5,9 +5,9 @@ import numpy as np
 
 from cobotplan.path._kernels import clamped_uniform_knots, eval_many
 
-_GL_X, _GL_W = np.polynomial.legendre.leggauss(8)
-_GL_X = 0.5 * (_GL_X + 1.0)
-_GL_W = 0.5 * _GL_W
+from cobotplan.path.quadrature import gauss_legendre
+
+_GL_X, _GL_W = gauss_legendre(8)  # per piece of the adaptive arc length
 
 
 class PathError(ValueError):

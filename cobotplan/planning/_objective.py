@@ -1,5 +1,6 @@
 """Compiled batch objective: time T(x) and violation V(x) for many candidates at once."""
 import math
+from collections import namedtuple
 
 import numpy as np
 from cobotplan._jit import njit
@@ -7,8 +8,12 @@ from cobotplan._jit import njit
 from cobotplan.geometry._sdf import violation
 from cobotplan.path._kernels import eval_grid
 from cobotplan.profile._core import profile_time
+from cobotplan.profile.types import PlanStatus
 
+BatchEvaluation = namedtuple("BatchEvaluation", ["times", "violations"])
 UNTRUSTED_PROFILE_VIOLATION = 1e-9  # a profile the planner could not certify counts as (barely) infeasible
+LIPSCHITZ_INFLATION = 0.505  # half the largest check-point gap, and 1 % more against rounding
+ROUND_LIMIT = int(PlanStatus.ROUND_LIMIT)  # this status and above: the profile may exceed V_lim
 
 
 @njit(cache=True)
@@ -37,15 +42,15 @@ def evaluate_batch(X, start, end, c_spans, c_basis, kinds, params, margins, lips
                 dy = pts[i + 1, 0, 1] - pts[i, 0, 1]
                 dz = pts[i + 1, 0, 2] - pts[i, 0, 2]
                 gap = max(gap, math.sqrt(dx * dx + dy * dy + dz * dz))
-            v = violation(pts[:, 0, :], kinds, params, margins + 0.505 * gap)
+            v = violation(pts[:, 0, :], kinds, params, margins + LIPSCHITZ_INFLATION * gap)
         else:
             v = violation(pts[:, 0, :], kinds, params, margins)
         if v > 0.0:
             viol[r] = v
             continue
-        t, status, length = profile_time(knots, order, ctrl, u_grid, g_spans, g_basis, gl_x, gl_w, lim, cfg)
-        if status >= 2:
+        timed = profile_time(knots, order, ctrl, u_grid, g_spans, g_basis, gl_x, gl_w, lim, cfg)
+        if timed.status >= ROUND_LIMIT:
             viol[r] = UNTRUSTED_PROFILE_VIOLATION
         else:
-            times[r] = t
-    return times, viol
+            times[r] = timed.duration
+    return BatchEvaluation(times, viol)

@@ -42,10 +42,10 @@ class MoveProblem:
     def evaluate(self, X: np.ndarray) -> Evaluation:
         X = np.ascontiguousarray(np.atleast_2d(X), dtype=float)
         ko = self.move.keepouts
-        t, v = evaluate_batch(X, self.move.start, self.move.end, self.c_spans, self.c_basis, ko.kinds, ko.params,
+        e = evaluate_batch(X, self.move.start, self.move.end, self.c_spans, self.c_basis, ko.kinds, ko.params,
                               ko.margins, self.conservative, *self.grid.kernel_args, self.limits_array,
                               self.grid.settings.kernel_tuple)
-        return Evaluation(t, v)
+        return Evaluation(e.times, e.violations)
 
     # -- seeds ---------------------------------------------------------------
     def straight_seed(self) -> np.ndarray:
@@ -53,7 +53,7 @@ class MoveProblem:
 
     def straight_time(self) -> float:
         """The straight line's time [s], obstacles ignored: a lower bound on T(x) for every x."""
-        return float(self.grid.time(self.control_points(self.straight_seed()), self.limits_array)[0])
+        return float(self.grid.time(self.control_points(self.straight_seed()), self.limits_array).duration)
 
     def route_seed(self, route: np.ndarray) -> np.ndarray:
         """Least-squares fit of the control points to a polyline route (ends fixed)."""

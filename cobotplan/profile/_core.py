@@ -1,16 +1,20 @@
 """Compiled path -> time: sampling, critical points and planning in one call (the hot path)."""
+from collections import namedtuple
+
 import numpy as np
+
 from cobotplan._jit import njit
 
 from cobotplan.profile._plan import plan_profile
 from cobotplan.profile._sampling import sample_path
 
+ProfileTime = namedtuple("ProfileTime", ["duration", "status", "length"])  # [s], PlanStatus code, [m]
+
 
 @njit(cache=True)
 def profile_time(knots, order, ctrl, u_grid, g_spans, g_basis, gl_x, gl_w,
                  lim, cfg):
-    """(duration [s], PlanStatus code, path length [m]) of the planned profile.
-    cfg: ProfilerSettings.kernel_tuple."""
+    """The planned profile's ProfileTime. cfg: ProfilerSettings.kernel_tuple."""
     max_crit = cfg[4]
     m = u_grid.shape[0]
     s = np.empty(m)
@@ -22,4 +26,4 @@ def profile_time(knots, order, ctrl, u_grid, g_spans, g_basis, gl_x, gl_w,
     n_crit = sample_path(knots, order, ctrl, u_grid, g_spans, g_basis, gl_x, gl_w,
                          lim, s, kappa, vl, cu, cs, cv)
     out = plan_profile(knots, order, ctrl, lim, u_grid, s, vl, cu, cs, cv, n_crit, cfg)
-    return out[10], out[7], s[m - 1]
+    return ProfileTime(out.duration, out.status, s[m - 1])

@@ -2,7 +2,7 @@
 import numpy as np
 from cobotplan._jit import njit
 
-from cobotplan.profile._scurve import segment_phases
+from cobotplan.profile._scurve import integrate, segment_phases
 
 
 @njit(cache=True)
@@ -21,15 +21,10 @@ def sample_profile(node_s, node_v, seg_vp, seg_tc, seg_a, n, j_max, times):
             T = dur[p]
             jp = jerk[p]
             while k < m and times[k] <= t0 + T:
-                tau = times[k] - t0
-                out[k, 0] = s + v * tau + 0.5 * a * tau * tau + jp * tau * tau * tau / 6.0
-                out[k, 1] = v + a * tau + 0.5 * jp * tau * tau
-                out[k, 2] = a + jp * tau
-                out[k, 3] = jp
+                q = integrate(s, v, a, jp, times[k] - t0)
+                out[k, 0], out[k, 1], out[k, 2], out[k, 3] = q.s, q.v, q.a, jp
                 k += 1
-            s += v * T + 0.5 * a * T * T + jp * T * T * T / 6.0
-            v += a * T + 0.5 * jp * T * T
-            a += jp * T
+            s, v, a = integrate(s, v, a, jp, T)
             t0 += T
     while k < m:
         out[k, 0] = node_s[n - 1]

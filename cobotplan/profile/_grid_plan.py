@@ -27,8 +27,8 @@ from cobotplan.profile._scurve import (
     INFEASIBLE,
     gentlest_acceleration,
     plan_segment,
-    reach_velocity,
     segment_duration,
+    velocity_passes,
 )
 
 
@@ -64,15 +64,6 @@ def node_caps(v, n, v_max, caps):
     caps[n - 1] = 0.0
     for k in range(1, n - 1):
         caps[k] = min(v_max, min(v[k], min(v[k - 1], v[k + 1])))
-
-
-@njit(cache=True)
-def _passes(s, caps, n, v_max, a_max, j_max, node_v):
-    node_v[:n] = caps[:n]
-    for k in range(n - 1):
-        node_v[k + 1] = min(node_v[k + 1], reach_velocity(node_v[k], s[k + 1] - s[k], v_max, a_max, j_max))
-    for k in range(n - 2, -1, -1):
-        node_v[k] = min(node_v[k], reach_velocity(node_v[k + 1], s[k + 1] - s[k], v_max, a_max, j_max))
 
 
 @njit(cache=True)
@@ -127,7 +118,9 @@ def plan_cells(s, v, n, v_max, a_max, j_max, gentle, caps, node_v, seg_cap, seg_
     the gentlest acceleration: where the plan rides V_lim, consecutive cells then share one
     smooth acceleration instead of switching between 0 and a_max in every cell."""
     node_caps(v, n, v_max, caps)
-    _passes(s, caps, n, v_max, a_max, j_max, node_v)
+    node_v[:n] = caps[:n]
+    seg_cap[:n] = v_max  # no segment caps in the passes; each cell's is set below
+    velocity_passes(s, node_v, seg_cap, n, v_max, a_max, j_max)
     t = 0.0
     for k in range(n - 1):
         v0, v1, h = node_v[k], node_v[k + 1], s[k + 1] - s[k]

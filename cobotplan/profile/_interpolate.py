@@ -12,22 +12,8 @@ import math
 import numpy as np
 from cobotplan._jit import njit
 
-from cobotplan.path._kernels import eval_ders_ws, workspace
-
-_GL_NODES = (0.5 - math.sqrt(0.15), 0.5, 0.5 + math.sqrt(0.15))
-_GL_WEIGHTS = (5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0)
-
-
-@njit(cache=True)
-def _length(knots, order, ctrl, u0, u1, buf, b, ws):
-    """Arc length from u0 to u1 (3-point Gauss-Legendre: exact enough over one period)."""
-    h = u1 - u0
-    acc = 0.0
-    for g in range(3):
-        eval_ders_ws(knots, order, ctrl, u0 + h * _GL_NODES[g], 1, buf, b, ws)
-        acc += _GL_WEIGHTS[g] * math.sqrt(buf[1, 0] ** 2 + buf[1, 1] ** 2 + buf[1, 2] ** 2)
-    return acc * h
-
+from cobotplan.path._kernels import arc_length, eval_ders_ws, workspace
+from cobotplan.path.quadrature import GL3_NODES, GL3_WEIGHTS
 
 @njit(cache=True)
 def taylor_parameters(knots, order, ctrl, s):
@@ -49,13 +35,13 @@ def taylor_parameters(knots, order, ctrl, s):
             u[k + 1] = u[k]
             continue
         un = min(max(u[k] + ds / speed - dot / (2.0 * sq * sq) * ds * ds, u[k]), 1.0)
-        got = covered + _length(knots, order, ctrl, u[k], un, buf, b, ws)
+        got = covered + arc_length(knots, order, ctrl, u[k], un, GL3_NODES, GL3_WEIGHTS, buf, b, ws)
         eval_ders_ws(knots, order, ctrl, un, 1, buf, b, ws)
         sp = math.sqrt(buf[1, 0] ** 2 + buf[1, 1] ** 2 + buf[1, 2] ** 2)
         if sp > 0.0:
             corrected = min(max(un + (s[k + 1] - got) / sp, u[k]), 1.0)
             if corrected != un:
-                got = covered + _length(knots, order, ctrl, u[k], corrected, buf, b, ws)
+                got = covered + arc_length(knots, order, ctrl, u[k], corrected, GL3_NODES, GL3_WEIGHTS, buf, b, ws)
                 un = corrected
         u[k + 1] = un
         covered = got

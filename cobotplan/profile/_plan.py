@@ -4,7 +4,10 @@ Both are checked against the same conservative V_lim envelope; the
 critical-point plan (the paper's) wins where jerk binds, the grid plan where
 jerk is cheap and the profile should ride V_lim.
 """
+from collections import namedtuple
+
 import numpy as np
+
 from cobotplan._jit import njit
 
 from cobotplan.profile import _grid_plan as grid
@@ -13,6 +16,12 @@ from cobotplan.profile._planner import OK, plan_path, total_time
 from cobotplan.profile.types import Segmentation
 
 CRITICAL_POINTS, GRID = int(Segmentation.CRITICAL_POINTS), int(Segmentation.GRID)
+
+# A planned profile: n nodes at arc lengths node_s with speeds node_v, and per segment its cap, plateau
+# acceleration, peak speed and cruise time; the planner's status, its rounds, the plan kind, the duration.
+PlannedProfile = namedtuple("PlannedProfile", ["n", "node_s", "node_v", "seg_cap", "seg_a", "seg_vp", "seg_tc",
+                                               "status", "rounds", "kind", "duration"])
+GridPlan = namedtuple("GridPlan", ["n", "node_s", "node_v", "seg_cap", "seg_a", "seg_vp", "seg_tc", "duration"])
 
 
 @njit(cache=True)
@@ -34,13 +43,12 @@ def _grid_plan(knots, order, ctrl, lim, u, s, v, refine_rounds, refine_tol, max_
         ru, rs, rv = np.empty(n_new), np.empty(n_new), np.empty(n_new)
         n = grid.refine(knots, order, ctrl, lim, u, s, v, n, sub, ru, rs, rv)
         u, s, v = ru, rs, rv
-    return n, s, node_v, seg_cap, seg_a, seg_vp, seg_tc, duration
+    return GridPlan(n, s, node_v, seg_cap, seg_a, seg_vp, seg_tc, duration)
 
 
 @njit(cache=True)
 def plan_profile(knots, order, ctrl, lim, u, s, v, crit_u, crit_s, crit_v, n_crit, cfg):
-    """(n_nodes, node_s, node_v, seg_cap, seg_a, seg_vp, seg_tc, status, rounds, kind, duration).
-    cfg: ProfilerSettings.kernel_tuple."""
+    """The faster plan, as a PlannedProfile. cfg: ProfilerSettings.kernel_tuple."""
     tol, max_rounds, max_nodes, k_samples, _, gate, refine_rounds, refine_tol, max_sub, gentle = cfg
     v_max, a_max, j_max = lim[0], lim[1], lim[2]
     # V_lim is monotone between consecutive merged samples: the envelope both plans are held under
@@ -49,12 +57,13 @@ def plan_profile(knots, order, ctrl, lim, u, s, v, crit_u, crit_s, crit_v, n_cri
     is_crit = np.zeros(m + n_crit, dtype=np.bool_)
     nm = grid.merge_critical(u, s, v, crit_u, crit_s, crit_v, n_crit, mu, ms, mv, is_crit)
     mu, ms, mv, is_crit = mu[:nm], ms[:nm], mv[:nm], is_crit[:nm]
-    n, node_s, node_v, cap, seg_vp, seg_tc, status, rounds = plan_path(
-        ms, mv, is_crit, crit_s, crit_v, n_crit, v_max, a_max, j_max, tol, max_rounds, max_nodes, k_samples)
-    duration = total_time(node_v, seg_vp, seg_tc, n, a_max, j_max)
+    cp = plan_path(ms, mv, is_crit, crit_s, crit_v, n_crit, v_max, a_max, j_max, tol, max_rounds, max_nodes,
+                   k_samples)
+    duration = total_time(cp.node_v, cp.seg_vp, cp.seg_tc, cp.n, a_max, j_max)
     if grid.worth_trying(s[m - 1], m, v_max, a_max, j_max, gate):
-        g_n, g_s, g_v, g_cap, g_a, g_vp, g_tc, g_time = _grid_plan(knots, order, ctrl, lim, mu, ms, mv,
-                                                                   refine_rounds, refine_tol, max_sub, gentle)
-        if g_time < duration:
-            return g_n, g_s, g_v, g_cap, g_a, g_vp, g_tc, OK, 1, GRID, g_time
-    return n, node_s, node_v, cap, np.full(n, a_max), seg_vp, seg_tc, status, rounds, CRITICAL_POINTS, duration
+        g = _grid_plan(knots, order, ctrl, lim, mu, ms, mv, refine_rounds, refine_tol, max_sub, gentle)
+        if g.duration < duration:
+            return PlannedProfile(g.n, g.node_s, g.node_v, g.seg_cap, g.seg_a, g.seg_vp, g.seg_tc, OK, 1, GRID,
+                                  g.duration)
+    return PlannedProfile(cp.n, cp.node_s, cp.node_v, cp.seg_cap, np.full(cp.n, a_max), cp.seg_vp, cp.seg_tc,
+                          cp.status, cp.rounds, CRITICAL_POINTS, duration)

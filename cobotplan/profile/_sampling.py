@@ -9,7 +9,7 @@ import math
 import numpy as np
 from cobotplan._jit import njit
 
-from cobotplan.path._kernels import eval_ders_ws, eval_grid, workspace
+from cobotplan.path._kernels import arc_length, eval_ders_ws, eval_grid, workspace
 from cobotplan.profile._vlimit import curvature, free_curvature, vlim
 
 _GOLD = 0.3819660112501051
@@ -100,21 +100,10 @@ def brent_min(knots, order, ctrl, lim, a, b, x, fx, tol, max_iter):
 
 
 @njit(cache=True)
-def _speed(buf):
-    return math.sqrt(buf[1, 0] ** 2 + buf[1, 1] ** 2 + buf[1, 2] ** 2)
-
-
-@njit(cache=True)
 def arc_length_between(knots, order, ctrl, u0, u1, gl_x, gl_w):
     buf = np.empty((2, 3))
     b2 = np.empty((2, order))
-    ws = workspace(order)
-    h = u1 - u0
-    acc = 0.0
-    for g in range(gl_x.shape[0]):
-        eval_ders_ws(knots, order, ctrl, u0 + h * gl_x[g], 1, buf, b2, ws)
-        acc += gl_w[g] * _speed(buf)
-    return acc * h
+    return arc_length(knots, order, ctrl, u0, u1, gl_x, gl_w, buf, b2, workspace(order))
 
 
 @njit(cache=True)

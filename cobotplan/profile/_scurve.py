@@ -6,10 +6,22 @@ A segment is: rise v0 -> vp, cruise at vp, fall vp -> v1 (vp >= max(v0, v1)).
 Phase layout (7 durations, 7 jerks): +j, 0, -j | cruise | -j, 0, +j.
 """
 import math
+from collections import namedtuple
 
 from cobotplan._jit import njit
 
 INFEASIBLE = -1.0
+
+MotionState = namedtuple("MotionState", ["s", "v", "a"])  # arc length [m], speed [m/s], acceleration [m/s^2]
+
+
+@njit(cache=True)
+def integrate(s, v, a, jerk, tau):
+    """The state after tau [s] at constant jerk: the one closed form every phase is stepped and sampled
+    with. Each increment is summed first, then added to the state (the larger term, once)."""
+    return MotionState(s + (v * tau + 0.5 * a * tau * tau + jerk * tau * tau * tau / 6.0),
+                       v + (a * tau + 0.5 * jerk * tau * tau),
+                       a + jerk * tau)
 
 
 @njit(cache=True)
@@ -135,3 +147,15 @@ def gentlest_acceleration(v0, v1, distance, a_max, j_max):
     disc = b * b - 4.0 * dv * j_max
     a = 2.0 * dv * j_max / (b + math.sqrt(disc)) if disc > 0.0 else math.sqrt(dv * j_max)
     return min(a, a_max)
+
+
+@njit(cache=True)
+def velocity_passes(node_s, node_v, seg_cap, n, v_max, a_max, j_max):
+    """Forward then backward: lower each node velocity to what a jerk-limited change from its
+    neighbour reaches over their distance (segment speed at most min(v_max, seg_cap))."""
+    for i in range(n - 1):
+        vc = min(v_max, seg_cap[i])
+        node_v[i + 1] = min(node_v[i + 1], reach_velocity(node_v[i], node_s[i + 1] - node_s[i], vc, a_max, j_max))
+    for i in range(n - 2, -1, -1):
+        vc = min(v_max, seg_cap[i])
+        node_v[i] = min(node_v[i], reach_velocity(node_v[i + 1], node_s[i + 1] - node_s[i], vc, a_max, j_max))

@@ -12,6 +12,7 @@ import numpy as np
 from cobotplan.profile.limits import Limits
 from cobotplan.path.bspline import BSpline, span_grid
 from cobotplan.path._kernels import grid_basis
+from cobotplan.path.quadrature import gauss_legendre
 from cobotplan.profile import _scurve
 from cobotplan.profile._core import profile_time
 from cobotplan.profile._evaluate import sample_profile
@@ -20,10 +21,7 @@ from cobotplan.profile._sampling import sample_path
 from cobotplan.profile._vlimit import binding_component, vlim_component
 from cobotplan.profile.types import PlanStatus, ProfilerSettings, Segmentation, VLimitComponent
 
-_N_GL = 3
-_GL_X, _GL_W = np.polynomial.legendre.leggauss(_N_GL)
-_GL_X = np.ascontiguousarray(0.5 * (_GL_X + 1.0))
-_GL_W = np.ascontiguousarray(0.5 * _GL_W)
+_GL_X, _GL_W = gauss_legendre(3)  # short pieces up to critical points
 
 
 @dataclass(frozen=True)
@@ -161,16 +159,16 @@ class PathGrid:
 
     def profile(self, ctrl: np.ndarray, limits: Limits) -> Profile:
         samples = self.sample(ctrl, limits)
-        n, ns, nv, cap, sa, vp, tc, status, rounds, kind, duration = plan_profile(
-            self.knots, self.order, np.ascontiguousarray(ctrl, dtype=float), limits.as_array(),
-            samples.u, samples.s, samples.vlim, samples.crit_u, samples.crit_s, samples.crit_v,
-            samples.crit_s.size, self.settings.kernel_tuple)
-        m = n - 1
-        return Profile(limits, ns[:n].copy(), nv[:n].copy(), cap[:m].copy(), sa[:m].copy(), vp[:m].copy(),
-                       tc[:m].copy(), PlanStatus(status), int(rounds), Segmentation(kind), float(duration), samples)
+        p = plan_profile(self.knots, self.order, np.ascontiguousarray(ctrl, dtype=float), limits.as_array(),
+                         samples.u, samples.s, samples.vlim, samples.crit_u, samples.crit_s, samples.crit_v,
+                         samples.crit_s.size, self.settings.kernel_tuple)
+        n, m = p.n, p.n - 1
+        return Profile(limits, p.node_s[:n].copy(), p.node_v[:n].copy(), p.seg_cap[:m].copy(), p.seg_a[:m].copy(),
+                       p.seg_vp[:m].copy(), p.seg_tc[:m].copy(), PlanStatus(p.status), int(p.rounds),
+                       Segmentation(p.kind), float(p.duration), samples)
 
-    def time(self, ctrl: np.ndarray, limits_array: np.ndarray) -> tuple[float, int, float]:
-        """The hot path: (duration, status code, length) without building result objects."""
+    def time(self, ctrl: np.ndarray, limits_array: np.ndarray):
+        """The hot path: a ProfileTime (duration, status code, length) without building result objects."""
         st = self.settings
         return profile_time(self.knots, self.order, ctrl, self.u, self.g_spans, self.g_basis,
                             _GL_X, _GL_W, limits_array, st.kernel_tuple)
