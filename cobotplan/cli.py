@@ -108,7 +108,7 @@ def _require(module: str, extra: str, option: str) -> None:
         raise InputError(option, module, f"needs the optional dependency: pip install 'cobotplan[{extra}]'")
 
 
-def _runner(backend: "Backend", jobs: int, scheduler: Optional[str]):
+def _runner(backend: "Backend", jobs: int, scheduler: Optional[str], scheduler_timeout: float):
     from cobotplan.batch.runners import DaskRunner, LocalRunner
 
     if backend is Backend.dask:
@@ -117,7 +117,7 @@ def _runner(backend: "Backend", jobs: int, scheduler: Optional[str]):
         if not address:
             raise InputError("--scheduler", "", "the dask backend needs --scheduler tcp://host:port "
                                                 "or DASK_SCHEDULER_ADDRESS")
-        return DaskRunner(address)
+        return DaskRunner(address, connect_timeout_s=scheduler_timeout)
     if scheduler:
         raise InputError("--scheduler", scheduler, "only with --backend dask")
     return LocalRunner(jobs)
@@ -136,6 +136,8 @@ def optimize(
     backend: Backend = typer.Option(Backend.loky, "--backend", help="Where moves run: loky (this machine) or dask."),
     scheduler: Optional[str] = typer.Option(None, "--scheduler",
                                             help="dask scheduler tcp://host:port (default $DASK_SCHEDULER_ADDRESS)."),
+    scheduler_timeout: float = typer.Option(20.0, "--scheduler-timeout", min=0.1,
+                                            help="Seconds to wait for the dask scheduler to answer."),
     force: bool = typer.Option(False, "--force", help="Recompute moves found in the results cache."),
     timing: bool = typer.Option(True, "--timing/--no-timing",
                                 help="Write measured wall times; --no-timing makes reruns byte-identical."),
@@ -149,7 +151,7 @@ def optimize(
 
         selected = _names(moves)
         batch = load_batch(cells, out_dir, selected)
-        runner = _runner(backend, jobs, scheduler)
+        runner = _runner(backend, jobs, scheduler, scheduler_timeout)
         options = BatchOptions(seed=seed, iterations=iterations, moves=selected, force=force, timing=timing,
                                figures=figures)
         with BatchProgress(quiet=as_json) as view:

@@ -147,15 +147,16 @@ class LocalRunner:
 class DaskRunner:
     """joblib's dask backend on a dask.distributed cluster (scheduler address tcp://host:port)."""
 
-    def __init__(self, scheduler: str):
+    def __init__(self, scheduler: str, connect_timeout_s: float = 20.0):
         self.scheduler = scheduler
+        self.connect_timeout_s = connect_timeout_s
 
     def run(self, tasks: list[Task], progress: ProgressCallback | None) -> Iterator[Outcome]:
         from distributed import Client, Queue
         from joblib import Parallel, parallel_config
 
         try:
-            client = Client(self.scheduler, timeout="20s")
+            client = Client(self.scheduler, timeout=f"{self.connect_timeout_s}s")
         except (OSError, TimeoutError, ValueError) as exc:
             raise InputError("--scheduler", self.scheduler, f"cannot connect ({exc.__class__.__name__})") from None
         with client, parallel_config(backend="dask"):

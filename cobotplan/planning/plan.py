@@ -14,9 +14,18 @@ from cobotplan.model.cell import Move
 from cobotplan.optimize.abc import ABCSettings
 from cobotplan.optimize.termination import Termination
 from cobotplan.planning.problem import MoveProblem
-from cobotplan.planning.stages import SearchSettings, Stage, StageResult, densify, search
-from cobotplan.profile.setpoints import Trajectory, interpolate
-from cobotplan.verification.checks import VerifyReport, verify_setpoints
+from cobotplan.planning.stages import (
+    SearchSettings,
+    Stage,
+    StageResult,
+    densify,
+    fall_back,
+    search,
+    timed,
+    verify_move,
+)
+from cobotplan.profile.setpoints import Trajectory
+from cobotplan.verification.checks import VerifyReport
 
 # No path beats the straight line's time (shortest, no curvature limits): reaching it ends the search.
 # The relative slack only absorbs rounding between two evaluations of the same time.
@@ -83,39 +92,12 @@ class MovePlan:
         return f"{self.outcome.value}: {self.failure}" if self.outcome is Outcome.FAILED else self.outcome.value
 
 
-@dataclass(frozen=True)
-class _Verified:
-    trajectory: Trajectory
-    control_points: np.ndarray
-    report: VerifyReport
-
-
-def _verify(move: Move, traj: Trajectory) -> VerifyReport:
-    return verify_setpoints(traj.t, traj.xyz, move.limits, move.keepouts, move.start, move.end)
-
-
-def _timed(problem: MoveProblem, x: np.ndarray) -> _Verified:
-    """The setpoints of the path x, checked at every one."""
-    path = problem.path(x)
-    traj = interpolate(path, problem.grid.profile(path.ctrl, problem.move.limits))
-    return _Verified(traj, path.ctrl, _verify(problem.move, traj))
-
-
-def _fallback(problem: MoveProblem, manual: Trajectory, manual_report: VerifyReport) -> tuple[Outcome, _Verified | None]:
-    straight = _timed(problem, problem.straight_seed())
-    if straight.report.ok:
-        return Outcome.FALLBACK_STRAIGHT, straight
-    if manual_report.ok:
-        return Outcome.FALLBACK_MANUAL, _Verified(manual, problem.move.route, manual_report)
-    return Outcome.INFEASIBLE, None
-
-
 def plan_move(move: Move, bounds: np.ndarray, settings: PlanSettings, seed: np.random.SeedSequence,
               progress: ProgressFn | None = None) -> MovePlan:
     start_time = time.perf_counter()
     rng = np.random.default_rng(seed)
     manual = manual_trajectory(move.route, move.limits)
-    manual_report = _verify(move, manual)
+    manual_report = verify_move(move, manual)
     problem = MoveProblem(move, settings.n_ctrl, settings.order, bounds, settings.check_points)
     seeds = [problem.straight_seed()]
     if move.waypoints.size:
@@ -131,7 +113,7 @@ def plan_move(move: Move, bounds: np.ndarray, settings: PlanSettings, seed: np.r
     for attempt in range(settings.densify_attempts + 1):
         if not result.feasible:
             break
-        candidate = _timed(result.problem, result.x)
+        candidate = timed(result.problem, result.x)
         if candidate.report.ok:
             found = candidate
             break
@@ -144,7 +126,8 @@ def plan_move(move: Move, bounds: np.ndarray, settings: PlanSettings, seed: np.r
                          iterations=settings.densify_iterations,
                          progress=reporter(Stage.DENSIFIED, settings.densify_iterations))
     if found is None:
-        outcome, found = _fallback(result.problem, manual, manual_report)
+        fallback = fall_back(result.problem, manual, manual_report)
+        outcome, found = Outcome(fallback.outcome), fallback.found
     return MovePlan(move=move.name, feasible=found is not None, outcome=outcome,
                     trajectory=found.trajectory if found else None,
                     control_points=found.control_points if found else None,

@@ -15,7 +15,10 @@ from cobotplan.optimize.abc import ABCSettings, abc_minimize
 from cobotplan.optimize.neldermead import refine
 from cobotplan.optimize.result import OptimizeResult, Status, deb_better
 from cobotplan.optimize.termination import Termination
+from cobotplan.model.cell import Move
 from cobotplan.planning.problem import MoveProblem
+from cobotplan.profile.setpoints import Trajectory, interpolate
+from cobotplan.verification.checks import VerifyReport, verify_setpoints
 
 IterationCallback = Callable[[int, float, bool], None]  # (cycle, best time [s], feasible)
 
@@ -102,3 +105,45 @@ def densify(previous: StageResult, settings: SearchSettings, termination: Termin
     return search(previous.problem.densified(check_points), replace(settings, restarts=1),
                   replace(termination, max_iterations=iterations), rng, previous.warm_start, progress,
                   stage=Stage.DENSIFIED, prior=previous)
+
+
+@dataclass(frozen=True)
+class Verified:
+    """A trajectory with the path it follows, checked at every setpoint."""
+
+    trajectory: Trajectory
+    control_points: np.ndarray
+    report: VerifyReport
+
+
+def verify_move(move: Move, traj: Trajectory) -> VerifyReport:
+    return verify_setpoints(traj.t, traj.xyz, move.limits, move.keepouts, move.start, move.end)
+
+
+def timed(problem: MoveProblem, x: np.ndarray) -> Verified:
+    """The setpoints of the path x, checked at every one."""
+    path = problem.path(x)
+    traj = interpolate(path, problem.grid.profile(path.ctrl, problem.move.limits))
+    return Verified(traj, path.ctrl, verify_move(problem.move, traj))
+
+
+class Fallback(str, Enum):
+    STRAIGHT = "fallback-straight"
+    MANUAL = "fallback-manual"
+    NONE = "infeasible"
+
+
+@dataclass(frozen=True)
+class FallbackResult:
+    outcome: Fallback
+    found: Verified | None
+
+
+def fall_back(problem: MoveProblem, manual: Trajectory, manual_report: VerifyReport) -> FallbackResult:
+    """No search result verified: the straight line if it verifies, else the manual route if it does."""
+    straight = timed(problem, problem.straight_seed())
+    if straight.report.ok:
+        return FallbackResult(Fallback.STRAIGHT, straight)
+    if manual_report.ok:
+        return FallbackResult(Fallback.MANUAL, Verified(manual, problem.move.route, manual_report))
+    return FallbackResult(Fallback.NONE, None)

@@ -118,6 +118,7 @@ def test_no_scheduler_is_bad_input(monkeypatch):
 
 def test_unreachable_scheduler_is_bad_input(tmp_path):
     res = CliRunner().invoke(app, ["optimize", "configs/paper_cell.yaml", "--moves", "A5-6", "-o", str(tmp_path),
-                                   "--backend", "dask", "--scheduler", "tcp://127.0.0.1:9"])
+                                   "--backend", "dask", "--scheduler", "tcp://127.0.0.1:9",
+                                   "--scheduler-timeout", "1"])
     assert res.exit_code == 2 and "--scheduler" in res.stderr
     assert not (tmp_path / "report.csv").exists()

@@ -47,19 +47,26 @@ def test_profile_stays_under_vlim_everywhere(rng, j_max):
         assert np.all(np.isfinite(traj.table()))
 
 
-@pytest.mark.parametrize("j_max", [0.15, 1.0, 10.0, 1000.0])
-def test_never_faster_than_topp(rng, j_max):
-    lim = PAPER.replace(j_max=j_max)
-    for path in topp_paths(rng):
-        assert profile_path(path, lim).duration >= topp_time(path, lim) * (1 - 1e-4)
-
-
-def test_converges_to_topp_as_jerk_grows(rng):
+@pytest.fixture(scope="module")
+def topp_references():
+    """The test paths with their TOPP times. TOPP here is acceleration-limited: one reference per path
+    serves every j_max."""
+    rng = np.random.default_rng(20240816)
     paths = topp_paths(rng) + [BSpline(rng.uniform(-0.4, 0.4, size=(int(rng.integers(4, 12)), 3)))
                                 for _ in range(4)]
-    for path in paths:
-        ratio = {j: profile_path(path, PAPER.replace(j_max=j)).duration / topp_time(path, PAPER.replace(j_max=j))
-                 for j in (10.0, 100.0, 1000.0)}
+    return [(path, topp_time(path, PAPER)) for path in paths]
+
+
+@pytest.mark.parametrize("j_max", [0.15, 1.0, 10.0, 1000.0])
+def test_never_faster_than_topp(topp_references, j_max):
+    lim = PAPER.replace(j_max=j_max)
+    for path, reference in topp_references:
+        assert profile_path(path, lim).duration >= reference * (1 - 1e-4)
+
+
+def test_converges_to_topp_as_jerk_grows(topp_references):
+    for path, reference in topp_references:
+        ratio = {j: profile_path(path, PAPER.replace(j_max=j)).duration / reference for j in (10.0, 100.0, 1000.0)}
         assert ratio[1000.0] <= 1.005, ratio
         assert ratio[1000.0] <= ratio[100.0] <= ratio[10.0], ratio
 

@@ -1,0 +1,95 @@
+"""The stages that carry the README's "never reported as optimal" promise: densify and both fallbacks."""
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from cobotplan.baselines.manual import manual_trajectory
+from cobotplan.config.cell_schema import CellConfig
+from cobotplan.model.cell import build_cell
+from cobotplan.optimize.abc import ABCSettings
+from cobotplan.planning.plan import Outcome, PlanSettings, plan_move
+from cobotplan.planning.problem import MoveProblem
+from cobotplan.planning.stages import Fallback, fall_back, verify_move
+
+
+def _cell(obstacles, waypoints=(), check_points=50):
+    return build_cell(CellConfig.model_validate({
+        "name": "stages", "robot": {"base": [0.0, 0.0, 0.0], "min_distance": 0.05, "max_reach": 2.0},
+        "bounds": {"x": [-1.0, 1.0], "y": [-1.0, 1.0], "z": [0.0, 1.0]},
+        "obstacles": obstacles,
+        "points": {"a": [0.2, 0.3, 0.3], "b": [0.8, 0.3, 0.3]},
+        "sequences": [{"name": "S", "moves": [{"start": "a", "end": "b", "waypoints": list(waypoints)}]}],
+        "check_points": check_points,
+    }))
+
+
+def _settings(cell, iterations):
+    return PlanSettings(n_ctrl=8, order=4, check_points=cell.config.check_points, iterations=iterations,
+                        abc=ABCSettings(food_sources=8), restarts=1, nelder_mead_evaluations=100,
+                        densify_iterations=iterations)
+
+
+# a thin plate across the straight line, between two of its 5 check points
+PLATE = {"shape": "box", "name": "plate", "min": [0.44, 0.2, 0.2], "max": [0.445, 0.4, 0.4], "margin": 0.005}
+
+
+def test_a_path_colliding_between_check_points_is_densified_never_reported():
+    cell = _cell([PLATE], check_points=5)
+    move = cell.moves[0]
+    coarse = MoveProblem(move, 8, 4, cell.bounds, 5)
+    straight = coarse.evaluate(coarse.straight_seed()[None, :])
+    assert straight.violations[0] == 0.0  # the coarse check sees nothing: the search would stop at once
+    plan = plan_move(move, cell.bounds, _settings(cell, 300), np.random.SeedSequence(3))
+    assert plan.outcome is Outcome.DENSIFIED and plan.feasible
+    assert plan.verification.ok and verify_move(move, plan.trajectory).ok
+    assert plan.time_s > straight.times[0]  # it went around the plate
+
+
+def test_fallback_takes_the_straight_line_when_it_verifies():
+    cell = _cell([])
+    move = cell.moves[0]
+    problem = MoveProblem(move, 8, 4, cell.bounds, 50)
+    manual = manual_trajectory(move.route, move.limits)
+    got = fall_back(problem, manual, verify_move(move, manual))
+    assert got.outcome is Fallback.STRAIGHT and got.found.report.ok
+    assert np.allclose(got.found.control_points[[0, -1]], [move.start, move.end])
+
+
+def test_fallback_takes_the_manual_route_when_the_straight_line_collides():
+    block = {"shape": "box", "name": "block", "min": [0.45, 0.2, 0.0], "max": [0.55, 0.4, 0.45], "margin": 0.01}
+    cell = _cell([block], waypoints=[[0.3, 0.3, 0.6], [0.7, 0.3, 0.6]])
+    move = cell.moves[0]
+    problem = MoveProblem(move, 8, 4, cell.bounds, 50)
+    manual = manual_trajectory(move.route, move.limits)
+    report = verify_move(move, manual)
+    assert report.ok
+    got = fall_back(problem, manual, report)
+    assert got.outcome is Fallback.MANUAL and got.found.trajectory is manual
+
+
+def test_fallback_reports_infeasible_when_nothing_verifies():
+    block = {"shape": "box", "name": "block", "min": [0.45, 0.2, 0.0], "max": [0.55, 0.4, 0.45], "margin": 0.01}
+    cell = _cell([block], waypoints=[[0.5, 0.3, 0.47]])  # clear waypoints, but the route clips the block
+    move = cell.moves[0]
+    manual = manual_trajectory(move.route, move.limits)
+    report = verify_move(move, manual)
+    assert not report.ok
+    got = fall_back(MoveProblem(move, 8, 4, cell.bounds, 50), manual, report)
+    assert got.outcome is Fallback.NONE and got.found is None
+
+
+@pytest.mark.parametrize("waypoints, outcome", [([[0.3, 0.3, 0.5], [0.6, 0.3, 0.5]], Outcome.FALLBACK_MANUAL),
+                                                ([], Outcome.INFEASIBLE)])
+def test_a_search_result_that_fails_verification_is_never_reported(waypoints, outcome):
+    """No densified search allowed: the coarse check passes the straight line through the plate, the
+    setpoint check catches it, and the move falls back to the manual route, or to nothing."""
+    cell = _cell([PLATE], waypoints=waypoints, check_points=5)
+    move = cell.moves[0]
+    settings = replace(_settings(cell, 300), densify_attempts=0)
+    plan = plan_move(move, cell.bounds, settings, np.random.SeedSequence(3))
+    assert plan.outcome is outcome
+    if outcome is Outcome.FALLBACK_MANUAL:
+        assert plan.trajectory is plan.manual and plan.verification.ok
+    else:
+        assert plan.trajectory is None and not plan.feasible
