@@ -50,8 +50,10 @@ def toppra_time(path: BSpline):
     vc = constraint.JointVelocityConstraint(np.array([LIM.v_max] * 3))
     ac = constraint.JointAccelerationConstraint(np.array([LIM.a_max] * 3))
 
-    def run():
-        algo.TOPPRA([vc, ac], tp, parametrizer="ParametrizeConstAccel").compute_trajectory()
+    instance = algo.TOPPRA([vc, ac], tp, parametrizer="ParametrizeConstAccel")
+
+    def run():  # the parameterization only: no trajectory object is built
+        instance.compute_parameterization(0, 0)
 
     return median_time(run, repeats=5, number=5)
 
@@ -89,6 +91,9 @@ def main(quick: bool):
     print("cobotplan benchmarks (medians; 2-core machine, noisy)")
     print(f"  full-path profile, 8-point cubic:   {t_profile * 1e6:9.1f} us   | toppra on the same path: "
           f"{t_toppra * 1e6:9.1f} us   -> {t_toppra / t_profile:6.1f}x faster (target >= 10x)")
+    print("    (not the same problem: cobotplan plans the jerk-limited S-curve duration under tangential v, a, j,\n"
+          "     centripetal a, j and chord limits on its own grid; toppra solves TOPP-RA's parameterization on\n"
+          "     201 gridpoints under per-axis |v| <= v_max and |a| <= a_max boxes, with no jerk limit)")
     print(f"  S-curve segments per second:        {1 / t_seg:12,.0f}")
     print("  profile time / TOPP (acceleration-limited, exact v^2 passes) on the issue's test paths:")
     for j_max in (0.15, 1.0, 10.0, 100.0, 1000.0):

@@ -2,8 +2,8 @@
 import math
 
 import numpy as np
-from cobotplan._jit import njit
 
+from cobotplan._jit import njit
 from cobotplan.geometry.kinds import ShapeKind
 
 SPHERE, BOX = int(ShapeKind.SPHERE), int(ShapeKind.BOX)

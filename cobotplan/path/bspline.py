@@ -4,7 +4,6 @@ from functools import cached_property
 import numpy as np
 
 from cobotplan.path._kernels import clamped_uniform_knots, eval_many
-
 from cobotplan.path.quadrature import gauss_legendre
 
 _GL_X, _GL_W = gauss_legendre(8)  # per piece of the adaptive arc length

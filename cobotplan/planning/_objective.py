@@ -3,8 +3,8 @@ import math
 from collections import namedtuple
 
 import numpy as np
-from cobotplan._jit import njit
 
+from cobotplan._jit import njit
 from cobotplan.geometry._sdf import violation
 from cobotplan.path._kernels import eval_grid
 from cobotplan.profile._core import profile_time

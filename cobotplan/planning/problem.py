@@ -2,12 +2,12 @@
 import numpy as np
 
 from cobotplan.model.cell import Move
+from cobotplan.optimize.problem import Evaluation
 from cobotplan.path._kernels import clamped_uniform_knots, grid_basis
 from cobotplan.path.bspline import BSpline
+from cobotplan.planning._objective import evaluate_batch
 from cobotplan.profile.profiler import PathGrid
 from cobotplan.profile.types import ProfilerSettings
-from cobotplan.optimize.problem import Evaluation
-from cobotplan.planning._objective import evaluate_batch
 
 
 class MoveProblem:

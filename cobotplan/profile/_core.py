@@ -4,7 +4,6 @@ from collections import namedtuple
 import numpy as np
 
 from cobotplan._jit import njit
-
 from cobotplan.profile._plan import plan_profile
 from cobotplan.profile._sampling import sample_path
 

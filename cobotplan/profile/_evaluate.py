@@ -1,7 +1,7 @@
 """Compiled evaluation of a planned profile at given times."""
 import numpy as np
-from cobotplan._jit import njit
 
+from cobotplan._jit import njit
 from cobotplan.profile._scurve import integrate, segment_phases
 
 

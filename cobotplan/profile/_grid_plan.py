@@ -19,8 +19,8 @@ at every sample of the refined grid and, V_lim being monotone per cell, between.
 import math
 
 import numpy as np
-from cobotplan._jit import njit
 
+from cobotplan._jit import njit
 from cobotplan.path._kernels import workspace
 from cobotplan.profile._sampling import hermite_length, speed_and_vlim
 from cobotplan.profile._scurve import (

@@ -10,8 +10,8 @@ removes the difference, so each setpoint lies at its commanded s to ~1e-12.
 import math
 
 import numpy as np
-from cobotplan._jit import njit
 
+from cobotplan._jit import njit
 from cobotplan.path._kernels import arc_length, eval_ders_ws, workspace
 from cobotplan.path.quadrature import GL3_NODES, GL3_WEIGHTS
 

@@ -9,7 +9,6 @@ from collections import namedtuple
 import numpy as np
 
 from cobotplan._jit import njit
-
 from cobotplan.profile import _grid_plan as grid
 from cobotplan.profile._planner import OK, plan_path, total_time
 

@@ -7,8 +7,8 @@ that one evaluation costs a few small dot products per sample.
 import math
 
 import numpy as np
-from cobotplan._jit import njit
 
+from cobotplan._jit import njit
 from cobotplan.path._kernels import arc_length, eval_ders_ws, eval_grid, workspace
 from cobotplan.profile._vlimit import curvature, free_curvature, vlim
 

@@ -2,7 +2,6 @@
 import math
 
 from cobotplan._jit import njit
-
 from cobotplan.profile.types import VLimitComponent
 
 V_MAX, CHORD = int(VLimitComponent.V_MAX), int(VLimitComponent.CHORD)

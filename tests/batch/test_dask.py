@@ -12,6 +12,8 @@ from typer.testing import CliRunner
 from cobotplan.cli import app
 from support import BATCH_ARGS, result_files
 
+pytestmark = pytest.mark.slow  # end-to-end runs: `pytest -m "not slow"` skips them
+
 distributed = pytest.importorskip("distributed")
 
 

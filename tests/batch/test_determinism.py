@@ -1,5 +1,8 @@
 """Same seed, same bytes: across --jobs values and across runs."""
+import pytest
 from support import result_files
+
+pytestmark = pytest.mark.slow  # end-to-end runs: `pytest -m "not slow"` skips them
 
 
 def test_byte_identical_across_jobs(batch_runs):

@@ -1,4 +1,5 @@
 """A run killed with SIGKILL part-way, then started again, finishes with the same results."""
+import pytest
 import os
 import pickle
 import signal
@@ -8,6 +9,8 @@ import time
 from pathlib import Path
 
 from support import BATCH_ARGS, BATCH_MOVES, result_files
+
+pytestmark = pytest.mark.slow  # end-to-end runs: `pytest -m "not slow"` skips them
 
 N_MOVES = len(BATCH_MOVES.split(","))
 

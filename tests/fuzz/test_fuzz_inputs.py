@@ -18,6 +18,8 @@ from typer.testing import CliRunner
 
 from cobotplan.cli import app
 
+pytestmark = pytest.mark.slow  # end-to-end runs: `pytest -m "not slow"` skips them
+
 EXAMPLES = int(os.environ.get("COBOTPLAN_FUZZ_EXAMPLES", "400"))
 FUZZ = settings(max_examples=EXAMPLES, deadline=None, derandomize=True, database=None,
                 suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much,

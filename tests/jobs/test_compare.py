@@ -12,6 +12,8 @@ from cobotplan.cli import app
 from cobotplan.output.files import read_table
 from cobotplan.verification.checks import verify_setpoints
 
+pytestmark = pytest.mark.slow  # end-to-end runs: `pytest -m "not slow"` skips them
+
 
 @pytest.fixture(scope="module")
 def small_cell(tmp_path_factory):

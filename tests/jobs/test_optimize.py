@@ -11,6 +11,8 @@ from cobotplan.output.files import read_table
 from cobotplan.verification.checks import verify_setpoints
 from support import BATCH_MOVES
 
+pytestmark = pytest.mark.slow  # end-to-end runs: `pytest -m "not slow"` skips them
+
 STRAIGHT_TIME = {"A1-2": 6.268}
 BLOCKED = ("A2-3", "A6-7", "B4-5", "B6-7")
 
