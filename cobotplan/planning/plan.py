@@ -4,7 +4,6 @@ This module is what one worker runs; it never imports joblib (the runner is inje
 """
 import time
 from dataclasses import dataclass, field
-from enum import Enum
 from typing import Callable
 
 import numpy as np
@@ -15,6 +14,7 @@ from cobotplan.optimize.abc import ABCSettings
 from cobotplan.optimize.termination import Termination
 from cobotplan.planning.problem import MoveProblem
 from cobotplan.planning.stages import (
+    Outcome,
     SearchSettings,
     Stage,
     StageResult,
@@ -30,17 +30,6 @@ from cobotplan.verification.checks import VerifyReport
 # No path beats the straight line's time (shortest, no curvature limits): reaching it ends the search.
 # The relative slack only absorbs rounding between two evaluations of the same time.
 LOWER_BOUND_SLACK = 1e-12
-
-
-class Outcome(str, Enum):
-    """How a move's reported trajectory was found."""
-
-    VERIFIED = "verified"                     # the search's best, verified at every setpoint
-    DENSIFIED = "densified"                   # after a densified search (the first collided between checks)
-    FALLBACK_STRAIGHT = "fallback-straight"   # no search result verified; the straight line did
-    FALLBACK_MANUAL = "fallback-manual"       # nor the straight line; the manual route did
-    INFEASIBLE = "infeasible"                 # nothing verified: no trajectory
-    FAILED = "failed"                         # the computation never finished (see MovePlan.failure)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -127,7 +116,7 @@ def plan_move(move: Move, bounds: np.ndarray, settings: PlanSettings, seed: np.r
                          progress=reporter(Stage.DENSIFIED, settings.densify_iterations))
     if found is None:
         fallback = fall_back(result.problem, manual, manual_report)
-        outcome, found = Outcome(fallback.outcome), fallback.found
+        outcome, found = fallback.outcome, fallback.found
     return MovePlan(move=move.name, feasible=found is not None, outcome=outcome,
                     trajectory=found.trajectory if found else None,
                     control_points=found.control_points if found else None,

@@ -127,15 +127,20 @@ def timed(problem: MoveProblem, x: np.ndarray) -> Verified:
     return Verified(traj, path.ctrl, verify_move(problem.move, traj))
 
 
-class Fallback(str, Enum):
-    STRAIGHT = "fallback-straight"
-    MANUAL = "fallback-manual"
-    NONE = "infeasible"
+class Outcome(str, Enum):
+    """How a move's reported trajectory was found."""
+
+    VERIFIED = "verified"                     # the search's best, verified at every setpoint
+    DENSIFIED = "densified"                   # after a densified search (the first collided between checks)
+    FALLBACK_STRAIGHT = "fallback-straight"   # no search result verified; the straight line did
+    FALLBACK_MANUAL = "fallback-manual"       # nor the straight line; the manual route did
+    INFEASIBLE = "infeasible"                 # nothing verified: no trajectory
+    FAILED = "failed"                         # the computation never finished (see MovePlan.failure)
 
 
 @dataclass(frozen=True)
 class FallbackResult:
-    outcome: Fallback
+    outcome: Outcome   # FALLBACK_STRAIGHT, FALLBACK_MANUAL or INFEASIBLE
     found: Verified | None
 
 
@@ -143,7 +148,7 @@ def fall_back(problem: MoveProblem, manual: Trajectory, manual_report: VerifyRep
     """No search result verified: the straight line if it verifies, else the manual route if it does."""
     straight = timed(problem, problem.straight_seed())
     if straight.report.ok:
-        return FallbackResult(Fallback.STRAIGHT, straight)
+        return FallbackResult(Outcome.FALLBACK_STRAIGHT, straight)
     if manual_report.ok:
-        return FallbackResult(Fallback.MANUAL, Verified(manual, problem.move.route, manual_report))
-    return FallbackResult(Fallback.NONE, None)
+        return FallbackResult(Outcome.FALLBACK_MANUAL, Verified(manual, problem.move.route, manual_report))
+    return FallbackResult(Outcome.INFEASIBLE, None)

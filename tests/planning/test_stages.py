@@ -10,7 +10,7 @@ from cobotplan.model.cell import build_cell
 from cobotplan.optimize.abc import ABCSettings
 from cobotplan.planning.plan import Outcome, PlanSettings, plan_move
 from cobotplan.planning.problem import MoveProblem
-from cobotplan.planning.stages import Fallback, fall_back, verify_move
+from cobotplan.planning.stages import fall_back, verify_move
 
 
 def _cell(obstacles, waypoints=(), check_points=50):
@@ -52,7 +52,7 @@ def test_fallback_takes_the_straight_line_when_it_verifies():
     problem = MoveProblem(move, 8, 4, cell.bounds, 50)
     manual = manual_trajectory(move.route, move.limits)
     got = fall_back(problem, manual, verify_move(move, manual))
-    assert got.outcome is Fallback.STRAIGHT and got.found.report.ok
+    assert got.outcome is Outcome.FALLBACK_STRAIGHT and got.found.report.ok
     assert np.allclose(got.found.control_points[[0, -1]], [move.start, move.end])
 
 
@@ -65,7 +65,7 @@ def test_fallback_takes_the_manual_route_when_the_straight_line_collides():
     report = verify_move(move, manual)
     assert report.ok
     got = fall_back(problem, manual, report)
-    assert got.outcome is Fallback.MANUAL and got.found.trajectory is manual
+    assert got.outcome is Outcome.FALLBACK_MANUAL and got.found.trajectory is manual
 
 
 def test_fallback_reports_infeasible_when_nothing_verifies():
@@ -76,7 +76,7 @@ def test_fallback_reports_infeasible_when_nothing_verifies():
     report = verify_move(move, manual)
     assert not report.ok
     got = fall_back(MoveProblem(move, 8, 4, cell.bounds, 50), manual, report)
-    assert got.outcome is Fallback.NONE and got.found is None
+    assert got.outcome is Outcome.INFEASIBLE and got.found is None
 
 
 @pytest.mark.parametrize("waypoints, outcome", [([[0.3, 0.3, 0.5], [0.6, 0.3, 0.5]], Outcome.FALLBACK_MANUAL),
