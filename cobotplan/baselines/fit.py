@@ -16,7 +16,7 @@ from cobotplan.path.bspline import BSpline
 from cobotplan.profile.profiler import profile_path
 from cobotplan.profile.setpoints import Trajectory, interpolate
 from cobotplan.profile.types import ProfilerSettings
-from cobotplan.verification.checks import VerifyReport, verify_setpoints
+from cobotplan.verification.checks import VerifyReport, verify_trajectory
 
 CHECK_STEP_M = 2.5e-4
 REFINEMENTS = 6
@@ -70,6 +70,6 @@ def baseline_run(method: str, move: Move, waypoints: np.ndarray | None, bounds: 
     if path is None:
         return BaselineRun(method, move.name, False, note, None, None, waypoints, iterations, wall_s)
     traj = interpolate(path, profile_path(path, move.limits, BASELINE_PROFILER))
-    report = verify_setpoints(traj.t, traj.xyz, move.limits, move.keepouts, move.start, move.end)
+    report = verify_trajectory(traj, move.limits, move.keepouts, move.start, move.end)
     outcome = note if report.ok else f"fails verification: {'; '.join(report.failures())}"
     return BaselineRun(method, move.name, report.ok, outcome, traj, report, waypoints, iterations, wall_s)

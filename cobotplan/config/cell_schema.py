@@ -7,11 +7,12 @@ from typing import Annotated, Literal, Union
 from pydantic import BaseModel, ConfigDict, Field
 
 from cobotplan.config.limits_schema import LimitsConfig, LimitsOverride
+from cobotplan.config.types import MAX_COORDINATE_M, Count, Name, Number
 
-Vec3 = tuple[float, float, float]
-Finite = Annotated[float, Field(allow_inf_nan=False)]
-Positive = Annotated[float, Field(gt=0, allow_inf_nan=False)]
-NonNegative = Annotated[float, Field(ge=0, allow_inf_nan=False)]
+# Strict numbers (true is not 1.0, "1" is not 1) within what a robot cell can span.
+Finite = Annotated[Number, Field(ge=-MAX_COORDINATE_M, le=MAX_COORDINATE_M)]
+Positive = Annotated[Number, Field(gt=0, le=MAX_COORDINATE_M)]
+NonNegative = Annotated[Number, Field(ge=0, le=MAX_COORDINATE_M)]
 Point3 = tuple[Finite, Finite, Finite]
 
 
@@ -21,7 +22,7 @@ class _Strict(BaseModel):
 
 class SphereConfig(_Strict):
     shape: Literal["sphere"]
-    name: str
+    name: Name
     center: Point3 = Field(description="centre [m]")
     radius: Positive = Field(description="[m]")
     margin: NonNegative = Field(0.02, description="clearance the tool keeps from the surface [m]")
@@ -29,7 +30,7 @@ class SphereConfig(_Strict):
 
 class BoxConfig(_Strict):
     shape: Literal["box"]
-    name: str
+    name: Name
     min: Point3 = Field(description="lowest corner [m]")
     max: Point3 = Field(description="highest corner [m]")
     margin: NonNegative = Field(0.02, description="[m]")
@@ -37,7 +38,7 @@ class BoxConfig(_Strict):
 
 class CylinderConfig(_Strict):
     shape: Literal["cylinder"]
-    name: str
+    name: Name
     center: tuple[Finite, Finite] = Field(description="axis position x, y [m] (the axis is vertical)")
     radius: Positive = Field(description="[m]")
     z_min: Finite = Field(description="bottom [m]")
@@ -63,59 +64,59 @@ class BoundsConfig(_Strict):
 
 
 class MoveConfig(_Strict):
-    start: str = Field(description="name of a point")
-    end: str = Field(description="name of a point")
-    name: str | None = Field(None, description="default: <sequence><k>-<k+1>")
-    waypoints: list[Point3 | str] = Field(default_factory=list,
+    start: Name = Field(description="name of a point")
+    end: Name = Field(description="name of a point")
+    name: Name | None = Field(None, description="default: <sequence><k>-<k+1>")
+    waypoints: list[Point3 | Name] = Field(default_factory=list,
                                           description="manual route: points [m] or point names, in order")
     limits: LimitsOverride | None = None
 
 
 class SequenceConfig(_Strict):
-    name: str
-    safety_area: str | None = Field(None, description="the coworker safety area active in this sequence")
+    name: Name
+    safety_area: Name | None = Field(None, description="the coworker safety area active in this sequence")
     moves: list[MoveConfig] = Field(min_length=1)
 
 
 class SplineConfig(_Strict):
-    control_points: int = Field(8, ge=2, le=64, description="including start and end")
-    order: int = Field(4, ge=2, le=8, description="B-spline order (4 = cubic)")
+    control_points: Count = Field(8, ge=3, le=64, description="including start and end (at least one is free)")
+    order: Count = Field(4, ge=2, le=8, description="B-spline order (4 = cubic)")
 
 
 class OptimizerConfig(_Strict):
     """Artificial Bee Colony (Table 1) followed by Nelder-Mead."""
 
-    colony_size: int = Field(32, ge=4, le=4096, description="NP; food sources FN = NP / 2")
-    iterations: int = Field(10_000, ge=1, le=10_000_000, description="ABC cycles")
-    modification_rate: float = Field(0.8, gt=0, le=1, description="MR")
-    limit: int | None = Field(None, ge=1, description="trials before a source is abandoned; default FN * D")
-    scout_period: int | None = Field(None, ge=1, description="SPP [cycles]; default FN * D")
-    seed: int = Field(1, ge=0, description="root seed; every move gets its own stream")
-    restarts: int = Field(1, ge=1, le=64, description="independent ABC runs per move; the best is kept")
-    nelder_mead_evaluations: int = Field(4000, ge=0, description="budget of the final simplex refinement")
+    colony_size: Count = Field(32, ge=4, le=4096, description="NP; food sources FN = NP / 2")
+    iterations: Count = Field(10_000, ge=1, le=10_000_000, description="ABC cycles")
+    modification_rate: Number = Field(0.8, gt=0, le=1, description="MR")
+    limit: Count | None = Field(None, ge=1, le=10**9, description="trials before a source is abandoned; default FN * D")
+    scout_period: Count | None = Field(None, ge=1, le=10**9, description="SPP [cycles]; default FN * D")
+    seed: Count = Field(1, ge=0, le=2**63 - 1, description="root seed; every move gets its own stream")
+    restarts: Count = Field(1, ge=1, le=64, description="independent ABC runs per move; the best is kept")
+    nelder_mead_evaluations: Count = Field(4000, ge=0, le=10**8, description="budget of the final simplex refinement")
 
 
 class RRTConfig(_Strict):
     """The RRT* baseline of `compare --rrt` (OMPL)."""
 
-    iterations: int = Field(20_000, ge=1, le=10_000_000, description="RRT* iterations per move")
-    range_m: float = Field(0.05, gt=0, le=10, allow_inf_nan=False, description="longest tree edge [m]")
-    goal_bias: float = Field(0.05, ge=0, le=1, allow_inf_nan=False, description="probability of sampling the goal")
+    iterations: Count = Field(20_000, ge=1, le=10_000_000, description="RRT* iterations per move")
+    range_m: Number = Field(0.05, gt=0, le=10, description="longest tree edge [m]")
+    goal_bias: Number = Field(0.05, ge=0, le=1, description="probability of sampling the goal")
     resolution_m: Positive | None = Field(None, description="motion check step [m]; default: a quarter of the "
                                                             "smallest positive margin (at most 2.5 mm)")
-    seed: int | None = Field(None, ge=0, description="root seed; default the optimiser's")
+    seed: Count | None = Field(None, ge=0, le=2**63 - 1, description="root seed; default the optimiser's")
 
 
 class CellConfig(_Strict):
-    name: str = Field(pattern=r"^[A-Za-z0-9_.-]+$")
+    name: Name
     limits: LimitsConfig = Field(default_factory=LimitsConfig)
     robot: RobotConfig = Field(default_factory=RobotConfig)
     bounds: BoundsConfig = Field(default_factory=BoundsConfig)
     obstacles: list[ShapeConfig] = Field(default_factory=list)
     safety_areas: list[ShapeConfig] = Field(default_factory=list)
-    points: dict[str, Point3] = Field(description="named points [m]")
+    points: dict[Name, Point3] = Field(description="named points [m]")
     sequences: list[SequenceConfig] = Field(min_length=1)
     spline: SplineConfig = Field(default_factory=SplineConfig)
     optimizer: OptimizerConfig = Field(default_factory=OptimizerConfig)
-    check_points: int = Field(50, ge=2, le=10_000, description="collision check points along a candidate path")
+    check_points: Count = Field(50, ge=2, le=10_000, description="collision check points along a candidate path")
     rrt: RRTConfig = Field(default_factory=RRTConfig)

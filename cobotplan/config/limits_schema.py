@@ -3,13 +3,17 @@ from pathlib import Path
 
 from pydantic import BaseModel, ConfigDict, Field
 
+from cobotplan.config.types import Number
 from cobotplan.profile.limits import Limits
 
 _PAPER = Limits()
 
 
 # Ranges no collaborative robot comes near the ends of: they keep typos (1e30, 1e-30) out of the core.
-V_RANGE, A_RANGE, J_RANGE, CHORD_RANGE, DT_RANGE = (1e-6, 100.0), (1e-6, 1e4), (1e-6, 1e7), (1e-9, 1.0), (1e-6, 1.0)
+V_RANGE, A_RANGE, J_RANGE, CHORD_RANGE = (1e-6, 100.0), (1e-6, 1e4), (1e-6, 1e7), (1e-9, 1.0)
+# The setpoint checker judges third differences of positions: below 0.1 ms float noise swamps them at
+# a stride the checker can afford, and above 20 ms the chord of one period is no longer a small arc.
+DT_RANGE = (1e-4, 0.02)
 
 
 class LimitsConfig(BaseModel):
@@ -17,14 +21,14 @@ class LimitsConfig(BaseModel):
 
     model_config = ConfigDict(extra="forbid")
 
-    v_max: float = Field(_PAPER.v_max, ge=V_RANGE[0], le=V_RANGE[1], allow_inf_nan=False, description="tangential speed limit [m/s]")
-    a_max: float = Field(_PAPER.a_max, ge=A_RANGE[0], le=A_RANGE[1], allow_inf_nan=False,
+    v_max: Number = Field(_PAPER.v_max, ge=V_RANGE[0], le=V_RANGE[1], description="tangential speed limit [m/s]")
+    a_max: Number = Field(_PAPER.a_max, ge=A_RANGE[0], le=A_RANGE[1],
                          description="tangential and centripetal acceleration limit [m/s^2]")
-    j_max: float = Field(_PAPER.j_max, ge=J_RANGE[0], le=J_RANGE[1], allow_inf_nan=False,
+    j_max: Number = Field(_PAPER.j_max, ge=J_RANGE[0], le=J_RANGE[1],
                          description="tangential and centripetal jerk limit [m/s^3]")
-    chord_error: float = Field(_PAPER.chord_error, ge=CHORD_RANGE[0], le=CHORD_RANGE[1], allow_inf_nan=False,
+    chord_error: Number = Field(_PAPER.chord_error, ge=CHORD_RANGE[0], le=CHORD_RANGE[1],
                                description="largest path deviation of a setpoint chord [m]")
-    dt: float = Field(_PAPER.dt, ge=DT_RANGE[0], le=DT_RANGE[1], allow_inf_nan=False, description="interpolation period [s]")
+    dt: Number = Field(_PAPER.dt, ge=DT_RANGE[0], le=DT_RANGE[1], description="interpolation period [s]")
 
     def to_limits(self) -> Limits:
         return Limits(**self.model_dump())
@@ -44,8 +48,8 @@ class LimitsOverride(BaseModel):
 
     model_config = ConfigDict(extra="forbid")
 
-    v_max: float | None = Field(None, ge=V_RANGE[0], le=V_RANGE[1], allow_inf_nan=False, description="[m/s]")
-    a_max: float | None = Field(None, ge=A_RANGE[0], le=A_RANGE[1], allow_inf_nan=False, description="[m/s^2]")
-    j_max: float | None = Field(None, ge=J_RANGE[0], le=J_RANGE[1], allow_inf_nan=False, description="[m/s^3]")
-    chord_error: float | None = Field(None, ge=CHORD_RANGE[0], le=CHORD_RANGE[1], allow_inf_nan=False, description="[m]")
-    dt: float | None = Field(None, ge=DT_RANGE[0], le=DT_RANGE[1], allow_inf_nan=False, description="[s]")
+    v_max: Number | None = Field(None, ge=V_RANGE[0], le=V_RANGE[1], description="[m/s]")
+    a_max: Number | None = Field(None, ge=A_RANGE[0], le=A_RANGE[1], description="[m/s^2]")
+    j_max: Number | None = Field(None, ge=J_RANGE[0], le=J_RANGE[1], description="[m/s^3]")
+    chord_error: Number | None = Field(None, ge=CHORD_RANGE[0], le=CHORD_RANGE[1], description="[m]")
+    dt: Number | None = Field(None, ge=DT_RANGE[0], le=DT_RANGE[1], description="[s]")

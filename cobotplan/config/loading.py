@@ -39,6 +39,8 @@ def load_yaml(path: Path) -> dict:
         data = yaml.load(path.read_bytes().decode("utf-8"), Loader=_UniqueKeyLoader)  # noqa: S506 - a SafeLoader
     except UnicodeDecodeError:
         raise InputError(str(path), "<binary>", "not a UTF-8 text file") from None
+    except RecursionError:
+        raise InputError(str(path), "<nesting>", "nested too deeply: not a config") from None
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f" line {mark.line + 1}" if mark else ""
@@ -53,12 +55,16 @@ def load_yaml(path: Path) -> dict:
 def validate(model: type[BaseModel], data: dict, source: str):
     try:
         return model.model_validate(data)
+    except RecursionError:
+        raise InputError(source, "<nesting>", "nested too deeply: not a config") from None
     except ValidationError as exc:
         err = exc.errors()[0]
         loc = ".".join(str(p) for p in err["loc"]) or "<root>"
         msg = err["msg"]
         if err["type"] == "extra_forbidden":
             msg = "unknown key"
+        elif err["type"] == "value_error":
+            msg = msg.removeprefix("Value error, ")
         raise InputError(f"{source}: {loc}", err.get("input"), msg) from None
 
 

@@ -4,27 +4,33 @@ from pathlib import Path
 
 import numpy as np
 
+from cobotplan.config.types import MAX_COORDINATE_M
 from cobotplan.errors import InputError
 from cobotplan.output.files import read_points
 from cobotplan.profile.limits import Limits
 from cobotplan.path.bspline import BSpline
 from cobotplan.profile.profiler import Profile, profile_path
-from cobotplan.profile.setpoints import Trajectory, interpolate
+from cobotplan.profile.setpoints import TooManySetpoints, Trajectory, interpolate
+from cobotplan.profile.stops import timed_with_stops
 from cobotplan.profile.shapes import ProfileShape, honoured_limits, shaped_trajectory
-from cobotplan.verification.checks import VerifyReport, verify_setpoints
+from cobotplan.verification.checks import VerifyReport, verify_trajectory
 
 
-MAX_COORDINATE_M = 100.0
-MAX_SETPOINTS = 10**7
 
 
 @dataclass(frozen=True)
 class ProfileRun:
     path: BSpline
-    profile: Profile | None         # the S-curve profile; None for the other shapes
+    profiles: tuple[Profile, ...]   # the S-curve profile of each piece between cusps; () for the other shapes
     trajectory: Trajectory
     verification: VerifyReport
     shape: ProfileShape = ProfileShape.SCURVE
+    stops_s: tuple[float, ...] = ()  # arc lengths [m] of the cusps where the motion stops
+
+    @property
+    def profile(self) -> Profile | None:
+        """The profile when the path has no cusp (one piece)."""
+        return self.profiles[0] if len(self.profiles) == 1 else None
 
 
 def path_from_csv(csv: Path, through: bool, order: int = 4) -> BSpline:
@@ -50,54 +56,60 @@ def path_from_csv(csv: Path, through: bool, order: int = 4) -> BSpline:
 
 
 def run_profile(path: BSpline, limits: Limits, shape: ProfileShape = ProfileShape.SCURVE) -> ProfileRun:
-    if shape is not ProfileShape.SCURVE:
-        traj = shaped_trajectory(path, limits, shape)
-        if traj.t.size > MAX_SETPOINTS:
-            raise InputError("dt", limits.dt, f"the motion would need {traj.t.size} setpoints")
-        report = verify_setpoints(traj.t, traj.xyz, honoured_limits(shape, limits), start=path.start, end=path.end)
-        return ProfileRun(path, None, traj, report, shape)
-    profile = profile_path(path, limits)
-    periods = profile.duration / limits.dt
-    if periods > MAX_SETPOINTS:
-        raise InputError("dt", limits.dt, f"the {profile.duration:.4g} s motion would need {periods:.3g} setpoints "
-                                          f"(at most {MAX_SETPOINTS:.0e})")
-    traj = interpolate(path, profile)
-    report = verify_setpoints(traj.t, traj.xyz, limits, start=path.start, end=path.end)
-    return ProfileRun(path, profile, traj, report)
+    """The path timed with the shape, stopping at its cusps, and its setpoints verified."""
+    profiles: list[Profile] = []
+
+    def time_piece(piece: BSpline) -> Trajectory:
+        if shape is not ProfileShape.SCURVE:
+            return shaped_trajectory(piece, limits, shape)
+        profiles.append(profile_path(piece, limits))
+        return interpolate(piece, profiles[-1])
+
+    try:
+        traj, found = timed_with_stops(path, time_piece)
+    except TooManySetpoints as exc:
+        raise InputError("dt", limits.dt, f"{exc}: raise v_max or dt") from None
+    honoured = honoured_limits(shape, limits)
+    report = verify_trajectory(traj, honoured, start=path.start, end=path.end)
+    stops_s = tuple(float(s) for s in path.arc_length(found.u)) if found.u.size else ()
+    return ProfileRun(path, tuple(profiles), traj, report, shape, stops_s)
 
 
 def summary(run: ProfileRun) -> dict:
-    prof, traj = run.profile, run.trajectory
-    if prof is None:
+    traj = run.trajectory
+    if not run.profiles:
         return {
             "shape": run.shape.value, "duration_s": traj.duration, "length_m": run.path.length,
             "peak_v_m_s": float(np.max(np.abs(traj.v))), "peak_a_m_s2": float(np.max(np.abs(traj.a))),
             "peak_j_m_s3": float(np.max(np.abs(traj.j))), "status": "-", "segmentation": "-", "feedrate_error": 0.0,
-            "critical_points": [], "segments": [], "verified": run.verification.ok,
+            "critical_points": [], "segments": [], "stops_s_m": list(run.stops_s), "verified": run.verification.ok,
             "verification_failures": run.verification.failures(),
             "limits_honoured": [c.name for c in run.verification.checks if c.limit < 1e200],
         }
+    offsets = np.concatenate([[0.0], np.cumsum([p.length for p in run.profiles])])
+    prof = run.profiles[0]
     return {
         "shape": run.shape.value,
         "duration_s": traj.duration,
-        "profile_duration_s": prof.duration,
-        "length_m": prof.length,
+        "profile_duration_s": float(sum(p.duration for p in run.profiles)),
+        "length_m": float(offsets[-1]),
         "peak_v_m_s": float(np.max(np.abs(traj.v))),
         "peak_a_m_s2": float(np.max(np.abs(traj.a))),
         "peak_j_m_s3": float(np.max(np.abs(traj.j))),
-        "status": prof.status.name,
+        "status": max((p.status for p in run.profiles), key=lambda st: st.value).name,
         "segmentation": prof.segmentation.name.lower(),
-        "correction_rounds": prof.rounds,
+        "correction_rounds": max(p.rounds for p in run.profiles),
         "feedrate_error": traj.feedrate_error,
+        "stops_s_m": list(run.stops_s),
         "critical_points": [
-            {"u": float(u), "s_m": float(s), "v_lim_m_s": float(v), "binding": b.name.lower()}
-            for u, s, v, b in zip(prof.samples.crit_u, prof.samples.crit_s, prof.samples.crit_v,
-                                  prof.critical_bindings())
+            {"s_m": float(s + off), "v_lim_m_s": float(v), "binding": b.name.lower()}
+            for p, off in zip(run.profiles, offsets)
+            for s, v, b in zip(p.samples.crit_s, p.samples.crit_v, p.critical_bindings())
         ],
         "segments": [
-            {"s_start_m": g.s_start, "s_end_m": g.s_end, "v_start_m_s": g.v_start, "v_peak_m_s": g.v_peak,
-             "v_end_m_s": g.v_end, "duration_s": g.duration, "binding": g.binding}
-            for g in prof.segments
+            {"s_start_m": g.s_start + off, "s_end_m": g.s_end + off, "v_start_m_s": g.v_start,
+             "v_peak_m_s": g.v_peak, "v_end_m_s": g.v_end, "duration_s": g.duration, "binding": g.binding}
+            for p, off in zip(run.profiles, offsets) for g in p.segments
         ],
         "verified": run.verification.ok,
         "verification_failures": run.verification.failures(),

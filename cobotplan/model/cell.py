@@ -8,9 +8,13 @@ import numpy as np
 
 from cobotplan.config.cell_schema import BoxConfig, CellConfig, CylinderConfig, SphereConfig
 from cobotplan.config.loading import load_yaml, validate
+from cobotplan.config.types import check_name
 from cobotplan.errors import InputError
 from cobotplan.geometry.shapes import KeepOuts, Role, Shape, ShapeKind
-from cobotplan.profile.limits import Limits
+from cobotplan.profile.limits import MAX_SETPOINTS, Limits
+
+# Shorter than this is not a move of the cell but a typo or a duplicated point.
+MIN_MOVE_M = 1e-3
 
 
 @dataclass(frozen=True)
@@ -106,20 +110,35 @@ def build_cell(cfg: CellConfig, source: str = "cell") -> Cell:
         for mi, m in enumerate(seq.moves):
             field = f"{source}: sequences.{si}.moves.{mi}"
             name = m.name or f"{seq.name}{mi + 1}-{mi + 2}"
+            try:
+                check_name(name)
+            except ValueError as exc:
+                raise InputError(f"{field}.name", name, f"{exc} (set the move's name)") from None
             if name in seen:
                 raise InputError(f"{field}.name", name, "move names must be unique")
             seen.add(name)
             start, end = _point(cfg, m.start, f"{field}.start"), _point(cfg, m.end, f"{field}.end")
-            if np.linalg.norm(end - start) < 1e-9:
-                raise InputError(f"{field}.end", m.end, f"equals the start point {m.start}")
+            if np.linalg.norm(end - start) < MIN_MOVE_M:
+                raise InputError(f"{field}.end", m.end, f"is {np.linalg.norm(end - start):.3g} m from the start "
+                                                        f"point {m.start}: a move spans at least {MIN_MOVE_M:g} m")
             wps = np.array([_point(cfg, w, f"{field}.waypoints.{k}") for k, w in enumerate(m.waypoints)]).reshape(-1, 3)
             labelled = [(f"{field}.start", m.start, start), (f"{field}.end", m.end, end)]
             labelled += [(f"{field}.waypoints.{k}", w, p) for k, (w, p) in enumerate(zip(m.waypoints, wps))]
             for f, label, p in labelled:
                 _check_point(f, label, p, keep, bounds)
             limits = shared.replace(**m.limits.model_dump()) if m.limits else shared
+            _check_setpoint_count(field, np.vstack([start, wps, end]), limits)
             moves.append(Move(name, seq.name, start, end, wps, limits, keep, seq.safety_area))
     return Cell(cfg, tuple(moves), tuple(obstacles), tuple(areas.values()), robot)
+
+
+def _check_setpoint_count(field: str, route: np.ndarray, limits: Limits) -> None:
+    """A move whose manual route at full speed already needs more setpoints than a trajectory may hold
+    is bad input (the limits are off by orders of magnitude), refused before any work."""
+    seconds = float(np.sum(np.linalg.norm(np.diff(route, axis=0), axis=1))) / limits.v_max
+    if seconds / limits.dt > MAX_SETPOINTS:
+        raise InputError(f"{field}.limits", f"v_max={limits.v_max:g} dt={limits.dt:g}",
+                         f"the route takes {seconds:.3g} s at v_max: more than {MAX_SETPOINTS:.0e} setpoints")
 
 
 def _point(cfg: CellConfig, ref, field: str) -> np.ndarray:

@@ -1,5 +1,6 @@
 """Rich console output (tables and summaries); no computation here."""
 from rich.console import Console
+from rich.markup import escape
 from rich.table import Table
 
 from cobotplan.output import paper
@@ -19,11 +20,13 @@ def profile_summary(s: dict) -> None:
     console.print(t)
     if s["critical_points"]:
         c = Table(title="critical points")
-        for col in ("u", "s [m]", "V_lim [m/s]", "binding"):
+        for col in ("s [m]", "V_lim [m/s]", "binding"):
             c.add_column(col)
         for p in s["critical_points"]:
-            c.add_row(f"{p['u']:.6f}", f"{p['s_m']:.6f}", f"{p['v_lim_m_s']:.6f}", p["binding"])
+            c.add_row(f"{p['s_m']:.6f}", f"{p['v_lim_m_s']:.6f}", p["binding"])
         console.print(c)
+    if s["stops_s_m"]:
+        console.print("stops at the cusps at s = " + ", ".join(f"{x:.6f}" for x in s["stops_s_m"]) + " m")
     runs = _segment_runs(s["segments"])
     title = "segments" if len(runs) == len(s["segments"]) else "segments (consecutive ones that bind alike merged)"
     g = Table(title=title)
@@ -93,7 +96,7 @@ class BatchProgress:
         colour = "green" if plan.feasible else "red"
         text = f"{plan.time_s:.3f} s" if plan.feasible else "no path"
         self.live.update(row, completed=task.settings.iterations, total=task.settings.iterations,
-                             state=f"[{colour}]{text} ({plan.outcome})[/{colour}], {plan.iterations} cycles, "
+                             state=f"[{colour}]{text} ({escape(plan.outcome_text)})[/{colour}], {plan.iterations} cycles, "
                                    f"{plan.evaluations} evaluations")
 
 

@@ -116,15 +116,63 @@ class BSpline:
         return s[0] if np.ndim(u) == 0 else s
 
     def parameter_at(self, s) -> np.ndarray:
-        """u(s), the inverse of arc_length, by Newton steps from the table."""
+        """u(s), the inverse of arc_length: Newton steps inside the bracket of the table, bisecting where
+        a step would leave it (near a cusp |C'| vanishes and plain Newton crawls)."""
         grid, s_tab = self._arc_table
         s_arr = np.clip(np.atleast_1d(np.asarray(s, dtype=float)), 0.0, s_tab[-1])
-        u = np.interp(s_arr, s_tab, grid)
-        for _ in range(8):
-            err = self.arc_length(u) - s_arr
-            speed = np.linalg.norm(np.atleast_2d(self.evaluate(u, 1)), axis=1)
-            u = np.clip(u - err / np.maximum(speed, 1e-300), 0.0, 1.0)
+        k = np.clip(np.searchsorted(s_tab, s_arr, side="right") - 1, 0, grid.size - 2)
+        lo, hi = grid[k].copy(), grid[k + 1].copy()
+        u = np.clip(np.interp(s_arr, s_tab, grid), lo, hi)
+        tol = 1e-15 * max(float(s_tab[-1]), 1e-300)
+        active = np.arange(u.size)
+        for _ in range(100):
+            err = self.arc_length(u[active]) - s_arr[active]
+            done = np.abs(err) <= tol
+            above = err > 0
+            hi[active[above]] = u[active[above]]
+            lo[active[~above]] = u[active[~above]]
+            speed = np.linalg.norm(np.atleast_2d(self.evaluate(u[active], 1)), axis=1)
+            step = u[active] - err / np.maximum(speed, 1e-300)
+            a, b = lo[active], hi[active]
+            inside = (step > a) & (step < b)
+            nxt = np.where(inside, step, 0.5 * (a + b))
+            keep = ~done & (b - a > 0)
+            u[active[keep]] = nxt[keep]
+            active = active[keep]
+            if active.size == 0:
+                break
         return u[0] if np.ndim(s) == 0 else u
+
+    # -- exact refinement ----------------------------------------------------
+    def insert_knot(self, u: float, times: int = 1) -> "BSpline":
+        """The same curve with knot u inserted `times` times (Boehm): more control points, no change."""
+        p = self.order - 1
+        knots, ctrl = self.knots.copy(), self.ctrl.copy()
+        for _ in range(times):
+            k = int(np.clip(np.searchsorted(knots, u, side="right") - 1, p, knots.size - self.order - 1))
+            new = np.empty((ctrl.shape[0] + 1, 3))
+            new[: k - p + 1] = ctrl[: k - p + 1]
+            new[k + 1 :] = ctrl[k:]
+            for i in range(k - p + 1, k + 1):
+                span = knots[i + p] - knots[i]
+                alpha = (u - knots[i]) / span if span > 0 else 0.0
+                new[i] = (1 - alpha) * ctrl[i - 1] + alpha * ctrl[i]
+            knots, ctrl = np.insert(knots, k + 1, u), new
+        return BSpline(ctrl, self.order, knots)
+
+    def split(self, u: float) -> tuple["BSpline", "BSpline"]:
+        """The pieces on [0, u] and [u, 1], each re-parameterised on [0, 1]."""
+        if not 0.0 < u < 1.0:
+            raise PathError(f"split parameter must lie inside (0, 1), got {u}")
+        p = self.order - 1
+        have = int(np.sum(np.abs(self.knots - u) <= 1e-15))
+        full = self.insert_knot(u, max(p - have, 0)) if have < p else self
+        m = int(np.argmax(np.abs(full.knots - u) <= 1e-15))  # first copy of u
+        at = full.ctrl[m - 1]
+        left = BSpline(full.ctrl[:m], self.order, np.concatenate([full.knots[:m], np.full(p + 1, u)]))
+        right = BSpline(full.ctrl[m - 1 :], self.order, np.concatenate([np.full(p + 1, u), full.knots[m + p :]]))
+        left.ctrl[-1] = right.ctrl[0] = at
+        return left, right
 
     # -- constructors --------------------------------------------------------
     @classmethod

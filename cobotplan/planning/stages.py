@@ -18,7 +18,7 @@ from cobotplan.optimize.termination import Termination
 from cobotplan.model.cell import Move
 from cobotplan.planning.problem import MoveProblem
 from cobotplan.profile.setpoints import Trajectory, interpolate
-from cobotplan.verification.checks import VerifyReport, verify_setpoints
+from cobotplan.verification.checks import VerifyReport, verify_trajectory
 
 IterationCallback = Callable[[int, float, bool], None]  # (cycle, best time [s], feasible)
 
@@ -117,7 +117,7 @@ class Verified:
 
 
 def verify_move(move: Move, traj: Trajectory) -> VerifyReport:
-    return verify_setpoints(traj.t, traj.xyz, move.limits, move.keepouts, move.start, move.end)
+    return verify_trajectory(traj, move.limits, move.keepouts, move.start, move.end)
 
 
 def timed(problem: MoveProblem, x: np.ndarray) -> Verified:

@@ -3,6 +3,9 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
+# A trajectory holds at most this many setpoints (33 min at 1 kHz; its CSV about 0.3 GB).
+MAX_SETPOINTS = 2 * 10**6
+
 
 @dataclass(frozen=True)
 class Limits:

@@ -5,9 +5,12 @@ import numpy as np
 
 from cobotplan.path.bspline import BSpline
 from cobotplan.profile._interpolate import taylor_parameters
+from cobotplan.profile.limits import MAX_SETPOINTS
 from cobotplan.profile.profiler import Profile
 
 COLUMNS = ("t", "x", "y", "z", "s", "v", "a", "j")
+class TooManySetpoints(ValueError):
+    """The motion would need more setpoints than a trajectory may hold."""
 
 
 @dataclass(frozen=True)
@@ -40,10 +43,13 @@ def interpolate(path: BSpline, profile: Profile) -> Trajectory:
     the end point, at rest.
     """
     dt = profile.limits.dt
-    # The profile's arc length comes from its sampling grid (4th-order quadrature); the path's own is
-    # exact. Stretch s to the exact length, and time by at least as much, so no limit grows.
-    stretch = path.length / profile.length
+    # The profile's arc length comes from its sampling grid (4th-order quadrature) and its segments'
+    # solved durations; the path's own is exact. Stretch s to the exact length, and time by at least
+    # as much, so no limit grows.
+    stretch = path.length / float(profile.evaluate(np.array([profile.duration]))[0, 0])
     n = max(int(np.ceil(profile.duration * max(stretch, 1.0) / dt - 1e-9)), 1)
+    if n > MAX_SETPOINTS:
+        raise TooManySetpoints(f"the {profile.duration:.4g} s motion needs {n} setpoints (at most {MAX_SETPOINTS:.0e})")
     t = np.arange(n + 1) * dt
     lam = profile.duration / (n * dt)
     state = profile.evaluate(t * lam)

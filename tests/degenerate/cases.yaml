@@ -7,12 +7,17 @@
 - name: zero-length move
   points: {p: [0.5, 0.3, 0.3]}
   moves: [{start: p, end: p}]
-  expect: {exit: 2, message: "equals the start point"}
+  expect: {exit: 2, message: "a move spans at least 0.001 m"}
 
-- name: 0.1 mm move (rest to rest, no limit reached - T = (32 L / j_max)^(1/3) rounded up to periods)
-  points: {p: [0.5, 0.3, 0.3], q: [0.5001, 0.3, 0.3]}
+- name: 10 nm move (refused, not optimised into nonsense)
+  points: {p: [0.5, 0.3, 0.3], q: [0.50000001, 0.3, 0.3]}
   moves: [{start: p, end: q}]
-  expect: {exit: 0, duration_s: 0.278, tol: 0.0011}
+  expect: {exit: 2, message: "a move spans at least 0.001 m"}
+
+- name: 1 mm move (rest to rest, no limit reached - T = (32 L / j_max)^(1/3) rounded up to periods)
+  points: {p: [0.5, 0.3, 0.3], q: [0.501, 0.3, 0.3]}
+  moves: [{start: p, end: q}]
+  expect: {exit: 0, duration_s: 0.598, tol: 0.0011}
 
 - name: 0.1 mm straight path through profile
   path: "x,y,z\n0,0,0\n0.0001,0,0\n"

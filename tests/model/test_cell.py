@@ -62,7 +62,7 @@ CASES = {
     "point out of reach": (("points", "A3"), [0.9, 0.9, 0.5], "reach"),
     "point outside bounds": (("points", "A3"), [0.2, 0.7, -0.1], "bounds"),
     "point in robot keep-out": (("points", "A3"), [0.05, 0.05, 0.05], "keep-out"),
-    "start equals end": (("sequences", 0, "moves", 0, "end"), "A1", "equals the start"),
+    "start equals end": (("sequences", 0, "moves", 0, "end"), "A1", "a move spans at least"),
     "unknown point": (("sequences", 0, "moves", 0, "end"), "Z9", "unknown point"),
     "non-positive limit": (("limits", "v_max"), 0.0, "v_max"),
     "unknown key": (("robot", "colour"), "red", "unknown key"),

@@ -27,7 +27,7 @@ def test_the_same_motion_twice_as_fast_breaks_speed_acceleration_and_jerk():
     t = tr.t[: (tr.t.size + 1) // 2]
     rep = verify_setpoints(t, tr.xyz[::2][: t.size], LIM)
     failed = {c.name for c in rep.checks if not c.ok}
-    assert {"speed", "tangential acceleration", "tangential jerk"} <= failed
+    assert {"speed", "tangential acceleration (stride 1)", "tangential jerk (stride 10)"} <= failed
 
 
 def test_endpoints_and_clearance_are_checked():
