@@ -11,22 +11,63 @@ from pathlib import Path
 from typing import Optional
 
 import typer
+from typer.core import TyperGroup
 
 from cobotplan.errors import InputError
-
-app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False,
-                  help="Minimum-time, jerk-limited, collision-free paths for collaborative robot cells (SI units).")
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
 
 
-@app.callback()
-def _root(version: bool = typer.Option(False, "--version", help="Print the version and exit.")):
-    if version:
+def _raw_value(args: list[str], opts: list[str]) -> str | None:
+    """What the user typed for an option (the parser's errors do not keep it)."""
+    for k, a in enumerate(args):
+        for o in opts:
+            if a == o and k + 1 < len(args):
+                return args[k + 1]
+            if a.startswith(o + "="):
+                return a[len(o) + 1:]
+    return None
+
+
+class _OneLineErrors(TyperGroup):
+    """Usage errors (a bad option value, a missing argument) as one line naming the field and the value,
+    exit code 2, like every other bad input."""
+
+    def main(self, args=None, prog_name=None, complete_var=None, standalone_mode=True, **extra):
+        args = list(sys.argv[1:] if args is None else args)
+        try:
+            code = super().main(args, prog_name, complete_var, standalone_mode=False, **extra)
+        except typer.Abort:
+            sys.exit(130)
+        except typer.TyperException as exc:  # typer's own parser errors (it bundles its click)
+            param = getattr(exc, "param", None)
+            message = exc.format_message() if hasattr(exc, "format_message") else str(exc)
+            if param is not None:
+                field = (param.opts or [param.name])[0] if param.param_type_name == "option" else (param.name or "").upper()
+                raw = _raw_value(args, list(param.opts))
+                message = message.split(": ", 1)[-1].rstrip(".")
+                message = f"{field}: {message}" + (f" (got {raw!r})" if raw is not None else "")
+            typer.echo(f"error: {message}".replace("\n", " "), err=True)
+            sys.exit(EXIT_BAD_INPUT)
+        sys.exit(code or 0)
+
+
+app = typer.Typer(cls=_OneLineErrors, add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False,
+                  help="Minimum-time, jerk-limited, collision-free paths for collaborative robot cells (SI units).")
+
+
+def _print_version(value: bool) -> None:
+    if value:
         from cobotplan import __version__
 
         typer.echo(__version__)
         raise typer.Exit()
+
+
+@app.callback()
+def _root(version: bool = typer.Option(False, "--version", is_eager=True, callback=_print_version,
+                                       help="Print the version and exit.")):
+    """Minimum-time, jerk-limited, collision-free paths for collaborative robot cells (SI units)."""
 
 
 def _fail_input(exc: InputError) -> None:
@@ -59,9 +100,10 @@ def profile(
                               help="Velocity profile shape: scurve (jerk-limited), trapezoidal (no jerk limit) "
                                    "or rectangular (speed limit only); Table 3."),
 ):
-    """Profile one path: the fastest jerk-limited motion along it."""
+    """Profile one path: the fastest jerk-limited motion along it. A trajectory is written only if it
+    passes the setpoint checks; the motion stops at the path's cusps."""
     try:
-        from cobotplan.output.files import table_csv, write_atomic
+        from cobotplan.output.files import check_output, table_csv, write_atomic
         from cobotplan.profile.setpoints import COLUMNS
         from cobotplan.jobs.profile import path_from_csv, run_profile, summary
 
@@ -71,17 +113,24 @@ def profile(
             chosen = ProfileShape(shape)
         except ValueError:
             raise InputError("--shape", shape, "must be rectangular, trapezoidal or scurve") from None
+        inputs = tuple(p for p in (path_csv, limits_file) if p is not None)
+        for target in (output, plot):
+            if target is not None:
+                check_output(target, inputs)
         limits = _limits(limits_file, v_max=v_max, a_max=a_max, j_max=j_max, chord_error=chord_error, dt=dt)
         run = run_profile(path_from_csv(path_csv, through), limits, chosen)
+        data = summary(run)
+        if output and not run.verification.ok:
+            raise InputError("-o", str(output), "the profiler could not make a trajectory that passes the checks "
+                                                f"({'; '.join(run.verification.failures())}): nothing written")
+        if output:
+            write_atomic(output, table_csv(COLUMNS, run.trajectory.table()), inputs)
+        if plot:
+            from cobotplan.output.figures import plot_kinematics
+
+            plot_kinematics({chosen.value: run.trajectory}, plot, profile=run.profile)
     except InputError as exc:
         _fail_input(exc)
-    data = summary(run)
-    if output:
-        write_atomic(output, table_csv(COLUMNS, run.trajectory.table()))
-    if plot:
-        from cobotplan.output.figures import plot_kinematics
-
-        plot_kinematics({chosen.value: run.trajectory}, plot, profile=run.profile)
     if as_json:
         typer.echo(json.dumps(data, indent=2))
     else:
@@ -96,9 +145,14 @@ class Backend(str, Enum):
     dask = "dask"
 
 
-def _names(text: Optional[str]) -> Optional[tuple[str, ...]]:
-    """A comma-separated list, as typed."""
-    return tuple(m.strip() for m in text.split(",") if m.strip()) if text else None
+def _names(text: Optional[str], option: str) -> Optional[tuple[str, ...]]:
+    """A comma-separated list, as typed; given but empty is bad input, not "all"."""
+    if text is None:
+        return None
+    names = tuple(m.strip() for m in text.split(",") if m.strip())
+    if not names:
+        raise InputError(option, text, "names no move")
+    return names
 
 
 def _require(module: str, extra: str, option: str) -> None:
@@ -147,9 +201,9 @@ def optimize(
     """Optimise every move of one or more cells; write trajectories, report and figures, then verify them."""
     try:
         from cobotplan.jobs.optimize import BatchOptions, load_batch, optimise_cells
-        from cobotplan.output.console import BatchProgress, summary_table
+        from cobotplan.output.console import BatchProgress, removed_note, summary_table
 
-        selected = _names(moves)
+        selected = _names(moves, "--moves")
         batch = load_batch(cells, out_dir, selected)
         runner = _runner(backend, jobs, scheduler, scheduler_timeout)
         options = BatchOptions(seed=seed, iterations=iterations, moves=selected, force=force, timing=timing,
@@ -164,6 +218,8 @@ def optimize(
     else:
         for r in runs:
             summary_table(r.summary)
+    for r in runs:
+        removed_note(r.out, r.removed)
     raise typer.Exit(EXIT_OK if all(r.ok for r in runs) else EXIT_FAILED)
 
 
@@ -190,7 +246,7 @@ def compare(
         if rrt:
             _require("ompl", "rrt", "--rrt")
         from cobotplan.batch.runners import LocalRunner
-        from cobotplan.output.console import BatchProgress, compare_table
+        from cobotplan.output.console import BatchProgress, compare_table, removed_note
 
         with BatchProgress(quiet=as_json) as view:
             run = run_compare(cell, results or Path("results") / cell.name, LocalRunner(jobs),
@@ -202,6 +258,7 @@ def compare(
         typer.echo(json.dumps(run.summary.to_json(), indent=2))
     else:
         compare_table(run)
+    removed_note(Path(results or Path("results") / cell.name) / "compare", run.removed)
     raise typer.Exit(EXIT_OK if run.ok else EXIT_FAILED)
 
 
@@ -233,19 +290,20 @@ def check(
 def verify(
     target: Path = typer.Argument(..., help="A results directory (its trajectories/) or one trajectory CSV."),
     cell_yaml: Optional[Path] = typer.Option(None, "--cell", help="Cell config: clearance, endpoints and limits per move."),
-    limits_file: Optional[Path] = typer.Option(None, "--limits", help="Limits YAML (without --cell)."),
+    limits_file: Optional[Path] = typer.Option(None, "--limits", help="Limits YAML (only without --cell)."),
 ):
-    """Re-check written trajectories from their positions alone; exit 1 on any violation."""
+    """Re-check written trajectories from their positions; exit 1 on any violation or any check that
+    could not run (no cell: give --cell, or verify a results directory whose summary.json names it)."""
     try:
         from cobotplan.jobs.verify import verify_target
 
-        results = verify_target(target, cell_yaml, _limits(limits_file) if not cell_yaml else None)
+        run = verify_target(target, cell_yaml, _limits(limits_file) if limits_file or not cell_yaml else None)
     except InputError as exc:
         _fail_input(exc)
     from cobotplan.output.console import verify_table
 
-    verify_table(results)
-    raise typer.Exit(EXIT_OK if all(r.ok for r in results) else EXIT_FAILED)
+    verify_table(run)
+    raise typer.Exit(EXIT_OK if run.ok else EXIT_FAILED)
 
 
 def main() -> None:

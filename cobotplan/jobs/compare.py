@@ -13,12 +13,13 @@ import numpy as np
 from cobotplan.baselines.fit import BaselineRun, baseline_run
 from cobotplan.baselines.rrt import RRTQuery, RRTSettings, plan_all
 from cobotplan.errors import InputError
-from cobotplan.jobs.optimize import BatchOptions, optimise_cells
+from cobotplan.jobs.optimize import COMPARE_DIR, BatchOptions, optimise_cells
 from cobotplan.jobs.verify import VerifiedFile, verify_files
 from cobotplan.model.cell import Cell
 from cobotplan.output import paper
 from cobotplan.output.compare_report import write_compare_figures, write_compare_reports
 from cobotplan.output.files import table_csv, write_atomic
+from cobotplan.output.results_dir import results_lock, results_session
 from cobotplan.output.quality import path_length, smoothness_deg
 from cobotplan.output.report import (
     manual_outcome,
@@ -47,6 +48,7 @@ class CompareOptions:
 class CompareRun:
     summary: CompareSummary
     rows: list[ReportRow]
+    removed: tuple[str, ...] = ()  # files of the previous comparison that this one no longer writes, removed
 
     @property
     def ok(self) -> bool:
@@ -69,9 +71,14 @@ def _row(move, method, traj, report, *, evaluations, wall_s, feasible, outcome, 
 
 
 def run_compare(cell: Cell, out: Path, runner, options: CompareOptions, view=None) -> CompareRun:
+    """The comparison, with the results directory held for the whole run."""
     if options.shape_move is not None and options.shape_move not in {m.name for m in cell.moves}:
         raise InputError("--shape-move", options.shape_move, "no such move in the cell")
-    out = Path(out)
+    with results_lock(out):
+        return _compare(cell, Path(out), runner, options, view)
+
+
+def _compare(cell: Cell, out: Path, runner, options: CompareOptions, view) -> CompareRun:
     run = optimise_cells([(cell, out)], runner, BatchOptions(figures=options.figures, timing=options.timing),
                          view)[0]
     moves = {m.name: m for m in cell.moves}
@@ -101,7 +108,13 @@ def run_compare(cell: Cell, out: Path, runner, options: CompareOptions, view=Non
                 rows.append(_row(m.name, method, b.trajectory, b.verification, evaluations=r.iterations,
                                  wall_s=wall(r.wall_s), feasible=b.feasible, outcome=b.outcome))
                 trajectories[(method, m.name)] = b.trajectory
-    cdir = out / "compare"
+    cdir = out / COMPARE_DIR
+    with results_session(cdir) as session:
+        summary = _report(cell, out, cdir, run, rows, trajectories, options)
+    return CompareRun(summary, rows, tuple(session.removed))
+
+
+def _report(cell: Cell, out: Path, cdir: Path, run, rows, trajectories, options: CompareOptions) -> CompareSummary:
     written = _write_trajectories(cdir, trajectories)
     optimal_files = [trajectory_file(out, p.move) for p in run.plans if p.trajectory is not None]
     verification = verify_files(optimal_files + written, cell)
@@ -115,35 +128,30 @@ def run_compare(cell: Cell, out: Path, runner, options: CompareOptions, view=Non
     totals = sequence_totals(rows, cell)
     cycle = {m: sum(t.values()) for m, t in totals.items()}
     summary = CompareSummary(
-        cell=cell.name, cell_hash=cell.fingerprint(), optimal_reused_from_cache=list(run.cached),
+        cell=cell.name, cell_file=str(cell.file) if cell.file else None, cell_hash=cell.fingerprint(), optimal_reused_from_cache=list(run.cached),
         methods=methods, sequences=totals, cycle_time_s=cycle,
         reduction_pct={m: 100.0 * (1.0 - cycle["optimal"] / cycle[m]) for m in methods if m != "optimal"},
         paper={"cycle_time_s": paper.CYCLE_S, "reduction_pct": paper.REDUCTION_PCT},
         all_feasible={m: all(r.feasible for r in rows if r.method == m) for m in methods},
         verification=verification_summary(verification, expected),
         rrt=cell.config.rrt.model_dump() if options.rrt else None,
-        table3=_table3(cell, run, options.shape_move))
+        table3=_table3(cell, run, options.shape_move),
+        trajectories=[str(f.relative_to(out)) for f in written])
     write_compare_reports(cdir, cell, rows, summary)
     if options.figures:
         write_compare_figures(cell, cdir / "figures", trajectories)
-    return CompareRun(summary, rows)
+    return summary
 
 
 def _write_trajectories(cdir: Path, trajectories: dict) -> list[Path]:
-    """compare/trajectories/<method>/<move>.csv for every baseline; a method not run this time, or a
-    move without a trajectory, leaves no stale file behind."""
-    for method in METHODS:
-        if method not in {m for m, _ in trajectories} and (cdir / "trajectories" / method).is_dir():
-            for f in (cdir / "trajectories" / method).glob("*.csv"):
-                f.unlink()
+    """compare/trajectories/<method>/<move>.csv for every baseline with a trajectory (the results
+    session removes what an earlier run wrote for the others)."""
     written = []
     for (method, move), traj in sorted(trajectories.items()):
         if traj is not None and method != "optimal":
             f = cdir / "trajectories" / method / f"{move}.csv"
             write_atomic(f, table_csv(COLUMNS, traj.table()))
             written.append(f)
-        elif traj is None:
-            (cdir / "trajectories" / method / f"{move}.csv").unlink(missing_ok=True)
     return written
 
 

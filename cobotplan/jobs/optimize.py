@@ -4,6 +4,7 @@ Finished moves are cached under <results>/.cache by their task key as soon as
 they arrive, so a killed run resumes where it stopped. The core never sees the
 runner's kind or the display: both are injected.
 """
+from contextlib import ExitStack
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Protocol
@@ -14,11 +15,13 @@ from cobotplan.batch.tasks import Task, tasks_for
 from cobotplan.config.loading import cell_files
 from cobotplan.errors import InputError
 from cobotplan.model.cell import Cell, load_cell
-from cobotplan.output.files import sweep_temporaries
+from cobotplan.output.results_dir import results_lock, results_session
 from cobotplan.planning.plan import MovePlan, failed_plan
 from cobotplan.output.report import write_move_files, write_reports
 from cobotplan.output.summary import CellSummary, RunSettings
 from cobotplan.jobs.verify import verify_files
+
+CACHE_DIR, COMPARE_DIR = ".cache", "compare"
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -38,6 +41,7 @@ class CellRun:
     plans: list[MovePlan]
     summary: CellSummary
     cached: tuple[str, ...] = ()   # moves taken from the cache, not recomputed
+    removed: tuple[str, ...] = ()  # files of the previous run that this run no longer writes, removed
 
     @property
     def ok(self) -> bool:
@@ -80,12 +84,19 @@ def _settings(cell: Cell, task: Task, seed: int) -> RunSettings:
 
 def optimise_cells(cells: list[tuple[Cell, Path]], runner: Runner, options: BatchOptions,
                    view: BatchView | None = None) -> list[CellRun]:
+    """Every move of the cells, each results directory locked for the run (killed writes swept)."""
+    with ExitStack() as held:
+        for _, out in cells:
+            held.enter_context(results_lock(out))
+        return _optimise(cells, runner, options, view)
+
+
+def _optimise(cells, runner, options: BatchOptions, view) -> list[CellRun]:
     per_cell, caches, plans = {}, {}, {}
     for cell, out in cells:
         seed = cell.config.optimizer.seed if options.seed is None else options.seed
         per_cell[cell.name] = (cell, Path(out), seed, tasks_for(cell, seed, options.iterations, options.moves))
-        sweep_temporaries(out)  # what a killed run was writing
-        caches[cell.name] = MoveCache(Path(out) / ".cache")
+        caches[cell.name] = MoveCache(Path(out) / CACHE_DIR)
     tasks = [t for _, _, _, ts in per_cell.values() for t in ts]
     todo, hits = [], set()
     for t in tasks:
@@ -114,8 +125,10 @@ def optimise_cells(cells: list[tuple[Cell, Path]], runner: Runner, options: Batc
         if not cell_tasks:  # --moves selected none of this cell's moves
             continue
         cell_plans = [plans[t.key] for t in cell_tasks]
-        verification = verify_files(write_move_files(out, cell_plans), cell)
-        summary = write_reports(out, cell, cell_plans, _settings(cell, cell_tasks[0], seed), verification,
-                                figures=options.figures, timing=options.timing)
-        runs.append(CellRun(cell, out, cell_plans, summary, tuple(t.move.name for t in cell_tasks if t.key in hits)))
+        with results_session(out, exclude=(COMPARE_DIR, CACHE_DIR)) as session:
+            verification = verify_files(write_move_files(out, cell_plans), cell)
+            summary = write_reports(out, cell, cell_plans, _settings(cell, cell_tasks[0], seed), verification,
+                                    figures=options.figures, timing=options.timing)
+        runs.append(CellRun(cell, out, cell_plans, summary, tuple(t.move.name for t in cell_tasks if t.key in hits),
+                            tuple(session.removed)))
     return runs

@@ -1,5 +1,11 @@
-"""`cobotplan verify`: written trajectories re-checked against the limits and the cell."""
-from dataclasses import dataclass
+"""`cobotplan verify`: written trajectories re-checked against the limits and the cell.
+
+A results directory is checked against its own summary.json: every file it lists must be there, and
+nothing else. The cell comes from --cell, or else from the path summary.json records, if the file
+still hashes the same. What cannot be checked is named, and fails the run: a pass means every check ran.
+"""
+import json
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -7,9 +13,12 @@ import numpy as np
 from cobotplan.errors import InputError
 from cobotplan.output.files import read_table
 from cobotplan.profile.limits import Limits
-from cobotplan.verification.checks import VerifyReport, verify_setpoints
+from cobotplan.verification.checks import Motion, VerifyReport, verify_setpoints
 
 OPTIMAL = "optimal"
+SUMMARY = "summary.json"
+COMPARE_SUMMARY = Path("compare") / "summary.json"
+CELL_CHECKS = "start and end points, clearance and each move's own limits"
 
 
 @dataclass(frozen=True)
@@ -20,6 +29,7 @@ class VerifiedFile:
     move: str
     method: str
     report: VerifyReport
+    skipped: tuple[str, ...] = ()   # checks that could not run on this file
 
     @property
     def label(self) -> str:
@@ -27,7 +37,19 @@ class VerifiedFile:
 
     @property
     def ok(self) -> bool:
-        return self.report.ok
+        return self.report.ok and not self.skipped
+
+
+@dataclass(frozen=True)
+class VerifyRun:
+    files: list[VerifiedFile]
+    problems: list[str] = field(default_factory=list)   # the directory disagrees with its summary
+    skipped: list[str] = field(default_factory=list)    # checks that did not run, and why
+    cell_source: str | None = None                      # where the cell came from
+
+    @property
+    def ok(self) -> bool:
+        return all(f.ok for f in self.files) and not self.problems and not self.skipped
 
 
 def trajectory_files(target: Path) -> list[Path]:
@@ -49,26 +71,91 @@ def verify_files(files: list[Path], cell=None, limits: Limits | None = None) -> 
     moves = {m.name: m for m in cell.moves} if cell is not None else {}
     out = []
     for f in files:
-        t = read_table(f, ("t", "x", "y", "z"))
+        t = read_table(f, ("t", "x", "y", "z"), optional=("s", "v", "a", "j"))
         xyz = np.column_stack([t["x"], t["y"], t["z"]])
+        motion = Motion(t["s"], t["v"], t["a"], t["j"]) if all(c in t for c in "svaj") else None
+        skipped = () if motion is not None else ("s, v, a, j columns (the file has none)",)
         move = moves.get(f.stem)
         if cell is not None and move is None:
             raise InputError(str(f), f.stem, "no move of that name in the cell")
         if move is not None:
-            report = verify_setpoints(t["t"], xyz, move.limits, move.keepouts, move.start, move.end)
+            report = verify_setpoints(t["t"], xyz, move.limits, move.keepouts, move.start, move.end, motion=motion)
         else:
-            report = verify_setpoints(t["t"], xyz, limits or Limits())
-        out.append(VerifiedFile(f, f.stem, _method(f), report))
+            report = verify_setpoints(t["t"], xyz, limits or Limits(), motion=motion)
+        out.append(VerifiedFile(f, f.stem, _method(f), report, skipped))
     return out
 
 
-def verify_target(target: Path, cell_yaml: Path | None, limits: Limits | None) -> list[VerifiedFile]:
-    files = trajectory_files(target)
-    if not files:
-        raise InputError(str(target), str(target), "no trajectory CSV found")
-    cell = None
+def _summary(path: Path) -> dict | None:
+    if not path.is_file():
+        return None
+    try:
+        data = json.loads(path.read_text())
+    except (OSError, ValueError):
+        raise InputError(str(path), str(path), "is not a summary.json that cobotplan wrote") from None
+    if not isinstance(data, dict) or "cell_hash" not in data:
+        raise InputError(str(path), str(path), "is not a summary.json that cobotplan wrote")
+    return data
+
+
+def _listed(summary: dict, compare: dict | None) -> set[str]:
+    """The trajectory files the summaries say the run wrote (relative paths)."""
+    listed = {m["trajectory"] for m in summary.get("moves", {}).values() if isinstance(m, dict) and m.get("trajectory")}
+    if compare is not None:
+        listed |= set(compare.get("trajectories", []))
+    return listed
+
+
+def _recorded_cell(summary: dict):
+    """The cell summary.json names, if the file is still there and hashes the same; else (None, reason)."""
+    from cobotplan.model.cell import load_cell
+
+    path = summary.get("cell_file")
+    if not path:
+        return None, "summary.json records no cell file"
+    if not Path(path).is_file():
+        return None, f"the cell file {path} recorded in summary.json is gone"
+    try:
+        cell = load_cell(Path(path))
+    except InputError as exc:
+        return None, f"the recorded cell file no longer loads ({exc})"
+    if cell.fingerprint() != summary.get("cell_hash"):
+        return None, f"the cell file {path} changed since the run (its hash differs)"
+    return cell, None
+
+
+def verify_target(target: Path, cell_yaml: Path | None, limits: Limits | None) -> VerifyRun:
+    target = Path(target)
+    if cell_yaml is not None and limits is not None:
+        raise InputError("--limits", "", "only without --cell: the cell gives every move its limits")
+    if not target.exists():
+        raise InputError(str(target), str(target), "no such file or directory")
+    cell, source, skipped, problems = None, None, [], []
     if cell_yaml is not None:
         from cobotplan.model.cell import load_cell
 
-        cell = load_cell(cell_yaml)
-    return verify_files(files, cell, limits)
+        cell, source = load_cell(cell_yaml), str(cell_yaml)
+    files = trajectory_files(target)
+    if target.is_dir():
+        summary = _summary(target / SUMMARY)
+        if summary is None:
+            raise InputError(str(target), str(target), "has no summary.json: not a cobotplan results directory")
+        compare = _summary(target / COMPARE_SUMMARY)
+        listed, found = _listed(summary, compare), {str(f.relative_to(target)) for f in files}
+        problems += [f"{name}: listed in summary.json but missing" for name in sorted(listed - found)]
+        problems += [f"{name}: not listed in summary.json" for name in sorted(found - listed)]
+        if cell is None:
+            cell, reason = _recorded_cell(summary)
+            source = summary.get("cell_file") if cell is not None else None
+            if cell is None:
+                skipped.append(f"{CELL_CHECKS}: {reason}; give --cell")
+    elif cell is None:
+        skipped.append(f"{CELL_CHECKS}: no cell; give --cell")
+    if not files and not problems:
+        raise InputError(str(target), str(target), "no trajectory CSV found")
+    if cell is not None:
+        moves = {m.name for m in cell.moves}
+        strays = [f for f in files if f.stem not in moves]
+        problems += [f"{f.name}: no move of that name in the cell" for f in strays]
+        files = [f for f in files if f.stem in moves]
+    return VerifyRun(verify_files(files, cell, limits), problems, skipped, source)

@@ -1,7 +1,7 @@
 """The checked cell: plain data the core receives (built from a validated CellConfig)."""
 import hashlib
 import json
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -41,6 +41,7 @@ class Cell:
     obstacles: tuple[Shape, ...]
     safety_areas: tuple[Shape, ...]
     robot: tuple[Shape, ...]
+    file: Path | None = None   # the YAML it was loaded from (absolute), recorded in summary.json
 
     @property
     def name(self) -> str:
@@ -165,4 +166,4 @@ def _check_point(field: str, label, p: np.ndarray, keep: KeepOuts, bounds: np.nd
 
 def load_cell(path: Path) -> Cell:
     cfg = validate(CellConfig, load_yaml(path), str(path))
-    return build_cell(cfg, str(path))
+    return replace(build_cell(cfg, str(path)), file=Path(path).resolve())

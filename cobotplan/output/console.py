@@ -100,6 +100,14 @@ class BatchProgress:
                                    f"{plan.evaluations} evaluations")
 
 
+def removed_note(directory, removed) -> None:
+    """Say which files of an earlier run were removed because this run no longer writes them."""
+    if removed:
+        shown = ", ".join(removed[:6]) + (f" and {len(removed) - 6} more" if len(removed) > 6 else "")
+        err_console.print(f"removed {len(removed)} file(s) of an earlier run from {escape(str(directory))} "
+                          f"that this run no longer writes: {escape(shown)}", highlight=False, soft_wrap=True)
+
+
 def summary_table(summary) -> None:
     """A CellSummary."""
     t = Table(title=f"{summary.cell}: optimised moves")
@@ -119,15 +127,28 @@ def _verification_line(v, what: str) -> None:
                   + "".join(f"\n  {k}: {', '.join(f)}" for k, f in v.failures.items()))
 
 
-def verify_table(results: list) -> None:
-    """VerifiedFiles."""
+def verify_table(run) -> None:
+    """A VerifyRun: every check of every file, then what disagrees with the summary and what was skipped."""
     t = Table(title="verification")
     for col in ("trajectory", "check", "value", "limit", "ok"):
         t.add_column(col)
-    for r in results:
+    for r in run.files:
         for c in r.report.checks:
-            t.add_row(r.label, c.name, f"{c.value:.6g} {c.unit}", f"{c.limit:.6g}", "ok" if c.ok else "[red]FAIL[/red]")
+            t.add_row(escape(r.label), c.name, f"{c.value:.6g} {c.unit}", f"{c.limit:.6g}",
+                      "ok" if c.ok else "[red]FAIL[/red]")
+        for what in r.skipped:
+            t.add_row(escape(r.label), escape(what), "", "", "[red]SKIPPED[/red]")
     console.print(t)
+    if run.cell_source:
+        console.print(f"cell: {escape(run.cell_source)}", highlight=False, soft_wrap=True)
+    for problem in run.problems:
+        err_console.print(f"[red]FAIL[/red] {escape(problem)}", highlight=False, soft_wrap=True)
+    for what in run.skipped:
+        err_console.print(f"[red]not checked[/red]: {escape(what)}", highlight=False, soft_wrap=True)
+    ran_ok = all(f.report.ok for f in run.files) and not run.problems
+    verdict = "all checks passed" if run.ok else \
+        "every check that ran passed, but not verified: some checks could not run" if ran_ok else "verification FAILED"
+    console.print(f"{len(run.files)} trajectories: {verdict}", highlight=False, soft_wrap=True)
 
 
 def check_table(found: dict) -> None:

@@ -3,6 +3,7 @@ import csv
 import io
 import json
 import os
+import re
 import tempfile
 from functools import lru_cache
 from pathlib import Path
@@ -12,7 +13,14 @@ import numpy as np
 from cobotplan.errors import InputError
 
 
+# Temporary files carry this marker and the writer's pid: the sweep removes only cobotplan's own,
+# and only those whose writer is gone.
+TEMP_MARKER = ".cobotplan-part-"
 TEMP_SUFFIX = ".tmp"
+
+
+class OutputError(InputError):
+    """An output path that cannot or must not be written (exit code 2, one line)."""
 
 
 @lru_cache(maxsize=1)
@@ -30,36 +38,91 @@ def _umask() -> int:
     return mask
 
 
-def write_atomic(path: Path, text: str | bytes) -> None:
-    """Write to a temporary file beside `path`, then rename it: readers never see half a file."""
+def check_output(path: Path, inputs: tuple[Path, ...] = ()) -> Path:
+    """An output is a new path or a regular file, never a device, a directory or one of the inputs."""
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    mode = "wb" if isinstance(text, bytes) else "w"
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=TEMP_SUFFIX, dir=path.parent)
+    if path.exists() or path.is_symlink():
+        if not path.is_file():
+            kind = "a directory" if path.is_dir() else "not a regular file (a device, pipe or socket)"
+            raise OutputError(str(path), str(path), f"is {kind}: refusing to replace it")
+        for source in inputs:
+            if Path(source).exists() and os.path.samefile(path, source):
+                raise OutputError(str(path), str(path), "is an input of this run: refusing to overwrite it")
+    return path
+
+
+# Writes are reported to the open results sessions (output.results_dir), which own the file lists.
+_listeners: list = []
+
+
+def listen(callback) -> None:
+    _listeners.append(callback)
+
+
+def unlisten(callback) -> None:
+    _listeners.remove(callback)
+
+
+def make_dir(path: Path) -> None:
     try:
+        Path(path).mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise OutputError(str(path), str(path), f"cannot create the directory ({exc.strerror or exc})") from None
+
+
+def write_atomic(path: Path, text: str | bytes, inputs: tuple[Path, ...] = ()) -> None:
+    """Write to a temporary file beside `path`, then rename it: readers never see half a file."""
+    path = check_output(Path(path), inputs)
+    make_dir(path.parent)
+    mode = "wb" if isinstance(text, bytes) else "w"
+    tmp = None
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}{TEMP_MARKER}{os.getpid()}-", suffix=TEMP_SUFFIX,
+                                   dir=path.parent)
         os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; results are ordinary files
         with os.fdopen(fd, mode) as fh:
             fh.write(text)
             fh.flush()
             os.fsync(fh.fileno())
         os.replace(tmp, path)
+    except OSError as exc:
+        _discard(tmp)
+        raise OutputError(str(path), str(path), f"cannot be written ({exc.strerror or exc})") from None
     except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
+        _discard(tmp)
         raise
+    for callback in _listeners:
+        callback(path)
 
 
+def _discard(tmp) -> None:
+    if tmp is not None and os.path.exists(tmp):
+        os.unlink(tmp)
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
 
 
 def sweep_temporaries(root: Path) -> int:
-    """Delete what killed writes left behind (write_atomic's temporaries) under root."""
+    """Delete what killed cobotplan writes left under root: only files with cobotplan's marker whose
+    writing process is gone (another run's in-flight files and the user's own files stay)."""
     root = Path(root)
     if not root.is_dir():
         return 0
-    stale = [p for p in root.rglob(f".*{TEMP_SUFFIX}") if p.is_file()]
-    for p in stale:
-        p.unlink(missing_ok=True)
-    return len(stale)
+    swept = 0
+    for p in root.rglob(f".*{TEMP_MARKER}*{TEMP_SUFFIX}"):
+        pid = p.name.rsplit(TEMP_MARKER, 1)[1].split("-", 1)[0]
+        if p.is_file() and pid.isdigit() and int(pid) != os.getpid() and not _alive(int(pid)):
+            p.unlink(missing_ok=True)
+            swept += 1
+    return swept
 
 
 def write_json(path: Path, data) -> None:
@@ -75,8 +138,14 @@ def table_csv(columns, rows: np.ndarray) -> str:
     return buf.getvalue()
 
 
-def read_table(path: Path, required: tuple[str, ...]) -> dict[str, np.ndarray]:
-    """Read a numeric CSV with a header; every problem is an InputError naming the file."""
+# A plain decimal or scientific number (float() alone would also take "1_0"); nan and inf are read,
+# to be refused below as not finite.
+_NUMBER = re.compile(r"\s*[+-]?((\d+\.?\d*|\.\d+)([eE][+-]?\d+)?|nan|inf|infinity)\s*", re.IGNORECASE)
+
+
+def read_table(path: Path, required: tuple[str, ...], optional: tuple[str, ...] = ()) -> dict[str, np.ndarray]:
+    """Read a numeric CSV with a header; every problem is an InputError naming the file. The optional
+    columns are returned when the header has them."""
     path = Path(path)
     field = str(path)
     if not path.is_file():
@@ -93,21 +162,24 @@ def read_table(path: Path, required: tuple[str, ...]) -> dict[str, np.ndarray]:
     missing = [c for c in required if c not in header]
     if missing:
         raise InputError(f"{field} header", ",".join(header)[:60], f"missing column(s) {','.join(missing)}")
-    idx = [header.index(c) for c in required]
+    if len(set(header)) != len(header):
+        raise InputError(f"{field} header", ",".join(header)[:60], "a column is named twice")
+    wanted = required + tuple(c for c in optional if c in header)
+    idx = [header.index(c) for c in wanted]
     values = []
     for lineno, row in enumerate(reader, start=2):
-        try:
-            values.append([float(row[i]) for i in idx])
-        except (ValueError, IndexError):
-            raise InputError(f"{field} line {lineno}", ",".join(row)[:60], "not a row of numbers") from None
+        if len(row) != len(header) or not all(_NUMBER.fullmatch(x) for x in row):
+            raise InputError(f"{field} line {lineno}", ",".join(row)[:60],
+                             f"not a row of {len(header)} plain numbers")
+        values.append([float(row[i]) for i in idx])
     if not values:
         raise InputError(field, "", "no data rows")
     arr = np.array(values)
     bad = ~np.isfinite(arr)
     if bad.any():
         r, c = np.argwhere(bad)[0]
-        raise InputError(f"{field} line {r + 2} column {required[c]}", arr[r, c], "must be finite")
-    return {c: arr[:, i] for i, c in enumerate(required)}
+        raise InputError(f"{field} line {r + 2} column {wanted[c]}", arr[r, c], "must be finite")
+    return {c: arr[:, i] for i, c in enumerate(wanted)}
 
 
 def read_points(path: Path) -> np.ndarray:

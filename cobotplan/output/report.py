@@ -103,19 +103,16 @@ def trajectory_file(out: Path, move: str) -> Path:
 
 
 def write_move_files(out: Path, plans: list[MovePlan]) -> list[Path]:
-    """trajectories/<move>.csv and control_points/<move>.csv; stale files of moves without a result go.
-    Returns the trajectory files written."""
+    """trajectories/<move>.csv and control_points/<move>.csv of every move with a result (the results
+    session removes what an earlier run wrote for the others). Returns the trajectory files written."""
     out = Path(out)
     written = []
     for p in plans:
-        traj, ctrl = trajectory_file(out, p.move), out / "control_points" / f"{p.move}.csv"
         if p.trajectory is not None:
+            traj = trajectory_file(out, p.move)
             write_atomic(traj, table_csv(COLUMNS, p.trajectory.table()))
-            write_atomic(ctrl, table_csv(("x", "y", "z"), p.control_points))
+            write_atomic(out / "control_points" / f"{p.move}.csv", table_csv(("x", "y", "z"), p.control_points))
             written.append(traj)
-        else:
-            traj.unlink(missing_ok=True)
-            ctrl.unlink(missing_ok=True)
     return written
 
 
@@ -135,11 +132,13 @@ def write_reports(out: Path, cell: Cell, plans: list[MovePlan], settings: RunSet
     totals = sequence_totals(rows, cell)
     cycle = {m: sum(t.values()) for m, t in totals.items()}
     summary = CellSummary(
-        cell=cell.name, cell_hash=cell.fingerprint(), settings=settings,
+        cell=cell.name, cell_file=str(cell.file) if cell.file else None, cell_hash=cell.fingerprint(), settings=settings,
         moves={p.move: MoveSummary(time_s=p.time_s, feasible=p.feasible, outcome=p.outcome_text,
                                    verified=bool(p.verification and p.verification.ok), evaluations=p.evaluations,
                                    iterations=p.iterations, seed=p.seed,
-                                   manual_time_s=p.manual.duration if p.manual else None) for p in plans},
+                                   manual_time_s=p.manual.duration if p.manual else None,
+                                   trajectory=str(trajectory_file(Path(), p.move)) if p.trajectory is not None
+                                   else None) for p in plans},
         sequences=totals.get("optimal", {}),
         cycle_time_s=cycle.get("optimal", float("nan")),
         manual_cycle_time_s=cycle.get("manual", float("nan")),

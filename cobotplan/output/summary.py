@@ -43,6 +43,7 @@ class MoveSummary(_Json):
     iterations: int
     seed: list[int]
     manual_time_s: float | None
+    trajectory: str | None     # its file, relative to the results directory; None: no trajectory
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -50,6 +51,7 @@ class CellSummary(_Json):
     """`optimize`: one cell's summary.json."""
 
     cell: str
+    cell_file: str | None      # the cell YAML (absolute): `verify` re-reads it when its hash matches
     cell_hash: str
     settings: RunSettings
     moves: dict[str, MoveSummary]
@@ -73,6 +75,7 @@ class CompareSummary(_Json):
     """`compare`: compare/summary.json."""
 
     cell: str
+    cell_file: str | None
     cell_hash: str
     optimal_reused_from_cache: list[str]
     methods: list[str]
@@ -84,6 +87,7 @@ class CompareSummary(_Json):
     verification: VerificationSummary
     rrt: dict | None
     table3: dict
+    trajectories: list[str]    # the baselines' files, relative to the results directory
 
     @property
     def ok(self) -> bool:
