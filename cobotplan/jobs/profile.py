@@ -9,7 +9,7 @@ from cobotplan.errors import InputError
 from cobotplan.output.files import read_points
 from cobotplan.profile.limits import Limits
 from cobotplan.path.bspline import BSpline
-from cobotplan.profile.profiler import Profile, profile_path
+from cobotplan.profile.profiler import Profile, profile_any_path
 from cobotplan.profile.setpoints import TooManySetpoints, Trajectory, interpolate
 from cobotplan.profile.stops import timed_with_stops
 from cobotplan.profile.shapes import ProfileShape, honoured_limits, shaped_trajectory
@@ -62,7 +62,7 @@ def run_profile(path: BSpline, limits: Limits, shape: ProfileShape = ProfileShap
     def time_piece(piece: BSpline) -> Trajectory:
         if shape is not ProfileShape.SCURVE:
             return shaped_trajectory(piece, limits, shape)
-        profiles.append(profile_path(piece, limits))
+        profiles.append(profile_any_path(piece, limits))
         return interpolate(piece, profiles[-1])
 
     try:

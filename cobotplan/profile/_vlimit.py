@@ -28,7 +28,8 @@ def vlim_component(kappa, which, v_max, a_max, j_max, chord_error, dt):
     if which == CHORD:
         rho = 1.0 / kappa
         arg = 2.0 * rho * chord_error - chord_error * chord_error
-        return (2.0 / dt) * math.sqrt(arg) if arg > 0.0 else 0.0
+        # a circle no wider than the chord error (2 rho <= delta) keeps every chord within it
+        return (2.0 / dt) * math.sqrt(arg) if arg > 0.0 else math.inf
     if which == CENTRIPETAL_ACC:
         return math.sqrt(a_max / kappa)
     return (j_max / (kappa * kappa)) ** (1.0 / 3.0)

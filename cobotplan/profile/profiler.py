@@ -4,7 +4,7 @@
     profile = grid.profile(path.ctrl, limits)
     profile.duration, profile.segments, profile.evaluate(times)
 """
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import cached_property
 
 import numpy as np
@@ -181,3 +181,19 @@ class PathGrid:
 
 def profile_path(path: BSpline, limits: Limits, settings: ProfilerSettings = ProfilerSettings()) -> Profile:
     return PathGrid.for_path(path, settings).profile(path.ctrl, limits)
+
+
+def profile_any_path(path: BSpline, limits: Limits, attempts: int = 4) -> Profile:
+    """A path of any size (a user's CSV of thousands of waypoints): node budgets that grow with its
+    knot spans, doubled while the planner runs out of nodes (the defaults suit the optimiser's paths)."""
+    spans = path.ctrl.shape[0] - path.order + 1
+    base = ProfilerSettings()
+    settings = replace(base, max_nodes=max(base.max_nodes, 8 * spans), max_critical=max(base.max_critical, 4 * spans))
+    profile = profile_path(path, limits, settings)
+    for _ in range(attempts - 1):
+        if profile.status.trusted:
+            break
+        settings = replace(settings, max_nodes=2 * settings.max_nodes, max_critical=2 * settings.max_critical,
+                           max_rounds=2 * settings.max_rounds)
+        profile = profile_path(path, limits, settings)
+    return profile

@@ -34,10 +34,32 @@ def _caps(kappa: np.ndarray, lim: Limits) -> np.ndarray:
 CELL_M = 1e-4  # speed-cap samples every 0.1 mm (at least 4000 per path)
 
 
-def _table(path: GeometricPath, lim: Limits, cells: int):
-    s = np.linspace(0.0, path.length, cells + 1)
+def _sample_caps(path: GeometricPath, lim: Limits, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     u = path.parameter_at(s)
-    cap = _caps(np.asarray(path.curvature(u)), lim)
+    kappa = np.asarray(path.curvature(u), dtype=float)
+    # |C'| = 0 (the ends of a piece split at a cusp) gives no curvature: take the nearest sample's
+    finite = np.isfinite(kappa)
+    if not finite.all() and finite.any():
+        idx = np.arange(kappa.size)
+        kappa = np.interp(idx, idx[finite], kappa[finite])
+    return u, _caps(kappa, lim)
+
+
+REFINE_RATIO, REFINE_ROUNDS = 1.02, 12  # halve cells whose ends' caps differ by more than 2 %
+
+
+def _table(path: GeometricPath, lim: Limits, cells: int):
+    """Speed caps on a grid in s, halved where the cap changes fast (a narrow curvature peak)."""
+    s = np.linspace(0.0, path.length, cells + 1)
+    u, cap = _sample_caps(path, lim, s)
+    for _ in range(REFINE_ROUNDS):
+        steep = np.flatnonzero(np.maximum(cap[:-1], cap[1:]) > REFINE_RATIO * np.minimum(cap[:-1], cap[1:]))
+        if steep.size == 0:
+            break
+        mid = 0.5 * (s[steep] + s[steep + 1])
+        u_mid, cap_mid = _sample_caps(path, lim, mid)
+        order = np.argsort(np.concatenate([s, mid]), kind="stable")
+        s, u, cap = (np.concatenate(pair)[order] for pair in ((s, mid), (u, u_mid), (cap, cap_mid)))
     # a curvature peak between two samples: each sample also takes its neighbours' caps
     cap[1:-1] = np.minimum(np.minimum(cap[:-2], cap[1:-1]), cap[2:])
     return s, u, cap
@@ -74,6 +96,7 @@ def rectangular(path: GeometricPath, lim: Limits, cells: int | None = None) -> T
 def trapezoidal(path: GeometricPath, lim: Limits, cells: int | None = None) -> Trajectory:
     cells = cells or _cells(path)
     s, u, cap = _table(path, lim, cells)
+    cells = s.size - 1
     ds = np.diff(s)
     v2 = cap**2
     v2[0] = v2[-1] = 0.0
