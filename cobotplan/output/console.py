@@ -72,15 +72,20 @@ class BatchProgress:
                                  TextColumn("{task.fields[state]}"), TimeElapsedColumn(),
                                  console=err_console, disable=quiet, transient=False)
         self.rows: dict[str, int] = {}
+        self.shown = False
 
     def __enter__(self):
-        self.live.__enter__()
         return self
 
     def __exit__(self, *exc):
-        return self.live.__exit__(*exc)
+        return self.live.__exit__(*exc) if self.shown else False
 
     def started(self, tasks, cached) -> None:
+        """The display starts with the first rows: a run refused before it (bad input, a held results
+        directory) prints its one line only."""
+        if not self.shown:
+            self.live.__enter__()
+            self.shown = True
         for t in tasks:
             self.rows[t.label] = self.live.add_task(t.label, total=t.settings.iterations,
                                                         state="cached" if t.key in cached else "queued")
