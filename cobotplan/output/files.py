@@ -40,6 +40,7 @@ def _umask() -> int:
 
 def check_output(path: Path, inputs: tuple[Path, ...] = ()) -> Path:
     """An output is a new path or a regular file, never a device, a directory or one of the inputs."""
+    check_output_name(path)
     path = Path(path)
     if path.exists() or path.is_symlink():
         if not path.is_file():
@@ -63,16 +64,31 @@ def unlisten(callback) -> None:
     _listeners.remove(callback)
 
 
+def real_path(path: Path) -> Path:
+    """The path the OS will use: symlinks of the existing part followed, then ".." taken as written
+    (mkdir -p of a/missing/../b would otherwise leave a/missing behind)."""
+    check_output_name(path)
+    return Path(os.path.realpath(path))
+
+
+def check_output_name(path: Path) -> None:
+    if "\x00" in str(path):
+        raise OutputError(str(path).replace("\x00", "\\0"), str(path), "contains a NUL byte: not a path")
+
+
 def make_dir(path: Path) -> None:
     try:
-        Path(path).mkdir(parents=True, exist_ok=True)
+        real_path(path).mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise OutputError(str(path), str(path), f"cannot create the directory ({exc.strerror or exc})") from None
 
 
 def write_atomic(path: Path, text: str | bytes, inputs: tuple[Path, ...] = ()) -> None:
     """Write to a temporary file beside `path`, then rename it: readers never see half a file."""
-    path = check_output(Path(path), inputs)
+    path = Path(path)
+    # the parent as the OS resolves it; a symlink at the path itself is replaced, never written through
+    path = real_path(path) if path.name in ("", ".", "..") else real_path(path.parent) / path.name
+    check_output(path, inputs)
     make_dir(path.parent)
     mode = "wb" if isinstance(text, bytes) else "w"
     tmp = None

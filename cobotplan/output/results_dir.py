@@ -15,7 +15,7 @@ from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from cobotplan.output.files import OutputError, listen, make_dir, sweep_temporaries, unlisten, write_atomic
+from cobotplan.output.files import OutputError, listen, make_dir, real_path, sweep_temporaries, unlisten, write_atomic
 
 LOCK_NAME = ".cobotplan.lock"
 MANIFEST_NAME = ".cobotplan-files.json"
@@ -26,7 +26,7 @@ _held: dict[Path, list] = {}  # root -> [fd, depth]: the lock is re-entrant with
 @contextmanager
 def results_lock(root: Path):
     """Hold the directory for this run (created if missing). Re-entrant within the process."""
-    root = Path(root)
+    root = real_path(root)
     if root.exists() and not root.is_dir():
         raise OutputError(str(root), str(root), "is not a directory")
     existed = root.is_dir()
