@@ -61,6 +61,7 @@ def results_lock(root: Path):
         yield
     finally:
         del _held[key]
+        os.ftruncate(fd, 0)  # the pid only while held: a finished directory is the same bytes every run
         if not existed and _only_lock(root):
             os.unlink(lock)  # a run that wrote nothing leaves no folder behind
             os.close(fd)

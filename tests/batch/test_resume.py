@@ -56,8 +56,13 @@ def test_killed_run_resumes_to_identical_results(batch_runs, tmp_path):
 def test_stale_temporaries_of_a_killed_write_are_swept(batch_runs, tmp_path):
     import shutil
 
+    from cobotplan.output.files import TEMP_MARKER, TEMP_SUFFIX
+
     shutil.copytree(batch_runs["2"], tmp_path / "r")
-    junk = [tmp_path / "r" / "trajectories" / ".A2-3.csv.abc123.tmp", tmp_path / "r" / ".cache" / ".x.pkl.q.tmp"]
+    gone = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True, text=True)
+    pid = int(gone.stdout)  # a writer that no longer runs
+    junk = [tmp_path / "r" / "trajectories" / f".A2-3.csv{TEMP_MARKER}{pid}-abc123{TEMP_SUFFIX}",
+            tmp_path / "r" / ".cache" / f".x.pkl{TEMP_MARKER}{pid}-q{TEMP_SUFFIX}"]
     for j in junk:
         j.write_text("half a fi")
     res = subprocess.run([sys.executable, "-m", "cobotplan", "optimize", *BATCH_ARGS, "-o", str(tmp_path / "r")],
