@@ -4,7 +4,7 @@ VENV   ?= .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed-stamp
 
-.PHONY: venv run compare test test-fast bench convergence clean
+.PHONY: venv run compare test test-fast bench convergence zoo clean
 
 venv: $(STAMP)
 
@@ -32,7 +32,10 @@ bench: $(STAMP)
 convergence: $(STAMP)
 	$(PY) benchmarks/convergence.py
 
+zoo: $(STAMP)
+	$(PY) benchmarks/zoo.py
+
 clean:
-	rm -rf $(VENV) results/paper_cell
+	rm -rf $(VENV) results/paper_cell results/zoo
 	find cobotplan -name '*.nbi' -o -name '*.nbc' | xargs rm -f
 	rm -rf $${XDG_CACHE_HOME:-$$HOME/.cache}/cobotplan

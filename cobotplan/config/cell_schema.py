@@ -79,7 +79,9 @@ class SequenceConfig(_Strict):
 
 
 class SplineConfig(_Strict):
-    control_points: Count = Field(8, ge=3, le=64, description="including start and end (at least one is free)")
+    control_points: Annotated[Count, Field(ge=3, le=64)] | Literal["auto"] = Field(
+        "auto", description="including start and end (at least one is free); auto: 8, escalated to 12, 16 and "
+                            "24 while the result is infeasible or more than 2 % above the route estimate")
     order: Count = Field(4, ge=2, le=8, description="B-spline order (4 = cubic)")
 
 

@@ -93,3 +93,15 @@ def min_distances(points, kinds, params):
             if d < res[k]:
                 res[k] = d
     return res
+
+
+@njit(cache=True)
+def clear_points(points, kinds, params, margins, extra):
+    """Per point: clear of every shape by its margin plus `extra` [m]."""
+    out = np.ones(points.shape[0], dtype=np.bool_)
+    for i in range(points.shape[0]):
+        for k in range(kinds.shape[0]):
+            if signed_distance(kinds[k], params[k], points[i, 0], points[i, 1], points[i, 2]) < margins[k] + extra:
+                out[i] = False
+                break
+    return out

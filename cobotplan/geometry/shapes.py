@@ -47,6 +47,13 @@ class KeepOuts:
     def violation(self, points: np.ndarray) -> float:
         return float(_sdf().violation(np.ascontiguousarray(points, dtype=float), self.kinds, self.params, self.margins))
 
+    def clear(self, points: np.ndarray, extra_m: float = 0.0) -> np.ndarray:
+        """Per point: clear of every shape by its margin plus extra_m."""
+        pts = np.ascontiguousarray(np.atleast_2d(points), dtype=float)
+        if not self.shapes:
+            return np.ones(pts.shape[0], dtype=bool)
+        return _sdf().clear_points(pts, self.kinds, self.params, self.margins, float(extra_m))
+
     def min_distances(self, points: np.ndarray) -> np.ndarray:
         """Per shape, the smallest signed distance to it over the points [m]."""
         if not self.shapes:

@@ -23,6 +23,7 @@ from cobotplan.output.results_dir import results_lock, results_session
 from cobotplan.output.quality import path_length, smoothness_deg
 from cobotplan.output.report import (
     manual_outcome,
+    with_bounds,
     method_row,
     sequence_totals,
     trajectory_file,
@@ -79,35 +80,37 @@ def run_compare(cell: Cell, out: Path, runner, options: CompareOptions, view=Non
 
 
 def _compare(cell: Cell, out: Path, runner, options: CompareOptions, view) -> CompareRun:
-    run = optimise_cells([(cell, out)], runner, BatchOptions(figures=options.figures, timing=options.timing),
-                         view)[0]
-    moves = {m.name: m for m in cell.moves}
+    """RRT* first: its shortcut routes become routes the optimiser knows (seeds and candidates), so the
+    optimum is never slower than them; then the optimal moves, the manual rows and the RRT* rows."""
     wall = (lambda s: s) if options.timing else (lambda s: None)
+    rrt_runs = _rrt(cell, options) if options.rrt else {}
+    known = {m: (r.shortcut,) for m, r in rrt_runs.items() if r.shortcut is not None}
+    run = optimise_cells([(cell, out)], runner, BatchOptions(figures=options.figures, timing=options.timing,
+                                                             known_routes=known or None), view)[0]
+    moves = {m.name: m for m in cell.moves}
     rows, trajectories = [], {}
     for p in run.plans:
-        rows.append(_row(p.move, "optimal", p.trajectory, p.verification, evaluations=p.evaluations,
-                         wall_s=wall(p.wall_s), feasible=p.feasible, outcome=p.outcome_text))
+        rows.append(with_bounds(_row(p.move, "optimal", p.trajectory, p.verification, evaluations=p.evaluations,
+                                     wall_s=wall(p.wall_s), feasible=p.feasible, outcome=p.outcome_text), p))
+        rows[-1].control_points = p.n_control_points
         trajectories[("optimal", p.move)] = p.trajectory
         manual_ok = bool(p.manual_verification and p.manual_verification.ok)
-        rows.append(_row(p.move, "manual", p.manual, p.manual_verification, evaluations=0, wall_s=wall(0.0),
-                         feasible=manual_ok, outcome=manual_outcome(p), waypoints=moves[p.move].route))
+        rows.append(with_bounds(_row(p.move, "manual", p.manual, p.manual_verification, evaluations=0,
+                                     wall_s=wall(0.0), feasible=manual_ok, outcome=manual_outcome(p),
+                                     waypoints=moves[p.move].route), p))
         trajectories[("manual", p.move)] = p.manual
-    rrt_cfg = cell.config.rrt
-    if options.rrt:
-        settings = RRTSettings(iterations=rrt_cfg.iterations, range_m=rrt_cfg.range_m, goal_bias=rrt_cfg.goal_bias,
-                               resolution_m=rrt_cfg.resolution_m)
-        root = cell.config.optimizer.seed if rrt_cfg.seed is None else rrt_cfg.seed
-        queries = [RRTQuery(m.name, m.start, m.end, cell.bounds, m.keepouts.kinds, m.keepouts.params,
-                            m.keepouts.margins, settings, rrt_seed(root, k)) for k, m in enumerate(cell.moves)]
-        results = {r.move: r for r in plan_all(queries, options.jobs)}
-        for m in cell.moves:
-            r = results[m.name]
-            for method, waypoints in (("rrtstar", r.waypoints), ("rrtstar+shortcut", r.shortcut)):
-                b: BaselineRun = baseline_run(method, m, waypoints, cell.bounds, r.iterations, r.wall_s,
-                                              failure=r.message)
-                rows.append(_row(m.name, method, b.trajectory, b.verification, evaluations=r.iterations,
-                                 wall_s=wall(r.wall_s), feasible=b.feasible, outcome=b.outcome))
-                trajectories[(method, m.name)] = b.trajectory
+    plans = {p.move: p for p in run.plans}
+    for m in cell.moves:
+        if m.name not in rrt_runs:
+            continue
+        r = rrt_runs[m.name]
+        for method, waypoints in (("rrtstar", r.waypoints), ("rrtstar+shortcut", r.shortcut)):
+            b: BaselineRun = baseline_run(method, m, waypoints, cell.bounds, r.iterations, r.wall_s,
+                                          failure=r.message)
+            rows.append(with_bounds(_row(m.name, method, b.trajectory, b.verification, evaluations=r.iterations,
+                                         wall_s=wall(r.wall_s), feasible=b.feasible, outcome=b.outcome),
+                                    plans[m.name]))
+            trajectories[(method, m.name)] = b.trajectory
     cdir = out / COMPARE_DIR
     with results_session(cdir) as session:
         summary = _report(cell, out, cdir, run, rows, trajectories, options)
@@ -143,6 +146,17 @@ def _report(cell: Cell, out: Path, cdir: Path, run, rows, trajectories, options:
     return summary
 
 
+def _rrt(cell: Cell, options: CompareOptions) -> dict:
+    """OMPL's RRT* (and its shortcut) per move, each query in a fresh process with its own seed."""
+    rrt_cfg = cell.config.rrt
+    settings = RRTSettings(iterations=rrt_cfg.iterations, range_m=rrt_cfg.range_m, goal_bias=rrt_cfg.goal_bias,
+                           resolution_m=rrt_cfg.resolution_m)
+    root = cell.config.optimizer.seed if rrt_cfg.seed is None else rrt_cfg.seed
+    queries = [RRTQuery(m.name, m.start, m.end, cell.bounds, m.keepouts.kinds, m.keepouts.params,
+                        m.keepouts.margins, settings, rrt_seed(root, k)) for k, m in enumerate(cell.moves)]
+    return {r.move: r for r in plan_all(queries, options.jobs)}
+
+
 def _write_trajectories(cdir: Path, trajectories: dict) -> list[Path]:
     """compare/trajectories/<method>/<move>.csv for every baseline with a trajectory (the results
     session removes what an earlier run wrote for the others)."""
@@ -167,7 +181,7 @@ def _table3(cell: Cell, run, shape_move: str | None) -> dict:
 
     move = next(m for m in cell.moves if m.name == plan.move)
     order = cell.config.spline.order
-    path = BSpline(plan.control_points, order) if plan.control_points.shape[0] >= order \
+    path = BSpline(plan.control_points, order, plan.knots) if plan.knots is not None \
         else BSpline.through(plan.control_points)
     shapes = {}
     for shape in ProfileShape:

@@ -32,6 +32,7 @@ class BatchOptions:
     force: bool = False             # recompute cached moves
     timing: bool = True             # write measured wall times (off: byte-identical reruns)
     figures: bool = True
+    known_routes: dict[str, tuple] | None = None  # per move: polylines another planner found (compare's RRT*)
 
 
 @dataclass
@@ -95,7 +96,8 @@ def _optimise(cells, runner, options: BatchOptions, view) -> list[CellRun]:
     per_cell, caches, plans = {}, {}, {}
     for cell, out in cells:
         seed = cell.config.optimizer.seed if options.seed is None else options.seed
-        per_cell[cell.name] = (cell, Path(out), seed, tasks_for(cell, seed, options.iterations, options.moves))
+        per_cell[cell.name] = (cell, Path(out), seed, tasks_for(cell, seed, options.iterations, options.moves,
+                                                                    options.known_routes))
         caches[cell.name] = MoveCache(Path(out) / CACHE_DIR)
     tasks = [t for _, _, _, ts in per_cell.values() for t in ts]
     todo, hits = [], set()

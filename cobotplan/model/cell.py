@@ -78,7 +78,7 @@ def _shape(cfg, role: Role, field: str) -> Shape:
 
 
 def build_cell(cfg: CellConfig, source: str = "cell") -> Cell:
-    if cfg.spline.control_points < cfg.spline.order:
+    if cfg.spline.control_points != "auto" and cfg.spline.control_points < cfg.spline.order:
         raise InputError(f"{source}: spline.control_points", cfg.spline.control_points,
                          f"must be >= spline.order ({cfg.spline.order})")
     for axis in ("x", "y", "z"):

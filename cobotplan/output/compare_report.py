@@ -8,7 +8,8 @@ from cobotplan.output.report import rows_csv, rows_markdown
 from cobotplan.output.summary import CompareSummary, ReportRow
 
 COMPARE_COLUMNS = ("move", "method", "time_s", "length_m", "smoothness_deg", "min_clearance_m", "evaluations",
-                   "wall_s", "feasible", "waypoint_length_m", "waypoint_smoothness_deg", "outcome")
+                   "wall_s", "feasible", "waypoint_length_m", "waypoint_smoothness_deg", "control_points",
+                   "lower_bound_s", "route_estimate_s", "gap_to_bound_pct", "gap_to_estimate_pct", "outcome")
 
 
 def write_compare_reports(cdir: Path, cell: Cell, rows: list[ReportRow], summary: CompareSummary) -> None:

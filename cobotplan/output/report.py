@@ -15,7 +15,14 @@ from cobotplan.output.summary import CellSummary, MoveSummary, ReportRow, RunSet
 from cobotplan.planning.plan import MovePlan
 from cobotplan.profile.setpoints import COLUMNS
 
-REPORT_COLUMNS = ("move", "method", "time_s", "length_m", "smoothness_deg", "min_clearance_m", "evaluations", "wall_s")
+REPORT_COLUMNS = ("move", "method", "time_s", "length_m", "smoothness_deg", "min_clearance_m", "evaluations", "wall_s",
+                  "control_points", "lower_bound_s", "route_estimate_s", "gap_to_bound_pct", "gap_to_estimate_pct")
+# the report names the moves whose optimum is more than this above the route estimate
+ESTIMATE_FLAG_PCT = 2.0
+
+
+def gap_pct(time_s: float, reference_s: float) -> float:
+    return 100.0 * (time_s / reference_s - 1.0) if np.isfinite(reference_s) and reference_s > 0 else float("nan")
 
 
 def _min_clearance(report) -> float:
@@ -39,12 +46,22 @@ def manual_outcome(plan: MovePlan) -> str:
     return "verified" if plan.manual_verification and plan.manual_verification.ok else "collides or breaks a limit"
 
 
+def with_bounds(row: ReportRow, plan: MovePlan) -> ReportRow:
+    """The row with the move's lower bound, route estimate and its gaps to them."""
+    row.lower_bound_s, row.route_estimate_s = plan.lower_bound_s, plan.route_estimate_s
+    row.gap_to_bound_pct = gap_pct(row.time_s, plan.lower_bound_s)
+    row.gap_to_estimate_pct = gap_pct(row.time_s, plan.route_estimate_s)
+    return row
+
+
 def rows_for(plan: MovePlan, timing: bool = True) -> list[ReportRow]:
-    rows = [method_row(plan.move, "optimal", plan.trajectory, plan.verification, evaluations=plan.evaluations,
-                       wall_s=plan.wall_s if timing else None, outcome=plan.outcome_text)]
+    optimal = method_row(plan.move, "optimal", plan.trajectory, plan.verification, evaluations=plan.evaluations,
+                         wall_s=plan.wall_s if timing else None, outcome=plan.outcome_text)
+    optimal.control_points = plan.n_control_points
+    rows = [with_bounds(optimal, plan)]
     if plan.manual is not None:
-        rows.append(method_row(plan.move, "manual", plan.manual, plan.manual_verification, evaluations=0,
-                               wall_s=0.0 if timing else None, outcome=manual_outcome(plan)))
+        rows.append(with_bounds(method_row(plan.move, "manual", plan.manual, plan.manual_verification, evaluations=0,
+                                           wall_s=0.0 if timing else None, outcome=manual_outcome(plan)), plan))
     return rows
 
 
@@ -103,7 +120,7 @@ def trajectory_file(out: Path, move: str) -> Path:
 
 
 def write_move_files(out: Path, plans: list[MovePlan]) -> list[Path]:
-    """trajectories/<move>.csv and control_points/<move>.csv of every move with a result (the results
+    """trajectories/<move>.csv, control_points/<move>.csv (and .knots.csv) of every move with a result (the results
     session removes what an earlier run wrote for the others). Returns the trajectory files written."""
     out = Path(out)
     written = []
@@ -112,6 +129,8 @@ def write_move_files(out: Path, plans: list[MovePlan]) -> list[Path]:
             traj = trajectory_file(out, p.move)
             write_atomic(traj, table_csv(COLUMNS, p.trajectory.table()))
             write_atomic(out / "control_points" / f"{p.move}.csv", table_csv(("x", "y", "z"), p.control_points))
+            if p.knots is not None:  # the B-spline's knot vector (escalated levels are not uniform)
+                write_atomic(out / "control_points" / f"{p.move}.knots.csv", table_csv(("u",), p.knots[:, None]))
             written.append(traj)
     return written
 
@@ -138,7 +157,10 @@ def write_reports(out: Path, cell: Cell, plans: list[MovePlan], settings: RunSet
                                    iterations=p.iterations, seed=p.seed,
                                    manual_time_s=p.manual.duration if p.manual else None,
                                    trajectory=str(trajectory_file(Path(), p.move)) if p.trajectory is not None
-                                   else None) for p in plans},
+                                   else None, control_points=p.n_control_points, lower_bound_s=p.lower_bound_s,
+                                   route_estimate_s=p.route_estimate_s, route_length_m=p.route_length_m,
+                                   gap_to_bound_pct=gap_pct(p.time_s, p.lower_bound_s),
+                                   gap_to_estimate_pct=gap_pct(p.time_s, p.route_estimate_s)) for p in plans},
         sequences=totals.get("optimal", {}),
         cycle_time_s=cycle.get("optimal", float("nan")),
         manual_cycle_time_s=cycle.get("manual", float("nan")),
@@ -170,6 +192,10 @@ def _markdown(cell: Cell, rows: list[ReportRow], totals, summary: CellSummary) -
                 + "; ".join(f"{k}: {', '.join(f)}" for k, f in v.failures.items()))
              + f" ({v.trajectories} trajectories).", ""]
     lines += rows_markdown(REPORT_COLUMNS + ("outcome",), rows)
+    above = [r for r in rows if r.method == "optimal" and r.gap_to_estimate_pct > ESTIMATE_FLAG_PCT]
+    lines += ["", f"Moves more than {ESTIMATE_FLAG_PCT:g} % above their route estimate (the shortest collision-free "
+                  "route found, timed as a straight move; an estimate, not a bound): "
+              + (", ".join(f"{r.move} ({r.gap_to_estimate_pct:.2f} %)" for r in above) if above else "none") + "."]
     lines += ["", "| method | " + " | ".join(sorted({s for t in totals.values() for s in t})) + " | cycle |", "|---|---|---|---|"]
     for method, t in totals.items():
         lines.append(f"| {method} | " + " | ".join(f"{t[s]:.3f}" for s in sorted(t)) + f" | {sum(t.values()):.3f} |")

@@ -44,6 +44,12 @@ class MoveSummary(_Json):
     seed: list[int]
     manual_time_s: float | None
     trajectory: str | None     # its file, relative to the results directory; None: no trajectory
+    control_points: int        # the count of the reported path's level; 0: a fallback route, not a search result
+    lower_bound_s: float       # the straight line's time: a proven lower bound
+    route_estimate_s: float    # the shortest collision-free route found, timed as a straight move (an estimate)
+    route_length_m: float
+    gap_to_bound_pct: float
+    gap_to_estimate_pct: float
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -111,6 +117,11 @@ class ReportRow:
     feasible: bool = False
     waypoint_length_m: float = float("nan")
     waypoint_smoothness_deg: float = float("nan")
+    control_points: int | None = None
+    lower_bound_s: float = float("nan")
+    route_estimate_s: float = float("nan")
+    gap_to_bound_pct: float = float("nan")
+    gap_to_estimate_pct: float = float("nan")
 
     def cell(self, column: str):
         return getattr(self, column)

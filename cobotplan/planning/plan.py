@@ -3,7 +3,7 @@
 This module is what one worker runs; it never imports joblib (the runner is injected).
 """
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Callable
 
 import numpy as np
@@ -18,12 +18,14 @@ from cobotplan.planning.stages import (
     SearchSettings,
     Stage,
     StageResult,
+    Verified,
+    candidate_routes,
     densify,
-    fall_back,
     search,
     timed,
     verify_move,
 )
+from cobotplan.planning.roadmap import shortest_route
 from cobotplan.profile.setpoints import Trajectory
 from cobotplan.verification.checks import VerifyReport
 
@@ -32,9 +34,17 @@ from cobotplan.verification.checks import VerifyReport
 LOWER_BOUND_SLACK = 1e-12
 
 
+# control-point counts tried in turn when the config says `auto` (8 is the paper's)
+AUTO_CONTROL_POINTS = (8, 12, 16, 24)
+# escalate while the best verified time is more than this above the route estimate
+ESCALATE_ABOVE_ESTIMATE = 0.02
+ROUTE_PERTURBATIONS, ROUTE_PERTURBATION_M = 6, 0.01  # seeds scattered around the roadmap route
+ROUTE_STREAM = 7  # the roadmap's Generator: its own child of the move's seed, apart from the search's
+
+
 @dataclass(frozen=True, kw_only=True)
 class PlanSettings:
-    n_ctrl: int
+    control_points: tuple[int, ...]   # one count, or the escalation levels (`auto`)
     order: int
     check_points: int
     iterations: int
@@ -71,6 +81,11 @@ class MovePlan:
     manual_verification: VerifyReport | None = None
     history: list = field(default_factory=list)
     failure: str | None = None      # why a FAILED move never finished
+    knots: np.ndarray | None = None  # of the reported B-spline; None: control_points is a polyline route
+    n_control_points: int = 0       # the count of the reported path's level (0: not a search result)
+    lower_bound_s: float = float("nan")     # the straight line's time: no path is faster
+    route_estimate_s: float = float("nan")  # the shortest known collision-free route, timed as a straight move
+    route_length_m: float = float("nan")
 
     @property
     def time_s(self) -> float:
@@ -82,30 +97,96 @@ class MovePlan:
 
 
 def plan_move(move: Move, bounds: np.ndarray, settings: PlanSettings, seed: np.random.SeedSequence,
-              progress: ProgressFn | None = None) -> MovePlan:
+              progress: ProgressFn | None = None, known_routes: tuple[np.ndarray, ...] = ()) -> MovePlan:
+    """Search at each control-point level (warm-started from the last), keep the fastest verified
+    result among it and every route the tool knows (straight line, manual, roadmap, known_routes)."""
     start_time = time.perf_counter()
     rng = np.random.default_rng(seed)
     manual = manual_trajectory(move.route, move.limits)
     manual_report = verify_move(move, manual)
-    problem = MoveProblem(move, settings.n_ctrl, settings.order, bounds, settings.check_points)
-    seeds = [problem.straight_seed()]
-    if move.waypoints.size:
-        seeds.append(problem.route_seed(move.route))
-    termination = Termination(settings.iterations, problem.straight_time() * (1.0 + LOWER_BOUND_SLACK))
+    problem = MoveProblem(move, settings.control_points[0], settings.order, bounds, settings.check_points)
+    lower_bound = problem.straight_time()
+    termination = Termination(settings.iterations, lower_bound * (1.0 + LOWER_BOUND_SLACK))
+    # the straight line itself when it is clear (checked every 2.5 mm), else the roadmap's route or None
+    route = shortest_route(move.start, move.end, bounds, move.keepouts, np.random.default_rng(_stream(seed, ROUTE_STREAM)))
 
     def reporter(stage: Stage, total: int):
         return (lambda nit, best, ok: progress(move.name, stage.value, nit, total, best, ok)) if progress else None
 
+    best: Verified | None = None
+    best_outcome, best_level, nfev, nit, history = Outcome.INFEASIBLE, 0, 0, 0, []
+    # escalation aims at the roadmap's route pulled tight, timed as a straight move
+    estimate = problem.straight_time_of_length(route.taut_length_m) if route is not None else float("nan")
+    warm: np.ndarray | None = None
+    for level, n_ctrl in enumerate(settings.control_points):
+        if level:
+            problem, warm = problem.refined(n_ctrl, warm)
+        seeds = _seeds(problem, move, route, rng) + [problem.route_seed(r) for r in known_routes] + \
+            ([warm] if warm is not None else [])
+        iterations = settings.iterations if level == 0 else max(settings.iterations // 2, 1)
+        found, outcome, result = _search_level(problem, settings, replace(termination, max_iterations=iterations),
+                                               rng, seeds, reporter)
+        nfev, nit, history = nfev + result.nfev, nit + result.nit, history + result.search.history
+        if found is not None and (best is None or found.trajectory.duration < best.trajectory.duration):
+            best, best_outcome, best_level = found, outcome, n_ctrl
+        warm = result.x if found is None else _inner(found)
+        if best is not None and (best.trajectory.duration <= lower_bound * (1 + 1e-9) or
+                                 best.trajectory.duration <= estimate * (1 + ESCALATE_ABOVE_ESTIMATE)):
+            break
+    candidates = candidate_routes(problem, manual, manual_report, route, known_routes)
+    fastest = min(candidates, key=lambda c: c.found.trajectory.duration, default=None)
+    if fastest is not None and (best is None or fastest.found.trajectory.duration < best.trajectory.duration):
+        best_outcome = fastest.outcome if best is None else fastest.outcome.faster
+        best, best_level = fastest.found, 0
+    # the shortest collision-free route known besides the optimum: the roadmap's pulled tight, or a
+    # verified candidate's (the optimum's own length would make the estimate its own echo)
+    lengths = ([route.taut_length_m] if route is not None else []) + \
+        [float(c.found.trajectory.s[-1]) for c in candidates]
+    route_length = min(lengths, default=float("nan"))
+    if lengths:
+        estimate = problem.straight_time_of_length(route_length)
+    return MovePlan(move=move.name, feasible=best is not None, outcome=best_outcome,
+                    trajectory=best.trajectory if best else None,
+                    control_points=best.control_points if best else None, knots=best.knots if best else None,
+                    verification=best.report if best else None, evaluations=nfev, iterations=nit,
+                    wall_s=time.perf_counter() - start_time, seed=seed_words(seed), manual=manual,
+                    manual_verification=manual_report, history=history, n_control_points=best_level,
+                    lower_bound_s=lower_bound, route_estimate_s=estimate, route_length_m=route_length)
+
+
+def _stream(seed: np.random.SeedSequence, key: int) -> np.random.SeedSequence:
+    return np.random.SeedSequence(seed.entropy, spawn_key=tuple(seed.spawn_key) + (key,))
+
+
+def _inner(found: Verified) -> np.ndarray:
+    return found.control_points[1:-1].ravel()
+
+
+def _seeds(problem: MoveProblem, move: Move, route, rng: np.random.Generator) -> list[np.ndarray]:
+    """The straight line, the manual route, and the roadmap route with perturbations of it."""
+    seeds = [problem.straight_seed()]
+    if move.waypoints.size:
+        seeds.append(problem.route_seed(move.route))
+    if route is not None and route.points.shape[0] > 2:
+        fitted = problem.route_seed(route.points)
+        seeds.append(fitted)
+        for _ in range(ROUTE_PERTURBATIONS):
+            seeds.append(np.clip(fitted + rng.normal(0.0, ROUTE_PERTURBATION_M, fitted.shape), problem.lower,
+                                 problem.upper))
+    return seeds
+
+
+def _search_level(problem, settings: PlanSettings, termination, rng, seeds, reporter):
+    """Search, then densify while the result collides between check points; the verified result or None."""
     result: StageResult = search(problem, settings.search, termination, rng, seeds,
-                                 reporter(Stage.SEARCH, settings.iterations))
-    found, outcome = None, Outcome.VERIFIED
+                                 reporter(Stage.SEARCH, termination.max_iterations))
+    outcome = Outcome.VERIFIED
     for attempt in range(settings.densify_attempts + 1):
         if not result.feasible:
-            break
+            return None, outcome, result
         candidate = timed(result.problem, result.x)
         if candidate.report.ok:
-            found = candidate
-            break
+            return candidate, outcome, result
         if attempt == settings.densify_attempts:
             break
         # collided between check points: densify the check and continue from the final colony
@@ -114,15 +195,7 @@ def plan_move(move: Move, bounds: np.ndarray, settings: PlanSettings, seed: np.r
                          check_points=settings.check_points * settings.densify_factor,
                          iterations=settings.densify_iterations,
                          progress=reporter(Stage.DENSIFIED, settings.densify_iterations))
-    if found is None:
-        fallback = fall_back(result.problem, manual, manual_report)
-        outcome, found = fallback.outcome, fallback.found
-    return MovePlan(move=move.name, feasible=found is not None, outcome=outcome,
-                    trajectory=found.trajectory if found else None,
-                    control_points=found.control_points if found else None,
-                    verification=found.report if found else None, evaluations=result.nfev, iterations=result.nit,
-                    wall_s=time.perf_counter() - start_time, seed=seed_words(seed), manual=manual,
-                    manual_verification=manual_report, history=result.search.history)
+    return None, outcome, result
 
 
 def seed_words(seed: np.random.SeedSequence) -> list[int]:

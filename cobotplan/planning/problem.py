@@ -14,14 +14,15 @@ class MoveProblem:
     """minimise T(x) subject to V(x) = 0, x within the bounds (Algorithm 1 with Deb's rules)."""
 
     def __init__(self, move: Move, n_ctrl: int, order: int, bounds: np.ndarray, check_points: int,
-                 settings: ProfilerSettings = ProfilerSettings(), conservative: bool = False):
+                 settings: ProfilerSettings = ProfilerSettings(), conservative: bool = False,
+                 knots: np.ndarray | None = None):
         self.move = move
         self.n_ctrl, self.order = n_ctrl, order
         self.dim = 3 * (n_ctrl - 2)
         self.lower = np.tile(bounds[:, 0], n_ctrl - 2)
         self.upper = np.tile(bounds[:, 1], n_ctrl - 2)
         self.check_points = check_points
-        knots = clamped_uniform_knots(n_ctrl, order)
+        knots = clamped_uniform_knots(n_ctrl, order) if knots is None else np.ascontiguousarray(knots, dtype=float)
         self.grid = PathGrid(knots, order, n_ctrl, settings)
         u_check = np.linspace(0.0, 1.0, check_points)
         self.c_spans, self.c_basis = grid_basis(knots, order, n_ctrl, u_check, 0)
@@ -30,8 +31,24 @@ class MoveProblem:
 
     def densified(self, check_points: int) -> "MoveProblem":
         """The same problem with more check points and the conservative (Lipschitz) clearance test."""
-        return MoveProblem(self.move, self.n_ctrl, self.order, np.column_stack([self.lower[:3], self.upper[:3]]),
-                           check_points, self.grid.settings, conservative=True)
+        return MoveProblem(self.move, self.n_ctrl, self.order, self.bounds, check_points, self.grid.settings,
+                           conservative=True, knots=self.grid.knots)
+
+    @property
+    def bounds(self) -> np.ndarray:
+        return np.column_stack([self.lower[:3], self.upper[:3]])
+
+    def refined(self, n_ctrl: int, x: np.ndarray) -> tuple["MoveProblem", np.ndarray]:
+        """The problem with n_ctrl control points (knots inserted at the middle of the widest spans) and the
+        point x of this problem in it: the same curve exactly, so a search there starts where this one ended."""
+        path = self.path(x)
+        for _ in range(n_ctrl - self.n_ctrl):
+            inner = np.unique(path.knots)
+            k = int(np.argmax(np.diff(inner)))
+            path = path.insert_knot(0.5 * (inner[k] + inner[k + 1]))
+        finer = MoveProblem(self.move, n_ctrl, self.order, self.bounds, self.check_points, self.grid.settings,
+                            self.conservative, knots=path.knots)
+        return finer, np.clip(path.ctrl[1:-1].ravel(), finer.lower, finer.upper)
 
     def control_points(self, x: np.ndarray) -> np.ndarray:
         return np.vstack([self.move.start, np.asarray(x).reshape(-1, 3), self.move.end])
@@ -54,6 +71,11 @@ class MoveProblem:
     def straight_time(self) -> float:
         """The straight line's time [s], obstacles ignored: a lower bound on T(x) for every x."""
         return float(self.grid.time(self.control_points(self.straight_seed()), self.limits_array).duration)
+
+    def straight_time_of_length(self, length_m: float) -> float:
+        """The time [s] of a straight move of this length under the move's limits."""
+        ctrl = np.linspace([0.0, 0.0, 0.0], [length_m, 0.0, 0.0], self.n_ctrl)
+        return float(self.grid.time(np.ascontiguousarray(ctrl), self.limits_array).duration)
 
     def route_seed(self, route: np.ndarray) -> np.ndarray:
         """Least-squares fit of the control points to a polyline route (ends fixed)."""

@@ -3,7 +3,8 @@
   search     ABC from the seeds (restarts), then Nelder-Mead from the best;
   densify    the same search warm-started from the final colony, with more
              check points and the conservative (Lipschitz) clearance test;
-  fall back  the straight line, then the manual route, when no search result verifies.
+  candidates the straight line, the manual route and the roadmap's route, each verified: the
+             reported result is the fastest of them and the search's.
 """
 from dataclasses import dataclass, replace
 from enum import Enum
@@ -112,8 +113,9 @@ class Verified:
     """A trajectory with the path it follows, checked at every setpoint."""
 
     trajectory: Trajectory
-    control_points: np.ndarray
+    control_points: np.ndarray      # a B-spline's control points (with knots), or a polyline's points
     report: VerifyReport
+    knots: np.ndarray | None = None  # None: control_points is a polyline (the path passes through it)
 
 
 def verify_move(move: Move, traj: Trajectory) -> VerifyReport:
@@ -124,7 +126,7 @@ def timed(problem: MoveProblem, x: np.ndarray) -> Verified:
     """The setpoints of the path x, checked at every one."""
     path = problem.path(x)
     traj = interpolate(path, problem.grid.profile(path.ctrl, problem.move.limits))
-    return Verified(traj, path.ctrl, verify_move(problem.move, traj))
+    return Verified(traj, path.ctrl, verify_move(problem.move, traj), path.knots)
 
 
 class Outcome(str, Enum):
@@ -133,22 +135,46 @@ class Outcome(str, Enum):
     VERIFIED = "verified"                     # the search's best, verified at every setpoint
     DENSIFIED = "densified"                   # after a densified search (the first collided between checks)
     FALLBACK_STRAIGHT = "fallback-straight"   # no search result verified; the straight line did
-    FALLBACK_MANUAL = "fallback-manual"       # nor the straight line; the manual route did
+    FALLBACK_MANUAL = "fallback-manual"       # no search result verified; the manual route did, fastest
+    FALLBACK_ROADMAP = "fallback-roadmap"     # no search result verified; the roadmap route did, fastest
+    FALLBACK_KNOWN = "fallback-known-route"   # no search result verified; another planner's route did, fastest
+    MANUAL_FASTER = "manual-faster"           # the search verified, but the manual route was faster
+    ROADMAP_FASTER = "roadmap-faster"         # the search verified, but the roadmap route was faster
+    STRAIGHT_FASTER = "straight-faster"       # the search verified, but the straight line was faster
+    KNOWN_FASTER = "known-route-faster"       # the search verified, but another planner's route was faster
     INFEASIBLE = "infeasible"                 # nothing verified: no trajectory
     FAILED = "failed"                         # the computation never finished (see MovePlan.failure)
 
+    @property
+    def faster(self) -> "Outcome":
+        """The outcome of this fallback route when it beat a verified search result."""
+        return {Outcome.FALLBACK_STRAIGHT: Outcome.STRAIGHT_FASTER, Outcome.FALLBACK_MANUAL: Outcome.MANUAL_FASTER,
+                Outcome.FALLBACK_ROADMAP: Outcome.ROADMAP_FASTER, Outcome.FALLBACK_KNOWN: Outcome.KNOWN_FASTER}[self]
+
 
 @dataclass(frozen=True)
-class FallbackResult:
-    outcome: Outcome   # FALLBACK_STRAIGHT, FALLBACK_MANUAL or INFEASIBLE
-    found: Verified | None
+class Candidate:
+    outcome: Outcome   # FALLBACK_STRAIGHT, FALLBACK_MANUAL or FALLBACK_ROADMAP
+    found: Verified
 
 
-def fall_back(problem: MoveProblem, manual: Trajectory, manual_report: VerifyReport) -> FallbackResult:
-    """No search result verified: the straight line if it verifies, else the manual route if it does."""
+def candidate_routes(problem: MoveProblem, manual: Trajectory, manual_report: VerifyReport,
+                     route=None, known_routes=()) -> list[Candidate]:
+    """Every other route the tool knows for the move, each verified at every setpoint: the straight line,
+    the manual route and the roadmap's route (the interpolating cubic through it). The result is never
+    slower than the fastest of them."""
+    from cobotplan.baselines.fit import baseline_run
+
+    out = []
     straight = timed(problem, problem.straight_seed())
     if straight.report.ok:
-        return FallbackResult(Outcome.FALLBACK_STRAIGHT, straight)
+        out.append(Candidate(Outcome.FALLBACK_STRAIGHT, straight))
     if manual_report.ok:
-        return FallbackResult(Outcome.FALLBACK_MANUAL, Verified(manual, problem.move.route, manual_report))
-    return FallbackResult(Outcome.INFEASIBLE, None)
+        out.append(Candidate(Outcome.FALLBACK_MANUAL, Verified(manual, problem.move.route, manual_report)))
+    polylines = [(Outcome.FALLBACK_ROADMAP, route.points)] if route is not None and route.points.shape[0] > 2 else []
+    polylines += [(Outcome.FALLBACK_KNOWN, np.asarray(r, dtype=float)) for r in known_routes]
+    for outcome, points in polylines:  # timed exactly as compare times its baselines
+        run = baseline_run(outcome.value, problem.move, points, problem.bounds)
+        if run.feasible:
+            out.append(Candidate(outcome, Verified(run.trajectory, points, run.verification)))
+    return out

@@ -44,10 +44,14 @@ def test_every_written_trajectory_passes_the_verifier(batch_runs):
 
 def test_report_columns(batch_runs):
     lines = (batch_runs["1"] / "report.csv").read_text().splitlines()
-    assert lines[0] == "move,method,time_s,length_m,smoothness_deg,min_clearance_m,evaluations,wall_s"
+    assert lines[0] == ("move,method,time_s,length_m,smoothness_deg,min_clearance_m,evaluations,wall_s,"
+                        "control_points,lower_bound_s,route_estimate_s,gap_to_bound_pct,gap_to_estimate_pct")
     rows = [ln.split(",") for ln in lines[1:]]
     assert {(r[0], r[1]) for r in rows} == {(m, k) for m in BATCH_MOVES.split(",") for k in ("optimal", "manual")}
     assert all(float(r[5]) >= -1e-9 for r in rows)  # no clearance deficit, any method
+    for r in rows:  # no move beats its lower bound; the estimate is at or above the bound
+        assert float(r[2]) >= float(r[9]) * (1 - 1e-9) and float(r[10]) >= float(r[9]) * (1 - 1e-9)
+        assert float(r[11]) >= -1e-7
 
 
 def test_unknown_move_is_bad_input():

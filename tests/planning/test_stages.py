@@ -10,7 +10,7 @@ from cobotplan.model.cell import build_cell
 from cobotplan.optimize.abc import ABCSettings
 from cobotplan.planning.plan import Outcome, PlanSettings, plan_move
 from cobotplan.planning.problem import MoveProblem
-from cobotplan.planning.stages import fall_back, verify_move
+from cobotplan.planning.stages import candidate_routes, verify_move
 
 
 def _cell(obstacles, waypoints=(), check_points=50):
@@ -25,7 +25,7 @@ def _cell(obstacles, waypoints=(), check_points=50):
 
 
 def _settings(cell, iterations):
-    return PlanSettings(n_ctrl=8, order=4, check_points=cell.config.check_points, iterations=iterations,
+    return PlanSettings(control_points=(8,), order=4, check_points=cell.config.check_points, iterations=iterations,
                         abc=ABCSettings(food_sources=8), restarts=1, nelder_mead_evaluations=100,
                         densify_iterations=iterations)
 
@@ -46,12 +46,12 @@ def test_a_path_colliding_between_check_points_is_densified_never_reported():
     assert plan.time_s > straight.times[0]  # it went around the plate
 
 
-def test_fallback_takes_the_straight_line_when_it_verifies():
+def test_the_straight_line_is_a_candidate_when_it_verifies():
     cell = _cell([])
     move = cell.moves[0]
     problem = MoveProblem(move, 8, 4, cell.bounds, 50)
     manual = manual_trajectory(move.route, move.limits)
-    got = fall_back(problem, manual, verify_move(move, manual))
+    got = candidate_routes(problem, manual, verify_move(move, manual))[0]
     assert got.outcome is Outcome.FALLBACK_STRAIGHT and got.found.report.ok
     assert np.allclose(got.found.control_points[[0, -1]], [move.start, move.end])
 
@@ -64,8 +64,8 @@ def test_fallback_takes_the_manual_route_when_the_straight_line_collides():
     manual = manual_trajectory(move.route, move.limits)
     report = verify_move(move, manual)
     assert report.ok
-    got = fall_back(problem, manual, report)
-    assert got.outcome is Outcome.FALLBACK_MANUAL and got.found.trajectory is manual
+    got = candidate_routes(problem, manual, report)
+    assert [c.outcome for c in got] == [Outcome.FALLBACK_MANUAL] and got[0].found.trajectory is manual
 
 
 def test_fallback_reports_infeasible_when_nothing_verifies():
@@ -75,21 +75,22 @@ def test_fallback_reports_infeasible_when_nothing_verifies():
     manual = manual_trajectory(move.route, move.limits)
     report = verify_move(move, manual)
     assert not report.ok
-    got = fall_back(MoveProblem(move, 8, 4, cell.bounds, 50), manual, report)
-    assert got.outcome is Outcome.INFEASIBLE and got.found is None
+    assert candidate_routes(MoveProblem(move, 8, 4, cell.bounds, 50), manual, report) == []
 
 
-@pytest.mark.parametrize("waypoints, outcome", [([[0.3, 0.3, 0.5], [0.6, 0.3, 0.5]], Outcome.FALLBACK_MANUAL),
-                                                ([], Outcome.INFEASIBLE)])
-def test_a_search_result_that_fails_verification_is_never_reported(waypoints, outcome):
+@pytest.mark.parametrize("waypoints, outcomes", [([[0.3, 0.3, 0.5], [0.6, 0.3, 0.5]],
+                                                  {Outcome.FALLBACK_MANUAL, Outcome.FALLBACK_ROADMAP}),
+                                                 ([], {Outcome.FALLBACK_ROADMAP})])
+def test_a_search_result_that_fails_verification_is_never_reported(waypoints, outcomes):
     """No densified search allowed: the coarse check passes the straight line through the plate, the
-    setpoint check catches it, and the move falls back to the manual route, or to nothing."""
+    setpoint check catches it, and the move falls back to the fastest verified route: the manual one or
+    the roadmap's (found around the plate)."""
     cell = _cell([PLATE], waypoints=waypoints, check_points=5)
     move = cell.moves[0]
     settings = replace(_settings(cell, 300), densify_attempts=0)
     plan = plan_move(move, cell.bounds, settings, np.random.SeedSequence(3))
-    assert plan.outcome is outcome
-    if outcome is Outcome.FALLBACK_MANUAL:
-        assert plan.trajectory is plan.manual and plan.verification.ok
-    else:
-        assert plan.trajectory is None and not plan.feasible
+    assert plan.outcome in outcomes and plan.verification.ok and verify_move(move, plan.trajectory).ok
+    if plan.outcome is Outcome.FALLBACK_MANUAL:
+        assert plan.trajectory is plan.manual
+    if plan.manual_verification.ok:
+        assert plan.time_s <= plan.manual.duration
