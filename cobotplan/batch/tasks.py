@@ -38,7 +38,7 @@ def plan_settings(cell: Cell, iterations: int | None = None) -> PlanSettings:
                         abc=ABCSettings(food_sources=fn, modification_rate=o.modification_rate, limit=o.limit,
                                         scout_period=o.scout_period),
                         restarts=o.restarts, nelder_mead_evaluations=o.nelder_mead_evaluations,
-                        densify_iterations=max(iterations // 10, 1))
+                        densify_iterations=max(iterations // 10, 1), stall_iterations=o.stall_iterations)
 
 
 def _key(cell: Cell, move: Move, settings: PlanSettings, seed: np.random.SeedSequence,

@@ -96,6 +96,9 @@ class OptimizerConfig(_Strict):
     seed: Count = Field(1, ge=0, le=2**63 - 1, description="root seed; every move gets its own stream")
     restarts: Count = Field(1, ge=1, le=64, description="independent ABC runs per move; the best is kept")
     nelder_mead_evaluations: Count = Field(4000, ge=0, le=10**8, description="budget of the final simplex refinement")
+    stall_iterations: Count | None = Field(2000, ge=1, le=10_000_000,
+                                           description="stop a search whose feasible best has not improved by 1e-4 "
+                                                       "(relative) for this many cycles; null: run every cycle")
 
 
 class RRTConfig(_Strict):

@@ -96,12 +96,12 @@ def min_distances(points, kinds, params):
 
 
 @njit(cache=True)
-def clear_points(points, kinds, params, margins, extra):
-    """Per point: clear of every shape by its margin plus `extra` [m]."""
-    out = np.ones(points.shape[0], dtype=np.bool_)
+def point_clearance(points, kinds, params, margins):
+    """Per point: the smallest signed distance minus margin over the shapes (>= 0: clear) [m]."""
+    out = np.full(points.shape[0], np.inf)
     for i in range(points.shape[0]):
         for k in range(kinds.shape[0]):
-            if signed_distance(kinds[k], params[k], points[i, 0], points[i, 1], points[i, 2]) < margins[k] + extra:
-                out[i] = False
-                break
+            c = signed_distance(kinds[k], params[k], points[i, 0], points[i, 1], points[i, 2]) - margins[k]
+            if c < out[i]:
+                out[i] = c
     return out

@@ -47,12 +47,16 @@ class KeepOuts:
     def violation(self, points: np.ndarray) -> float:
         return float(_sdf().violation(np.ascontiguousarray(points, dtype=float), self.kinds, self.params, self.margins))
 
-    def clear(self, points: np.ndarray, extra_m: float = 0.0) -> np.ndarray:
-        """Per point: clear of every shape by its margin plus extra_m."""
+    def clearance(self, points: np.ndarray) -> np.ndarray:
+        """Per point: the smallest signed distance minus margin over the shapes (>= 0: clear) [m]."""
         pts = np.ascontiguousarray(np.atleast_2d(points), dtype=float)
         if not self.shapes:
-            return np.ones(pts.shape[0], dtype=bool)
-        return _sdf().clear_points(pts, self.kinds, self.params, self.margins, float(extra_m))
+            return np.full(pts.shape[0], np.inf)
+        return _sdf().point_clearance(pts, self.kinds, self.params, self.margins)
+
+    def clear(self, points: np.ndarray, extra_m: float = 0.0) -> np.ndarray:
+        """Per point: clear of every shape by its margin plus extra_m."""
+        return self.clearance(points) >= extra_m
 
     def min_distances(self, points: np.ndarray) -> np.ndarray:
         """Per shape, the smallest signed distance to it over the points [m]."""

@@ -62,7 +62,8 @@ def abc_minimize(problem: Problem, settings: ABCSettings, termination: Terminati
         greedy_select(X, f, v, trials, src, cand, e.times, e.violations, bx, bfv)
 
     nit = 0
-    while not termination.done(nit, bfv[0], bfv[1] == 0):
+    last_improved, reference = 0, bfv[0] if bfv[1] == 0 else np.inf  # for the stall rule
+    while not termination.done(nit, bfv[0], bfv[1] == 0, last_improved):
         nit += 1
         select(rows, neighbours(rows))                          # employed bees
         prob = _onlooker_probabilities(f, v)
@@ -78,6 +79,8 @@ def abc_minimize(problem: Problem, settings: ABCSettings, termination: Terminati
                 nfev += 1
                 if deb_better(f[worst], v[worst], bfv[0], bfv[1]):
                     bx[:], bfv[:] = X[worst], (f[worst], v[worst])
+        if bfv[1] == 0 and bfv[0] < reference * (1.0 - termination.stall_rtol):
+            last_improved, reference = nit, bfv[0]
         if nit % progress_every == 0:
             history.append((nfev, bfv[0] if bfv[1] == 0 else np.inf))
             if progress:
@@ -85,6 +88,8 @@ def abc_minimize(problem: Problem, settings: ABCSettings, termination: Terminati
     bf, bv = float(bfv[0]), float(bfv[1])
     if termination.reached_target(bf, bv == 0):
         status, message = Status.LOWER_BOUND, f"reached the lower bound after {nit} cycles"
+    elif termination.stalled(nit, last_improved, bv == 0) and nit < termination.max_iterations:
+        status, message = Status.STALLED, f"no improvement over {nit - last_improved} cycles (stopped at {nit})"
     elif bv == 0:
         status, message = Status.FEASIBLE, f"best feasible solution after {nit} cycles"
     else:

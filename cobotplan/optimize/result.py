@@ -12,6 +12,7 @@ __all__ = ["OptimizeResult", "Status", "deb_better"]
 class Status(Enum):
     FEASIBLE = "feasible"
     LOWER_BOUND = "feasible, at the proven lower bound"
+    STALLED = "feasible, no longer improving"
     INFEASIBLE = "infeasible"
 
 

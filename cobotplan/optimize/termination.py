@@ -1,4 +1,5 @@
-"""When the search stops: a budget of cycles, or a proven lower bound reached."""
+"""When the search stops: a budget of cycles, a proven lower bound reached, or a feasible best that
+stopped improving."""
 import math
 from dataclasses import dataclass
 
@@ -13,9 +14,15 @@ class Termination:
 
     max_iterations: int
     target: float = -math.inf
+    stall_iterations: int | None = None  # stop when a feasible best has not improved for this many cycles ...
+    stall_rtol: float = 1e-4             # ... by more than this fraction
 
     def reached_target(self, fun: float, feasible: bool) -> bool:
         return feasible and fun <= self.target
 
-    def done(self, nit: int, fun: float, feasible: bool) -> bool:
-        return nit >= self.max_iterations or self.reached_target(fun, feasible)
+    def stalled(self, nit: int, last_improved: int, feasible: bool) -> bool:
+        return feasible and self.stall_iterations is not None and nit - last_improved >= self.stall_iterations
+
+    def done(self, nit: int, fun: float, feasible: bool, last_improved: int = 0) -> bool:
+        return nit >= self.max_iterations or self.reached_target(fun, feasible) or \
+            self.stalled(nit, last_improved, feasible)

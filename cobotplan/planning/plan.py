@@ -36,8 +36,10 @@ LOWER_BOUND_SLACK = 1e-12
 
 # control-point counts tried in turn when the config says `auto` (8 is the paper's)
 AUTO_CONTROL_POINTS = (8, 12, 16, 24)
-# escalate while the best verified time is more than this above the route estimate
+# escalate while the best verified time is more than this above the route estimate ...
 ESCALATE_ABOVE_ESTIMATE = 0.02
+# ... and each finer level gains at least this fraction
+ESCALATE_MIN_GAIN = 0.005
 ROUTE_PERTURBATIONS, ROUTE_PERTURBATION_M = 6, 0.01  # seeds scattered around the roadmap route
 ROUTE_STREAM = 7  # the roadmap's Generator: its own child of the move's seed, apart from the search's
 
@@ -54,6 +56,7 @@ class PlanSettings:
     densify_factor: int = 8         # check points x this when a result collides between them
     densify_iterations: int = 1000  # warm-started cycles of the densified search
     densify_attempts: int = 1       # densified searches before falling back
+    stall_iterations: int | None = None  # cycles without improvement that end a search (None: the full budget)
 
     @property
     def search(self) -> SearchSettings:
@@ -106,7 +109,8 @@ def plan_move(move: Move, bounds: np.ndarray, settings: PlanSettings, seed: np.r
     manual_report = verify_move(move, manual)
     problem = MoveProblem(move, settings.control_points[0], settings.order, bounds, settings.check_points)
     lower_bound = problem.straight_time()
-    termination = Termination(settings.iterations, lower_bound * (1.0 + LOWER_BOUND_SLACK))
+    termination = Termination(settings.iterations, lower_bound * (1.0 + LOWER_BOUND_SLACK),
+                              stall_iterations=settings.stall_iterations)
     # the straight line itself when it is clear (checked every 2.5 mm), else the roadmap's route or None
     route = shortest_route(move.start, move.end, bounds, move.keepouts, np.random.default_rng(_stream(seed, ROUTE_STREAM)))
 
@@ -123,16 +127,20 @@ def plan_move(move: Move, bounds: np.ndarray, settings: PlanSettings, seed: np.r
             problem, warm = problem.refined(n_ctrl, warm)
         seeds = _seeds(problem, move, route, rng) + [problem.route_seed(r) for r in known_routes] + \
             ([warm] if warm is not None else [])
-        iterations = settings.iterations if level == 0 else max(settings.iterations // 2, 1)
+        # a finer level starts from the coarser one's result: the finer levels share half the budget
+        iterations = settings.iterations if level == 0 else \
+            max(settings.iterations // (2 * (len(settings.control_points) - 1)), 1)
         found, outcome, result = _search_level(problem, settings, replace(termination, max_iterations=iterations),
                                                rng, seeds, reporter)
         nfev, nit, history = nfev + result.nfev, nit + result.nit, history + result.search.history
-        if found is not None and (best is None or found.trajectory.duration < best.trajectory.duration):
+        before = best.trajectory.duration if best is not None else np.inf
+        if found is not None and found.trajectory.duration < before:
             best, best_outcome, best_level = found, outcome, n_ctrl
         warm = result.x if found is None else _inner(found)
         if best is not None and (best.trajectory.duration <= lower_bound * (1 + 1e-9) or
-                                 best.trajectory.duration <= estimate * (1 + ESCALATE_ABOVE_ESTIMATE)):
-            break
+                                 best.trajectory.duration <= estimate * (1 + ESCALATE_ABOVE_ESTIMATE) or
+                                 best.trajectory.duration > before * (1 - ESCALATE_MIN_GAIN)):
+            break  # good enough, or the finer level no longer pays
     candidates = candidate_routes(problem, manual, manual_report, route, known_routes)
     fastest = min(candidates, key=lambda c: c.found.trajectory.duration, default=None)
     if fastest is not None and (best is None or fastest.found.trajectory.duration < best.trajectory.duration):

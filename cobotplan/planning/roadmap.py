@@ -16,7 +16,7 @@ from cobotplan.geometry.shapes import KeepOuts
 class RoadmapSettings:
     samples: int = 600          # free configurations drawn in the bounds
     neighbours: int = 14        # edges tried from each node to its nearest others
-    step_m: float = 2.5e-3      # collision checks along an edge
+    step_m: float = 2.5e-3      # samples along an edge (the test between them is exact, see _segment_clear)
     inflation_m: float = 0.01   # extra clearance of the route over the margins [m]
     attempts: int = 3           # roadmaps drawn (twice the samples each time) before giving up
 
@@ -30,14 +30,21 @@ class Route:
 
 
 def _segment_clear(keepouts: KeepOuts, a: np.ndarray, b: np.ndarray, step: float, extra: float) -> np.ndarray:
-    """For each segment a[i] -> b[i], whether every sample along it is clear."""
+    """For each segment a[i] -> b[i], whether all of it is clear by the margins plus extra: samples h apart
+    with clearances c0, c1 bound the clearance between them below by (c0 + c1 - h) / 2 (signed distances
+    are 1-Lipschitz), so the test is exact, not a sampling guess."""
     lengths = np.linalg.norm(b - a, axis=1)
     counts = np.maximum(np.ceil(lengths / step).astype(int), 1) + 1
     owner = np.repeat(np.arange(a.shape[0]), counts)
     frac = np.concatenate([np.linspace(0.0, 1.0, c) for c in counts])
     pts = a[owner] + frac[:, None] * (b - a)[owner]
-    ok = keepouts.clear(pts, extra)
-    return np.bincount(owner, weights=~ok, minlength=a.shape[0]) == 0
+    c = keepouts.clearance(pts)
+    h = (lengths / (counts - 1))[owner[1:]]
+    same = owner[1:] == owner[:-1]
+    bad_pair = same & ((c[1:] + c[:-1] - h) < 2.0 * extra)
+    bad = (c < extra).astype(float)
+    bad[1:] += bad_pair
+    return np.bincount(owner, weights=bad, minlength=a.shape[0]) == 0
 
 
 def segment_clear(keepouts: KeepOuts, a, b, step_m: float = 2.5e-3, extra_m: float = 0.0) -> bool:

@@ -84,3 +84,12 @@ def test_both_ends_of_the_dt_range_give_verified_motions(tmp_path, dt):
     res = invoke("optimize", mini_cell(tmp_path, limits={"dt": dt}), "-o", out, "--no-figures", "--moves", "S1-2")
     assert res.exit_code == 0, res.output
     assert invoke("verify", out).exit_code == 0
+
+
+@pytest.mark.parametrize("value, ok", [("auto", True), (12, True), ("fast", False), (True, False), (2, False)])
+def test_control_points_is_a_count_or_auto(tmp_path, value, ok):
+    res = invoke("check", mini_cell(tmp_path, spline={"control_points": value}))
+    if ok:
+        assert res.exit_code == 0, res.output
+    else:
+        refused(res, "control_points")

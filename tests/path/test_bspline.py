@@ -53,3 +53,30 @@ def test_interpolating_spline_passes_through_points(rng):
 def test_bad_paths_are_refused(ctrl, order):
     with pytest.raises(PathError):
         BSpline(ctrl, order)
+
+
+@pytest.mark.parametrize("order", [2, 3, 4, 5])
+def test_knot_insertion_keeps_the_curve_and_split_gives_its_pieces(rng, order):
+    path = BSpline(rng.uniform(-1, 1, (order + 4, 3)), order)
+    u = np.linspace(0.0, 1.0, 257)
+    for at in rng.uniform(0.01, 0.99, 3):
+        finer = path.insert_knot(at, 2)
+        assert finer.ctrl.shape[0] == path.ctrl.shape[0] + 2
+        np.testing.assert_allclose(finer.evaluate(u), path.evaluate(u), atol=1e-13)
+        left, right = path.split(at)
+        np.testing.assert_allclose(left.evaluate(u), path.evaluate(u * at), atol=1e-13)
+        np.testing.assert_allclose(right.evaluate(u), path.evaluate(at + u * (1 - at)), atol=1e-13)
+        assert left.length + right.length == pytest.approx(path.length, rel=1e-12)
+
+
+def test_cusps_are_found_where_the_path_reverses():
+    from cobotplan.path.cusps import cusp_parameters, split_at_cusps
+
+    back_and_forth = BSpline.through(np.array([[0, 0, 0], [0.2, 0, 0], [0, 0, 0], [0.2, 0, 0]], float))
+    cusps = cusp_parameters(back_and_forth)
+    assert cusps.size == 2
+    for c in cusps:  # the tangent vanishes there
+        assert np.linalg.norm(back_and_forth.evaluate(c, 1)) < 1e-6 * np.linalg.norm(back_and_forth.evaluate(0.5, 1))
+    assert len(split_at_cusps(back_and_forth)) == 3
+    smooth = BSpline(np.array([[0, 0, 0], [0.1, 0.1, 0], [0.3, 0.0, 0.1], [0.4, 0.2, 0.0]], float))
+    assert cusp_parameters(smooth).size == 0

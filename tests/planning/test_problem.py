@@ -51,3 +51,19 @@ def test_batch_objective_matches_the_references(name, rng):
     # corrections are discrete, so a wild candidate may amplify that a little (measured: 3e-6).
     assert len(rel) >= 10
     assert np.median(rel) <= 1e-6 and max(rel) <= 1e-4, (np.median(rel), max(rel))
+
+
+def test_a_refined_problem_holds_the_same_curve_and_time():
+    from cobotplan.model.cell import load_cell
+    from cobotplan.planning.problem import MoveProblem
+
+    cell = load_cell("configs/zoo/window_wall.yaml")
+    move = cell.moves[0]
+    coarse = MoveProblem(move, 8, 4, cell.bounds, 50)
+    x = coarse.route_seed(move.route)
+    finer, y = coarse.refined(12, x)
+    assert finer.n_ctrl == 12 and y.size == 3 * 10
+    u = np.linspace(0, 1, 501)
+    np.testing.assert_allclose(finer.path(y).evaluate(u), coarse.path(x).evaluate(u), atol=1e-12)
+    a, b = coarse.evaluate(x), finer.evaluate(y)
+    assert b.times[0] == pytest.approx(a.times[0], rel=2e-3)  # the same curve on a finer grid
