@@ -136,8 +136,10 @@ def verify_setpoints(t: np.ndarray, xyz: np.ndarray, limits: Limits, keepouts: K
 
     steps = np.diff(t)
     period_err = float(np.max(np.abs(steps - dt)) / dt) if steps.size else 0.0
-    checks.append(Check("time step = dt", period_err, tol.period, bool(steps.size and np.all(steps > 0)
-                                                                      and period_err <= tol.period), "rel"))
+    # t = k dt is rounded to its own magnitude: a long motion's steps carry eps * t / dt of noise
+    period_tol = tol.period + tol.noise_factor * 2 * EPS * (float(np.max(np.abs(t))) if t.size else 0.0) / dt
+    checks.append(Check("time step = dt", period_err, period_tol, bool(steps.size and np.all(steps > 0)
+                                                                      and period_err <= period_tol), "rel"))
     bound("t starts at 0", abs(float(t[0])) / dt if t.size else np.inf, tol.period, "periods")
     if start is not None:
         bound("start point", float(np.linalg.norm(xyz[0] - np.asarray(start))), tol.endpoint_m, "m")
