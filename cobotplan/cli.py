@@ -306,6 +306,25 @@ def verify(
     raise typer.Exit(EXIT_OK if run.ok else EXIT_FAILED)
 
 
+@app.command()
+def animate(
+    results_dir: Path = typer.Argument(..., help="A results directory (optimize's; with compare/, its baselines too)."),
+    output: Optional[Path] = typer.Option(None, "-o", "--output", help="The page (default RESULTS_DIR/cycle.html)."),
+    methods: Optional[list[str]] = typer.Option(None, "--method",
+                                                help="optimal, manual, rrtstar or rrtstar+shortcut; repeat for "
+                                                     "several (default: every one with trajectories; the first moves)."),
+):
+    """Write one offline HTML page of the whole cycle: the cell, the paths by speed, the tool moving."""
+    try:
+        from cobotplan.jobs.animate import METHODS, write_cycle_page
+
+        page = write_cycle_page(results_dir, output, tuple(methods) if methods else METHODS)
+    except InputError as exc:
+        _fail_input(exc)
+    typer.echo(str(page))
+    raise typer.Exit(EXIT_OK)
+
+
 def main() -> None:
     try:
         app()

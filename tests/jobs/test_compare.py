@@ -90,13 +90,18 @@ def test_table3_analogue(compared):
     assert lines[0].endswith("paper_vel_mm_s,paper_acc_mm_s2,paper_jerk_mm_s3") and len(lines) == 7
 
 
-def test_optimal_moves_are_reused_when_cell_and_settings_match(compared, small_cell, tmp_path):
+def test_optimal_moves_are_reused_when_cell_settings_and_known_routes_match(compared, small_cell, tmp_path):
+    """The optimiser knows RRT*'s routes (they are in the cache key): a rerun with the same seeded RRT*
+    reuses every move; a run without --rrt recomputes them, and removes the RRT* files it no longer writes."""
     d, _ = compared["first"]
     shutil.copytree(d, tmp_path / "r")
-    res = CliRunner().invoke(app, ["compare", str(small_cell), "--results", str(tmp_path / "r"), "--json",
+    res = CliRunner().invoke(app, ["compare", str(small_cell), "--rrt", "--results", str(tmp_path / "r"), "--json",
                                    "--no-figures"])
     assert res.exit_code == 0
     assert sorted(json.loads(res.stdout)["optimal_reused_from_cache"]) == ["A1-2", "A2-3"]
+    res = CliRunner().invoke(app, ["compare", str(small_cell), "--results", str(tmp_path / "r"), "--json",
+                                   "--no-figures"])
+    assert res.exit_code == 0
     assert not list((tmp_path / "r" / "compare" / "trajectories" / "rrtstar").glob("*.csv"))  # not run: gone
 
 

@@ -1,0 +1,95 @@
+"""`cobotplan animate`: a results directory as one scene of the whole cycle (the page is output/cycle_page.py).
+
+The scene is plain data: the cell's shapes as triangle meshes, its named points, and per method the
+moves' setpoints decimated to what the eye needs (about 50 Hz), each sample with its speed and the
+tool's nearest clearance and the shape it belongs to. Values are rounded, so the page is the same bytes
+for the same results.
+"""
+from pathlib import Path
+
+import numpy as np
+
+from cobotplan.errors import InputError
+from cobotplan.output.cycle_page import CycleScene, cycle_page
+from cobotplan.output.files import read_table, write_atomic
+from cobotplan.output.meshes import shape_mesh
+
+FRAME_RATE_HZ = 50.0
+METHODS = ("optimal", "manual", "rrtstar", "rrtstar+shortcut")
+
+
+def _clean(values, digits: int) -> list:
+    return [float(f"{float(v):.{digits}g}") for v in np.asarray(values)]
+
+
+def _trajectory_file(results: Path, method: str, move: str) -> Path:
+    if method == "optimal":
+        return results / "trajectories" / f"{move}.csv"
+    return results / "compare" / "trajectories" / method / f"{move}.csv"
+
+
+def _nearest(move, xyz: np.ndarray, names: list[str]) -> tuple[list, list]:
+    """Per sample: the clearance to the nearest shape of the move (signed distance minus margin) and its index."""
+    shapes = [s for s in move.keepouts.shapes if s.name in names]
+    if not shapes:
+        return [None] * len(xyz), [None] * len(xyz)
+    d = np.column_stack([s.signed_distance(xyz) - s.margin for s in shapes])
+    k = np.argmin(d, axis=1)
+    return _clean(d[np.arange(len(xyz)), k], 4), [names.index(shapes[i].name) for i in k]
+
+
+def load_scene(results: Path, methods: tuple[str, ...] = ("optimal",)) -> CycleScene:
+    """The scene of a results directory: its cell from summary.json, its trajectories by method."""
+    from cobotplan.jobs.verify import SUMMARY, _recorded_cell, _summary
+
+    results = Path(results)
+    if not results.is_dir():
+        raise InputError("RESULTS_DIR", str(results), "is not a results directory")
+    summary = _summary(results / SUMMARY)
+    if summary is None:
+        raise InputError("RESULTS_DIR", str(results), "has no summary.json: run cobotplan optimize first")
+    cell, reason = _recorded_cell(summary)
+    if cell is None:
+        raise InputError("RESULTS_DIR", str(results), f"its cell cannot be read: {reason}")
+    for m in methods:
+        if m not in METHODS:
+            raise InputError("--method", m, f"must be one of {', '.join(METHODS)}")
+    drawn = [s for s in cell.all_shapes() if shape_mesh(s.kind, s.params) is not None]
+    names = [s.name for s in drawn]
+    shapes = []
+    for s in drawn:
+        v, f = shape_mesh(s.kind, s.params)
+        shapes.append({"name": s.name, "role": s.role.name.lower(), "x": _clean(v[:, 0], 6), "y": _clean(v[:, 1], 6),
+                       "z": _clean(v[:, 2], 6), "i": f[:, 0].tolist(), "j": f[:, 1].tolist(), "k": f[:, 2].tolist()})
+    points = cell.config.points
+    data = {"cell": cell.name, "shapes": shapes,
+            "points": {"name": list(points), "x": [p[0] for p in points.values()],
+                       "y": [p[1] for p in points.values()], "z": [p[2] for p in points.values()]},
+            "v_max": max(m.limits.v_max for m in cell.moves), "methods": {}, "moves": []}
+    for method in methods:
+        moves = []
+        for move in cell.moves:
+            f = _trajectory_file(results, method, move.name)
+            if not f.is_file():
+                continue
+            t = read_table(f, ("t", "x", "y", "z", "v"))
+            stride = max(int(round(1.0 / (FRAME_RATE_HZ * move.limits.dt))), 1)
+            idx = np.unique(np.concatenate([np.arange(0, t["t"].size, stride), [t["t"].size - 1]]))
+            xyz = np.column_stack([t["x"][idx], t["y"][idx], t["z"][idx]])
+            clear, nearest = _nearest(move, xyz, names)
+            moves.append({"move": move.name, "sequence": move.sequence, "safety_area": move.safety_area,
+                          "t": _clean(t["t"][idx], 7), "x": _clean(xyz[:, 0], 6), "y": _clean(xyz[:, 1], 6),
+                          "z": _clean(xyz[:, 2], 6), "v": _clean(t["v"][idx], 5), "clear": clear,
+                          "nearest": nearest})
+        if moves:
+            data["methods"][method] = moves
+    if not data["methods"]:
+        raise InputError("--method", ",".join(methods), f"no trajectories of it in {results}")
+    return CycleScene(data)
+
+
+def write_cycle_page(results: Path, out: Path | None = None, methods: tuple[str, ...] = ("optimal",)) -> Path:
+    """cycle.html (default: in the results directory) for the methods given (the first one moves)."""
+    target = Path(out) if out is not None else Path(results) / "cycle.html"
+    write_atomic(target, cycle_page(load_scene(results, methods)))
+    return target
