@@ -4,7 +4,7 @@ VENV   ?= .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed-stamp
 
-.PHONY: venv run compare test test-fast bench convergence zoo clean
+.PHONY: venv run compare test test-fast bench convergence zoo browser clean
 
 venv: $(STAMP)
 
@@ -20,8 +20,15 @@ run: $(STAMP)
 compare: $(STAMP)
 	$(VENV)/bin/cobotplan compare configs/paper_cell.yaml --rrt
 
-test: $(STAMP)
+test: $(STAMP) browser
 	$(PY) -m pytest -q
+
+# Debian's chromium for the browser test of the cycle page, where it can be installed; else that test skips
+browser:
+	@command -v chromium >/dev/null 2>&1 || { [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1 && \
+	  (timeout 300 apt-get install -y -qq chromium >/dev/null 2>&1 || \
+	   (timeout 300 apt-get update -qq >/dev/null 2>&1 && timeout 300 apt-get install -y -qq chromium >/dev/null 2>&1)); } || \
+	  echo "chromium not installed: the browser test of the cycle page will skip"
 
 test-fast: $(STAMP)
 	$(PY) -m pytest -q -m "not slow"

@@ -13,6 +13,7 @@ import numpy as np
 from cobotplan.baselines.fit import BaselineRun, baseline_run
 from cobotplan.baselines.rrt import RRTQuery, RRTSettings, plan_all
 from cobotplan.errors import InputError
+from cobotplan.jobs.animate import write_cycle_page
 from cobotplan.jobs.optimize import COMPARE_DIR, BatchOptions, optimise_cells
 from cobotplan.jobs.verify import VerifiedFile, verify_files
 from cobotplan.model.cell import Cell
@@ -140,9 +141,10 @@ def _report(cell: Cell, out: Path, cdir: Path, run, rows, trajectories, options:
         rrt=cell.config.rrt.model_dump() if options.rrt else None,
         table3=_table3(cell, run, options.shape_move),
         trajectories=[str(f.relative_to(out)) for f in written])
-    write_compare_reports(cdir, cell, rows, summary)
+    write_compare_reports(cdir, cell, rows, summary, options.figures)
     if options.figures:
         write_compare_figures(cell, cdir / "figures", trajectories)
+        write_cycle_page(out, cdir / "cycle.html", METHODS)
     return summary
 
 

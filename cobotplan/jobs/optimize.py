@@ -19,6 +19,7 @@ from cobotplan.output.results_dir import results_lock, results_session
 from cobotplan.planning.plan import MovePlan, failed_plan
 from cobotplan.output.report import write_move_files, write_reports
 from cobotplan.output.summary import CellSummary, RunSettings
+from cobotplan.jobs.animate import write_cycle_page
 from cobotplan.jobs.verify import verify_files
 
 CACHE_DIR, COMPARE_DIR = ".cache", "compare"
@@ -131,6 +132,8 @@ def _optimise(cells, runner, options: BatchOptions, view) -> list[CellRun]:
             verification = verify_files(write_move_files(out, cell_plans), cell)
             summary = write_reports(out, cell, cell_plans, _settings(cell, cell_tasks[0], seed), verification,
                                     figures=options.figures, timing=options.timing)
+            if options.figures and any(p.trajectory is not None for p in cell_plans):
+                write_cycle_page(out, out / "cycle.html", ("optimal",))
         runs.append(CellRun(cell, out, cell_plans, summary, tuple(t.move.name for t in cell_tasks if t.key in hits),
                             tuple(session.removed)))
     return runs

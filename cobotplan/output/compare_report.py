@@ -12,11 +12,12 @@ COMPARE_COLUMNS = ("move", "method", "time_s", "length_m", "smoothness_deg", "mi
                    "lower_bound_s", "route_estimate_s", "gap_to_bound_pct", "gap_to_estimate_pct", "outcome")
 
 
-def write_compare_reports(cdir: Path, cell: Cell, rows: list[ReportRow], summary: CompareSummary) -> None:
+def write_compare_reports(cdir: Path, cell: Cell, rows: list[ReportRow], summary: CompareSummary,
+                          figures: bool = True) -> None:
     write_atomic(cdir / "report.csv", rows_csv(COMPARE_COLUMNS, rows))
     write_atomic(cdir / "table3.csv", _table3_csv(summary.table3))
     write_json(cdir / "summary.json", summary.to_json())
-    write_atomic(cdir / "report.md", _markdown(cell, rows, summary))
+    write_atomic(cdir / "report.md", _markdown(cell, rows, summary, figures))
 
 
 def _table3_csv(table3: dict) -> str:
@@ -29,7 +30,7 @@ def _table3_csv(table3: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _markdown(cell: Cell, rows: list[ReportRow], summary: CompareSummary) -> str:
+def _markdown(cell: Cell, rows: list[ReportRow], summary: CompareSummary, figures: bool = True) -> str:
     c, red = summary.cycle_time_s, summary.reduction_pct
     pc, pr = paper.CYCLE_S, paper.REDUCTION_PCT
     lines = [f"# {cell.name}: optimal against the baselines", "",
@@ -43,6 +44,11 @@ def _markdown(cell: Cell, rows: list[ReportRow], summary: CompareSummary) -> str
         theirs = f"{pr[m]:.2f} %" if m in pr else "-"
         lines.append(f"| {m} | {c[m]:.3f} | {ours} | {pc.get(m, float('nan')):.1f} | {theirs} |")
     lines += [""] + rows_markdown(COMPARE_COLUMNS, rows)
+    if figures:
+        moves = [m.name for m in cell.moves]
+        lines += ["", "Figures per move, every method: " + ", ".join(
+            f"{m} ([paths](figures/{m}_paths.png), [kinematics](figures/{m}_kinematics.png))" for m in moves)
+            + "; [the whole cycle in a browser](cycle.html), with every method's paths to switch on."]
     t3 = summary.table3
     if t3:
         lines += ["", f"## Profile shapes on {t3['move']} (Table 3 analogue; ours from setpoint differences, "

@@ -168,7 +168,7 @@ def write_reports(out: Path, cell: Cell, plans: list[MovePlan], settings: RunSet
         paper_cycle_s=paper.CYCLE_S, all_feasible=all(p.feasible for p in plans),
         verification=verification_summary(verification), versions=_versions())
     write_json(out / "summary.json", summary.to_json())
-    write_atomic(out / "report.md", _markdown(cell, rows, totals, summary))
+    write_atomic(out / "report.md", _markdown(cell, rows, totals, summary, figures))
     if figures:
         from cobotplan.output.figures import plot_cell, plot_kinematics
 
@@ -181,7 +181,8 @@ def write_reports(out: Path, cell: Cell, plans: list[MovePlan], settings: RunSet
     return summary
 
 
-def _markdown(cell: Cell, rows: list[ReportRow], totals, summary: CellSummary) -> str:
+
+def _markdown(cell: Cell, rows: list[ReportRow], totals, summary: CellSummary, figures: bool = True) -> str:
     v = summary.verification
     lines = [f"# {cell.name}: optimised cycle", "",
              f"Cycle time: **{summary.cycle_time_s:.3f} s** optimal, {summary.manual_cycle_time_s:.3f} s manual "
@@ -192,6 +193,11 @@ def _markdown(cell: Cell, rows: list[ReportRow], totals, summary: CellSummary) -
                 + "; ".join(f"{k}: {', '.join(f)}" for k, f in v.failures.items()))
              + f" ({v.trajectories} trajectories).", ""]
     lines += rows_markdown(REPORT_COLUMNS + ("outcome",), rows)
+    if figures:
+        lines += ["", "Figures: [the cell](figures/cell.png), the kinematics of each move ("
+                  + ", ".join(f"[{r.move}](figures/{r.move}_kinematics.png)" for r in rows if r.method == "optimal"
+                              and np.isfinite(r.time_s)) + "), and [the whole cycle in a browser](cycle.html) "
+                  "(offline; the tool moves along the cycle, paths coloured by speed)."]
     above = [r for r in rows if r.method == "optimal" and r.gap_to_estimate_pct > ESTIMATE_FLAG_PCT]
     lines += ["", f"Moves more than {ESTIMATE_FLAG_PCT:g} % above their route estimate (the shortest collision-free "
                   "route found, timed as a straight move; an estimate, not a bound): "
