@@ -109,57 +109,81 @@ def plan_move(move: Move, bounds: np.ndarray, settings: PlanSettings, seed: np.r
     manual_report = verify_move(move, manual)
     problem = MoveProblem(move, settings.control_points[0], settings.order, bounds, settings.check_points)
     lower_bound = problem.straight_time()
-    termination = Termination(settings.iterations, lower_bound * (1.0 + LOWER_BOUND_SLACK),
-                              stall_iterations=settings.stall_iterations)
-    # the straight line itself when it is clear (checked every 2.5 mm), else the roadmap's route or None
+    # the straight line itself when it is clear, else the roadmap's route, or None
     route = shortest_route(move.start, move.end, bounds, move.keepouts, np.random.default_rng(_stream(seed, ROUTE_STREAM)))
 
     def reporter(stage: Stage, total: int):
         return (lambda nit, best, ok: progress(move.name, stage.value, nit, total, best, ok)) if progress else None
 
-    best: Verified | None = None
-    best_outcome, best_level, nfev, nit, history = Outcome.INFEASIBLE, 0, 0, 0, []
-    # escalation aims at the roadmap's route pulled tight, timed as a straight move
-    estimate = problem.straight_time_of_length(route.taut_length_m) if route is not None else float("nan")
+    searched = _escalate(problem, settings, rng, route, known_routes, lower_bound, reporter)
+    candidates = candidate_routes(searched.problem, manual, manual_report, route, known_routes)
+    best, outcome, level = searched.best, searched.outcome, searched.level
+    fastest = min(candidates, key=lambda c: c.found.trajectory.duration, default=None)
+    if fastest is not None and (best is None or fastest.found.trajectory.duration < best.trajectory.duration):
+        outcome = fastest.outcome if best is None else fastest.outcome.faster
+        best, level = fastest.found, 0
+    route_length, estimate = _route_estimate(searched.problem, route, candidates)
+    return MovePlan(move=move.name, feasible=best is not None, outcome=outcome,
+                    trajectory=best.trajectory if best else None,
+                    control_points=best.control_points if best else None, knots=best.knots if best else None,
+                    verification=best.report if best else None, evaluations=searched.nfev, iterations=searched.nit,
+                    wall_s=time.perf_counter() - start_time, seed=seed_words(seed), manual=manual,
+                    manual_verification=manual_report, history=searched.history, n_control_points=level,
+                    lower_bound_s=lower_bound, route_estimate_s=estimate, route_length_m=route_length)
+
+
+@dataclass(frozen=True)
+class Escalation:
+    """The best verified search result over the control-point levels tried (None: none verified)."""
+
+    problem: MoveProblem       # the last level's problem
+    best: Verified | None
+    outcome: Outcome
+    level: int                 # the control-point count of best (0: none)
+    nfev: int
+    nit: int
+    history: list
+
+
+def _escalate(problem: MoveProblem, settings: PlanSettings, rng: np.random.Generator, route, known_routes,
+              lower_bound: float, reporter) -> Escalation:
+    """Search at each level while the best is infeasible, more than ESCALATE_ABOVE_ESTIMATE above the
+    roadmap's route (pulled tight, timed as a straight move), and the last level gained ESCALATE_MIN_GAIN."""
+    termination = Termination(settings.iterations, lower_bound * (1.0 + LOWER_BOUND_SLACK),
+                              stall_iterations=settings.stall_iterations)
+    target = problem.straight_time_of_length(route.taut_length_m) if route is not None else float("nan")
+    best, outcome, level, nfev, nit, history = None, Outcome.INFEASIBLE, 0, 0, 0, []
     warm: np.ndarray | None = None
-    for level, n_ctrl in enumerate(settings.control_points):
-        if level:
+    for k, n_ctrl in enumerate(settings.control_points):
+        if k:
             problem, warm = problem.refined(n_ctrl, warm)
-        seeds = _seeds(problem, move, route, rng) + [problem.route_seed(r) for r in known_routes] + \
+        seeds = _seeds(problem, problem.move, route, rng) + [problem.route_seed(r) for r in known_routes] + \
             ([warm] if warm is not None else [])
         # a finer level starts from the coarser one's result: the finer levels share half the budget
-        iterations = settings.iterations if level == 0 else \
-            max(settings.iterations // (2 * (len(settings.control_points) - 1)), 1)
-        found, outcome, result = _search_level(problem, settings, replace(termination, max_iterations=iterations),
-                                               rng, seeds, reporter)
+        iterations = settings.iterations if k == 0 else max(settings.iterations // (2 * (len(settings.control_points) - 1)), 1)
+        found, found_outcome, result = _search_level(problem, settings, replace(termination, max_iterations=iterations),
+                                                     rng, seeds, reporter)
         nfev, nit, history = nfev + result.nfev, nit + result.nit, history + result.search.history
         before = best.trajectory.duration if best is not None else np.inf
         if found is not None and found.trajectory.duration < before:
-            best, best_outcome, best_level = found, outcome, n_ctrl
+            best, outcome, level = found, found_outcome, n_ctrl
         warm = result.x if found is None else _inner(found)
         if best is not None and (best.trajectory.duration <= lower_bound * (1 + 1e-9) or
-                                 best.trajectory.duration <= estimate * (1 + ESCALATE_ABOVE_ESTIMATE) or
+                                 best.trajectory.duration <= target * (1 + ESCALATE_ABOVE_ESTIMATE) or
                                  best.trajectory.duration > before * (1 - ESCALATE_MIN_GAIN)):
             break  # good enough, or the finer level no longer pays
-    candidates = candidate_routes(problem, manual, manual_report, route, known_routes)
-    fastest = min(candidates, key=lambda c: c.found.trajectory.duration, default=None)
-    if fastest is not None and (best is None or fastest.found.trajectory.duration < best.trajectory.duration):
-        best_outcome = fastest.outcome if best is None else fastest.outcome.faster
-        best, best_level = fastest.found, 0
-    # the shortest collision-free route known besides the optimum: the roadmap's pulled tight, or a
-    # verified candidate's (the optimum's own length would make the estimate its own echo)
+    return Escalation(problem, best, outcome, level, nfev, nit, history)
+
+
+def _route_estimate(problem: MoveProblem, route, candidates) -> tuple[float, float]:
+    """The shortest collision-free route known besides the optimum (the roadmap's pulled tight, or a
+    verified candidate's: the optimum's own length would make the estimate its own echo), and its time
+    as a straight move."""
     lengths = ([route.taut_length_m] if route is not None else []) + \
         [float(c.found.trajectory.s[-1]) for c in candidates]
-    route_length = min(lengths, default=float("nan"))
-    if lengths:
-        estimate = problem.straight_time_of_length(route_length)
-    return MovePlan(move=move.name, feasible=best is not None, outcome=best_outcome,
-                    trajectory=best.trajectory if best else None,
-                    control_points=best.control_points if best else None, knots=best.knots if best else None,
-                    verification=best.report if best else None, evaluations=nfev, iterations=nit,
-                    wall_s=time.perf_counter() - start_time, seed=seed_words(seed), manual=manual,
-                    manual_verification=manual_report, history=history, n_control_points=best_level,
-                    lower_bound_s=lower_bound, route_estimate_s=estimate, route_length_m=route_length)
+    if not lengths:
+        return float("nan"), float("nan")
+    return min(lengths), problem.straight_time_of_length(min(lengths))
 
 
 def _stream(seed: np.random.SeedSequence, key: int) -> np.random.SeedSequence:
