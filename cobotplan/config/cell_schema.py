@@ -20,30 +20,31 @@ class _Strict(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
 
-class SphereConfig(_Strict):
-    shape: Literal["sphere"]
+class _ShapeConfig(_Strict):
+    """What every shape has: a name and the clearance kept from its surface."""
+
     name: Name
-    center: Point3 = Field(description="centre [m]")
-    radius: Positive = Field(description="[m]")
     margin: NonNegative = Field(0.02, description="clearance the tool keeps from the surface [m]")
 
 
-class BoxConfig(_Strict):
+class SphereConfig(_ShapeConfig):
+    shape: Literal["sphere"]
+    center: Point3 = Field(description="centre [m]")
+    radius: Positive = Field(description="[m]")
+
+
+class BoxConfig(_ShapeConfig):
     shape: Literal["box"]
-    name: Name
     min: Point3 = Field(description="lowest corner [m]")
     max: Point3 = Field(description="highest corner [m]")
-    margin: NonNegative = Field(0.02, description="[m]")
 
 
-class CylinderConfig(_Strict):
+class CylinderConfig(_ShapeConfig):
     shape: Literal["cylinder"]
-    name: Name
     center: tuple[Finite, Finite] = Field(description="axis position x, y [m] (the axis is vertical)")
     radius: Positive = Field(description="[m]")
     z_min: Finite = Field(description="bottom [m]")
     z_max: Finite = Field(description="top [m]")
-    margin: NonNegative = Field(0.02, description="[m]")
 
 
 ShapeConfig = Annotated[Union[SphereConfig, BoxConfig, CylinderConfig], Field(discriminator="shape")]

@@ -40,15 +40,15 @@ def _nearest(move, xyz: np.ndarray, names: list[str]) -> tuple[list, list]:
 
 def load_scene(results: Path, methods: tuple[str, ...] = ("optimal",)) -> CycleScene:
     """The scene of a results directory: its cell from summary.json, its trajectories by method."""
-    from cobotplan.jobs.verify import SUMMARY, _recorded_cell, _summary
+    from cobotplan.jobs.verify import SUMMARY, read_summary, recorded_cell
 
     results = Path(results)
     if not results.is_dir():
         raise InputError("RESULTS_DIR", str(results), "is not a results directory")
-    summary = _summary(results / SUMMARY)
+    summary = read_summary(results / SUMMARY)
     if summary is None:
         raise InputError("RESULTS_DIR", str(results), "has no summary.json: run cobotplan optimize first")
-    cell, reason = _recorded_cell(summary)
+    cell, reason = recorded_cell(summary)
     if cell is None:
         raise InputError("RESULTS_DIR", str(results), f"its cell cannot be read: {reason}")
     for m in methods:

@@ -86,7 +86,8 @@ def verify_files(files: list[Path], cell=None, limits: Limits | None = None) -> 
     return out
 
 
-def _summary(path: Path) -> dict | None:
+def read_summary(path: Path) -> dict | None:
+    """A summary.json that cobotplan wrote (None if there is none)."""
     if not path.is_file():
         return None
     try:
@@ -106,7 +107,7 @@ def _listed(summary: dict, compare: dict | None) -> set[str]:
     return listed
 
 
-def _recorded_cell(summary: dict):
+def recorded_cell(summary: dict):
     """The cell summary.json names, if the file is still there and hashes the same; else (None, reason)."""
     from cobotplan.model.cell import load_cell
 
@@ -137,15 +138,15 @@ def verify_target(target: Path, cell_yaml: Path | None, limits: Limits | None) -
         cell, source = load_cell(cell_yaml), str(cell_yaml)
     files = trajectory_files(target)
     if target.is_dir():
-        summary = _summary(target / SUMMARY)
+        summary = read_summary(target / SUMMARY)
         if summary is None:
             raise InputError(str(target), str(target), "has no summary.json: not a cobotplan results directory")
-        compare = _summary(target / COMPARE_SUMMARY)
+        compare = read_summary(target / COMPARE_SUMMARY)
         listed, found = _listed(summary, compare), {str(f.relative_to(target)) for f in files}
         problems += [f"{name}: listed in summary.json but missing" for name in sorted(listed - found)]
         problems += [f"{name}: not listed in summary.json" for name in sorted(found - listed)]
         if cell is None:
-            cell, reason = _recorded_cell(summary)
+            cell, reason = recorded_cell(summary)
             source = summary.get("cell_file") if cell is not None else None
             if cell is None:
                 skipped.append(f"{CELL_CHECKS}: {reason}; give --cell")

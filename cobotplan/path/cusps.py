@@ -33,10 +33,10 @@ def cusp_parameters(path: BSpline, cells_per_span: int = CELLS_PER_SPAN) -> np.n
     return found
 
 
-def split_at_cusps(path: BSpline) -> list[BSpline]:
-    """The path's pieces between cusps (the path itself when it has none)."""
+def split_at_cusps(path: BSpline, cusps: np.ndarray | None = None) -> list[BSpline]:
+    """The path's pieces between its cusps (found here unless given; the path itself when it has none)."""
     pieces, rest, done = [], path, 0.0
-    for c in cusp_parameters(path):
+    for c in cusp_parameters(path) if cusps is None else cusps:
         local = (c - done) / (1.0 - done)
         left, rest = rest.split(local)
         pieces.append(left)

@@ -157,7 +157,7 @@ def _escalate(problem: MoveProblem, settings: PlanSettings, rng: np.random.Gener
     for k, n_ctrl in enumerate(settings.control_points):
         if k:
             problem, warm = problem.refined(n_ctrl, warm)
-        seeds = _seeds(problem, problem.move, route, rng) + [problem.route_seed(r) for r in known_routes] + \
+        seeds = _seeds(problem, route, rng) + [problem.route_seed(r) for r in known_routes] + \
             ([warm] if warm is not None else [])
         # a finer level starts from the coarser one's result: the finer levels share half the budget
         iterations = settings.iterations if k == 0 else max(settings.iterations // (2 * (len(settings.control_points) - 1)), 1)
@@ -194,8 +194,9 @@ def _inner(found: Verified) -> np.ndarray:
     return found.control_points[1:-1].ravel()
 
 
-def _seeds(problem: MoveProblem, move: Move, route, rng: np.random.Generator) -> list[np.ndarray]:
+def _seeds(problem: MoveProblem, route, rng: np.random.Generator) -> list[np.ndarray]:
     """The straight line, the manual route, and the roadmap route with perturbations of it."""
+    move = problem.move
     seeds = [problem.straight_seed()]
     if move.waypoints.size:
         seeds.append(problem.route_seed(move.route))

@@ -13,6 +13,14 @@ class TooManySetpoints(ValueError):
     """The motion would need more setpoints than a trajectory may hold."""
 
 
+def periods_for(seconds: float, dt: float) -> int:
+    """Whole periods covering a motion of this duration (at least one); more than MAX_SETPOINTS is refused."""
+    periods = seconds / dt
+    if not periods <= MAX_SETPOINTS:
+        raise TooManySetpoints(f"the {seconds:.4g} s motion needs {periods:.3g} setpoints (at most {MAX_SETPOINTS:.0e})")
+    return max(int(np.ceil(periods - 1e-9)), 1)
+
+
 @dataclass(frozen=True)
 class Trajectory:
     """Setpoints: t [s], xyz [m], s [m], v [m/s], a [m/s^2], j [m/s^3] (tangential)."""
@@ -47,9 +55,7 @@ def interpolate(path: BSpline, profile: Profile) -> Trajectory:
     # solved durations; the path's own is exact. Stretch s to the exact length, and time by at least
     # as much, so no limit grows.
     stretch = path.length / float(profile.evaluate(np.array([profile.duration]))[0, 0])
-    n = max(int(np.ceil(profile.duration * max(stretch, 1.0) / dt - 1e-9)), 1)
-    if n > MAX_SETPOINTS:
-        raise TooManySetpoints(f"the {profile.duration:.4g} s motion needs {n} setpoints (at most {MAX_SETPOINTS:.0e})")
+    n = periods_for(profile.duration * max(stretch, 1.0), dt)
     t = np.arange(n + 1) * dt
     lam = profile.duration / (n * dt)
     state = profile.evaluate(t * lam)

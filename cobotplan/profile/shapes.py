@@ -12,10 +12,10 @@ from enum import Enum
 
 import numpy as np
 
-from cobotplan.profile.limits import MAX_SETPOINTS, Limits
+from cobotplan.profile.limits import Limits
 from cobotplan.path.base import GeometricPath
 from cobotplan.profile._vlimit import CENTRIPETAL_ACC, CHORD, vlim_component
-from cobotplan.profile.setpoints import TooManySetpoints, Trajectory, interpolate
+from cobotplan.profile.setpoints import Trajectory, interpolate, periods_for
 
 
 class ProfileShape(str, Enum):
@@ -68,10 +68,7 @@ def _table(path: GeometricPath, lim: Limits, cells: int):
 def _setpoints(path: GeometricPath, s_grid, u_grid, t_grid, s_of_t, lim: Limits) -> Trajectory:
     """Setpoints at every period: s(t) from the shape, positions on the path at u(s)."""
     dt = lim.dt
-    periods = t_grid[-1] / dt
-    if not periods <= MAX_SETPOINTS:
-        raise TooManySetpoints(f"the {t_grid[-1]:.4g} s motion needs {periods:.3g} setpoints (at most {MAX_SETPOINTS:.0e})")
-    n = max(int(np.ceil(periods - 1e-9)), 1)
+    n = periods_for(t_grid[-1], dt)
     t = np.arange(n + 1) * dt
     s = np.clip(s_of_t(np.minimum(t, t_grid[-1])), 0.0, path.length)
     s[-1] = path.length

@@ -20,7 +20,8 @@ class Stops:
 
 
 def stops(path: BSpline) -> Stops:
-    return Stops(tuple(split_at_cusps(path)), cusp_parameters(path))
+    cusps = cusp_parameters(path)
+    return Stops(tuple(split_at_cusps(path, cusps)), cusps)
 
 
 def join(trajectories: list[Trajectory], u_breaks: np.ndarray) -> Trajectory:
