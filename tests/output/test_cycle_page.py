@@ -57,10 +57,12 @@ def test_the_page_renders_webgl_without_errors_and_plays(results, tmp_path):
     dom = _browser(["--dump-dom", url], 4000).stdout
     assert '<span id="status">ready: webgl</span>' in dom, dom[-500:]
     still = [tmp_path / "still0.png", tmp_path / "still1.png"]
-    for k, shot in enumerate(still):  # paused: the same frame whenever it is taken
-        _browser([f"--screenshot={shot}", url], 2500 + 2500 * k)
+    # paused: the same frame whenever it is taken, once the page has rendered (it takes about 1 s here;
+    # the first shot waits 6 s so a loaded machine still has the whole frame)
+    for k, shot in enumerate(still):
+        _browser([f"--screenshot={shot}", url], 6000 + 3000 * k)
     played = tmp_path / "played.png"
-    _browser([f"--screenshot={played}", url + "#play"], 5000)  # the page presses play on load
+    _browser([f"--screenshot={played}", url + "#play"], 9000)  # the page presses play on load
     assert all(p.stat().st_size > 10_000 for p in still + [played])
     assert still[0].read_bytes() == still[1].read_bytes()
     assert played.read_bytes() != still[0].read_bytes()
