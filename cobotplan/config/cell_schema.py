@@ -6,6 +6,7 @@ from typing import Annotated, Literal, Union
 
 from pydantic import BaseModel, ConfigDict, Field
 
+from cobotplan.config.arm_schema import ArmConfig
 from cobotplan.config.limits_schema import LimitsConfig, LimitsOverride
 from cobotplan.config.types import MAX_COORDINATE_M, Count, Name, Number
 
@@ -54,6 +55,7 @@ class RobotConfig(_Strict):
     base: Point3 = Field((0.0, 0.0, 0.0), description="mounting position [m]")
     min_distance: Positive = Field(0.3, description="the tool stays at least this far from the base [m]")
     max_reach: Positive = Field(1.0, description="the tool stays within this distance of the base [m]")
+    arm: ArmConfig | None = Field(None, description="a URDF arm that must follow every trajectory in joint space")
 
 
 class BoundsConfig(_Strict):

@@ -129,7 +129,8 @@ def _optimise(cells, runner, options: BatchOptions, view) -> list[CellRun]:
             continue
         cell_plans = [plans[t.key] for t in cell_tasks]
         with results_session(out, exclude=(COMPARE_DIR, CACHE_DIR)) as session:
-            verification = verify_files(write_move_files(out, cell_plans), cell)
+            joint_names = cell.arm.joint_names if cell.arm is not None else ()
+            verification = verify_files(write_move_files(out, cell_plans, joint_names), cell)
             summary = write_reports(out, cell, cell_plans, _settings(cell, cell_tasks[0], seed), verification,
                                     figures=options.figures, timing=options.timing)
             if options.figures and any(p.trajectory is not None for p in cell_plans):

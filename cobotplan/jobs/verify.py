@@ -13,7 +13,7 @@ import numpy as np
 from cobotplan.errors import InputError
 from cobotplan.output.files import read_table
 from cobotplan.profile.limits import Limits
-from cobotplan.verification.checks import Motion, VerifyReport, verify_setpoints
+from cobotplan.verification.checks import Check, Motion, VerifyReport, verify_setpoints
 
 OPTIMAL = "optimal"
 SUMMARY = "summary.json"
@@ -80,10 +80,29 @@ def verify_files(files: list[Path], cell=None, limits: Limits | None = None) -> 
             raise InputError(str(f), f.stem, "no move of that name in the cell")
         if move is not None:
             report = verify_setpoints(t["t"], xyz, move.limits, move.keepouts, move.start, move.end, motion=motion)
+            if move.arm is not None:
+                report = VerifyReport(report.checks + verify_joints(f, t["t"], xyz, move), report.clearances)
         else:
             report = verify_setpoints(t["t"], xyz, limits or Limits(), motion=motion)
         out.append(VerifiedFile(f, f.stem, _method(f), report, skipped))
     return out
+
+
+def verify_joints(trajectory: Path, t: np.ndarray, xyz: np.ndarray, move) -> list[Check]:
+    """joints/<move>.csv beside the trajectory, from its own numbers: the same time grid, forward kinematics
+    onto the setpoints, the joint limits and the links' clearance."""
+    from cobotplan.arm.checks import check_joints
+    from cobotplan.output.report import joints_file
+
+    path = joints_file(trajectory)
+    if not path.is_file():
+        return [Check(f"joints file {path.parent.name}/{path.name} missing", 1.0, 0.0, False, "")]
+    names = move.arm.joint_names
+    table = read_table(path, ("t",) + tuple(n.lower() for n in names))
+    if len(table["t"]) != len(t) or np.max(np.abs(table["t"] - t), initial=0.0) > 1e-12:
+        return [Check(f"joints file {path.name}: time grid differs from the trajectory's", 1.0, 0.0, False, "")]
+    joints = np.column_stack([table[n.lower()] for n in names])
+    return check_joints(move.arm, t, joints, xyz, move.keepouts.shapes).checks
 
 
 def read_summary(path: Path) -> dict | None:

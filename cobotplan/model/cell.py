@@ -3,6 +3,7 @@ import hashlib
 import json
 from dataclasses import dataclass, replace
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -12,6 +13,9 @@ from cobotplan.config.types import check_name
 from cobotplan.errors import InputError
 from cobotplan.geometry.shapes import KeepOuts, Role, Shape, ShapeKind
 from cobotplan.profile.limits import MAX_SETPOINTS, Limits
+
+if TYPE_CHECKING:
+    from cobotplan.arm.model import Arm
 
 # Shorter than this is not a move of the cell but a typo or a duplicated point.
 MIN_MOVE_M = 1e-3
@@ -27,6 +31,7 @@ class Move:
     limits: Limits
     keepouts: KeepOuts
     safety_area: str | None
+    arm: "Arm | None" = None   # the arm that must follow the move in joint space
 
     @property
     def route(self) -> np.ndarray:
@@ -42,6 +47,7 @@ class Cell:
     safety_areas: tuple[Shape, ...]
     robot: tuple[Shape, ...]
     file: Path | None = None   # the YAML it was loaded from (absolute), recorded in summary.json
+    arm: "Arm | None" = None
 
     @property
     def name(self) -> str:
@@ -58,7 +64,10 @@ class Cell:
     def fingerprint(self) -> str:
         """Hash of everything that decides the optimised results (for caches and `compare`);
         the RRT* baseline's settings do not, and are left out."""
-        text = json.dumps(self.config.model_dump(mode="json", exclude={"rrt"}), sort_keys=True)
+        content = self.config.model_dump(mode="json", exclude={"rrt"})
+        if self.arm is not None:   # the URDF's content, not its path, decides
+            content["arm_urdf_sha256"] = self.arm.urdf_sha256
+        text = json.dumps(content, sort_keys=True)
         return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
@@ -77,7 +86,16 @@ def _shape(cfg, role: Role, field: str) -> Shape:
     raise TypeError(cfg)
 
 
-def build_cell(cfg: CellConfig, source: str = "cell") -> Cell:
+def _arm_shapes(arm) -> tuple[Shape, ...]:
+    """The tool-point shell the arm reaches with the tool pointing down (see arm.reach)."""
+    from cobotplan.arm.reach import reach_shell
+
+    shell = reach_shell(arm)
+    return (Shape("arm keep-out", ShapeKind.SPHERE, (*shell.centre, shell.inner_m), 0.0, Role.ROBOT),
+            Shape("arm reach", ShapeKind.REACH, (*shell.centre, shell.outer_m), 0.0, Role.ROBOT))
+
+
+def build_cell(cfg: CellConfig, source: str = "cell", cell_dir: Path | None = None) -> Cell:
     if cfg.spline.control_points != "auto" and cfg.spline.control_points < cfg.spline.order:
         raise InputError(f"{source}: spline.control_points", cfg.spline.control_points,
                          f"must be >= spline.order ({cfg.spline.order})")
@@ -100,6 +118,12 @@ def build_cell(cfg: CellConfig, source: str = "cell") -> Cell:
         raise InputError(f"{source}: robot.max_reach", r.max_reach, f"must exceed robot.min_distance {r.min_distance}")
     robot = (Shape("robot keep-out", ShapeKind.SPHERE, (*r.base, r.min_distance), 0.0, Role.ROBOT),
              Shape("robot reach", ShapeKind.REACH, (*r.base, r.max_reach), 0.0, Role.ROBOT))
+    arm = None
+    if r.arm is not None:
+        from cobotplan.arm.model import cached_arm
+
+        arm = cached_arm(r.arm, cell_dir, f"{source}: robot.arm")
+        robot = robot + _arm_shapes(arm)
     bounds = np.array([cfg.bounds.x, cfg.bounds.y, cfg.bounds.z])
     shared = cfg.limits.to_limits()
     moves, seen = [], set()
@@ -127,10 +151,21 @@ def build_cell(cfg: CellConfig, source: str = "cell") -> Cell:
             labelled += [(f"{field}.waypoints.{k}", w, p) for k, (w, p) in enumerate(zip(m.waypoints, wps))]
             for f, label, p in labelled:
                 _check_point(f, label, p, keep, bounds)
+                if arm is not None:
+                    _check_arm_reach(f, label, p, arm)
             limits = shared.replace(**m.limits.model_dump()) if m.limits else shared
             _check_setpoint_count(field, np.vstack([start, wps, end]), limits)
-            moves.append(Move(name, seq.name, start, end, wps, limits, keep, seq.safety_area))
-    return Cell(cfg, tuple(moves), tuple(obstacles), tuple(areas.values()), robot)
+            moves.append(Move(name, seq.name, start, end, wps, limits, keep, seq.safety_area, arm))
+    return Cell(cfg, tuple(moves), tuple(obstacles), tuple(areas.values()), robot, arm=arm)
+
+
+def _check_arm_reach(field: str, label, p: np.ndarray, arm) -> None:
+    from cobotplan.arm.checks import ik_reach
+
+    short = ik_reach(arm, p)
+    if short > 0:
+        raise InputError(field, label if isinstance(label, str) else p.tolist(),
+                         f"out of the arm's reach with the tool pointing down, by {short:.4g} m")
 
 
 def _check_setpoint_count(field: str, route: np.ndarray, limits: Limits) -> None:
@@ -159,11 +194,13 @@ def _check_point(field: str, label, p: np.ndarray, keep: KeepOuts, bounds: np.nd
     for shape, d in zip(keep.shapes, keep.min_distances(p[None, :])):
         if d < shape.margin - 1e-12:
             what = {"robot reach": "out of the robot's reach",
-                    "robot keep-out": "inside the robot's keep-out"}.get(shape.name, f"inside {shape.role.name.lower().replace('_', ' ')} '{shape.name}' (with its margin)")
+                    "robot keep-out": "inside the robot's keep-out",
+                    "arm reach": "outside the shell the search keeps the tool in (the arm's reach, tool down)",
+                    "arm keep-out": "inside the arm's inner keep-out (tool down, too close to its base)"}.get(shape.name, f"inside {shape.role.name.lower().replace('_', ' ')} '{shape.name}' (with its margin)")
             raise InputError(field, label if isinstance(label, str) else p.tolist(),
                              f"{what}: clearance {d:.4g} m < {shape.margin:.4g} m")
 
 
 def load_cell(path: Path) -> Cell:
     cfg = validate(CellConfig, load_yaml(path), str(path))
-    return replace(build_cell(cfg, str(path)), file=Path(path).resolve())
+    return replace(build_cell(cfg, str(path), Path(path).resolve().parent), file=Path(path).resolve())

@@ -17,6 +17,8 @@ from cobotplan.profile.setpoints import COLUMNS
 
 REPORT_COLUMNS = ("move", "method", "time_s", "length_m", "smoothness_deg", "min_clearance_m", "evaluations", "wall_s",
                   "control_points", "lower_bound_s", "route_estimate_s", "gap_to_bound_pct", "gap_to_estimate_pct")
+# with an arm: its figures along each trajectory (peaks as % of the joint limits)
+ARM_COLUMNS = ("peak_joint_speed_pct", "peak_joint_acc_pct", "min_manipulability", "min_link_clearance_m")
 # the report names the moves whose optimum is more than this above the route estimate
 ESTIMATE_FLAG_PCT = 2.0
 
@@ -54,14 +56,35 @@ def with_bounds(row: ReportRow, plan: MovePlan) -> ReportRow:
     return row
 
 
+def with_arm(row: ReportRow, report) -> ReportRow:
+    """The row with the arm's figures along its trajectory (unchanged without an arm)."""
+    if report is not None:
+        row.peak_joint_speed_pct, row.peak_joint_acc_pct = report.peak_speed_pct, report.peak_acceleration_pct
+        row.min_manipulability, row.min_link_clearance_m = report.min_manipulability, report.min_link_clearance_m
+    return row
+
+
+def arm_figures(report) -> dict | None:
+    if report is None:
+        return None
+    return {"peak_joint_speed_pct": report.peak_speed_pct, "peak_joint_acc_pct": report.peak_acceleration_pct,
+            "min_manipulability": report.min_manipulability, "min_link_clearance_m": report.min_link_clearance_m,
+            "ok": report.ok, "failures": report.failures()}
+
+
+def report_columns(cell: Cell) -> tuple[str, ...]:
+    return REPORT_COLUMNS + (ARM_COLUMNS if cell.arm is not None else ())
+
+
 def rows_for(plan: MovePlan, timing: bool = True) -> list[ReportRow]:
     optimal = method_row(plan.move, "optimal", plan.trajectory, plan.verification, evaluations=plan.evaluations,
                          wall_s=plan.wall_s if timing else None, outcome=plan.outcome_text)
     optimal.control_points = plan.n_control_points
-    rows = [with_bounds(optimal, plan)]
+    rows = [with_arm(with_bounds(optimal, plan), plan.arm_report)]
     if plan.manual is not None:
-        rows.append(with_bounds(method_row(plan.move, "manual", plan.manual, plan.manual_verification, evaluations=0,
-                                           wall_s=0.0 if timing else None, outcome=manual_outcome(plan)), plan))
+        manual = method_row(plan.move, "manual", plan.manual, plan.manual_verification, evaluations=0,
+                            wall_s=0.0 if timing else None, outcome=manual_outcome(plan))
+        rows.append(with_arm(with_bounds(manual, plan), plan.manual_arm_report))
     return rows
 
 
@@ -119,15 +142,30 @@ def trajectory_file(out: Path, move: str) -> Path:
     return Path(out) / "trajectories" / f"{move}.csv"
 
 
-def write_move_files(out: Path, plans: list[MovePlan]) -> list[Path]:
-    """trajectories/<move>.csv, control_points/<move>.csv (and .knots.csv) of every move with a result (the results
-    session removes what an earlier run wrote for the others). Returns the trajectory files written."""
+def joints_file(trajectory: Path) -> Path:
+    """joints/<move>.csv beside trajectories/<move>.csv."""
+    return trajectory.parent.parent / "joints" / trajectory.name
+
+
+def write_joints(trajectory: Path, t: np.ndarray, joints: np.ndarray, names: tuple[str, ...]) -> Path:
+    """t and the joint angles [rad] (continuous joints unwrapped) on the trajectory's time grid."""
+    path = joints_file(trajectory)
+    write_atomic(path, table_csv(("t",) + tuple(names), np.column_stack([t, joints])))
+    return path
+
+
+def write_move_files(out: Path, plans: list[MovePlan], joint_names: tuple[str, ...] = ()) -> list[Path]:
+    """trajectories/<move>.csv, control_points/<move>.csv (and .knots.csv), and with an arm joints/<move>.csv, of
+    every move with a result (the results session removes what an earlier run wrote for the others). Returns the
+    trajectory files written."""
     out = Path(out)
     written = []
     for p in plans:
         if p.trajectory is not None:
             traj = trajectory_file(out, p.move)
             write_atomic(traj, table_csv(COLUMNS, p.trajectory.table()))
+            if p.joints is not None:
+                write_joints(traj, p.trajectory.t, p.joints, joint_names)
             write_atomic(out / "control_points" / f"{p.move}.csv", table_csv(("x", "y", "z"), p.control_points))
             if p.knots is not None:  # the B-spline's knot vector (escalated levels are not uniform)
                 write_atomic(out / "control_points" / f"{p.move}.knots.csv", table_csv(("u",), p.knots[:, None]))
@@ -147,7 +185,7 @@ def write_reports(out: Path, cell: Cell, plans: list[MovePlan], settings: RunSet
     """report.csv, report.md, summary.json (and figures); `verification` is what `verify` found on disk."""
     out = Path(out)
     rows = [r for p in plans for r in rows_for(p, timing)]
-    write_atomic(out / "report.csv", rows_csv(REPORT_COLUMNS, rows))
+    write_atomic(out / "report.csv", rows_csv(report_columns(cell), rows))
     totals = sequence_totals(rows, cell)
     cycle = {m: sum(t.values()) for m, t in totals.items()}
     summary = CellSummary(
@@ -160,13 +198,15 @@ def write_reports(out: Path, cell: Cell, plans: list[MovePlan], settings: RunSet
                                    else None, control_points=p.n_control_points, lower_bound_s=p.lower_bound_s,
                                    route_estimate_s=p.route_estimate_s, route_length_m=p.route_length_m,
                                    gap_to_bound_pct=gap_pct(p.time_s, p.lower_bound_s),
-                                   gap_to_estimate_pct=gap_pct(p.time_s, p.route_estimate_s)) for p in plans},
+                                   gap_to_estimate_pct=gap_pct(p.time_s, p.route_estimate_s),
+                                   arm=arm_figures(p.arm_report)) for p in plans},
         sequences=totals.get("optimal", {}),
         cycle_time_s=cycle.get("optimal", float("nan")),
         manual_cycle_time_s=cycle.get("manual", float("nan")),
         reduction_vs_manual_pct=100 * (1 - cycle.get("optimal", np.nan) / cycle.get("manual", np.nan)),
         paper_cycle_s=paper.CYCLE_S, all_feasible=all(p.feasible for p in plans),
-        verification=verification_summary(verification), versions=_versions())
+        verification=verification_summary(verification), versions=_versions(),
+        arm=cell.arm.summary() if cell.arm is not None else None)
     write_json(out / "summary.json", summary.to_json())
     write_atomic(out / "report.md", _markdown(cell, rows, totals, summary, figures))
     if figures:
@@ -192,7 +232,7 @@ def _markdown(cell: Cell, rows: list[ReportRow], totals, summary: CellSummary, f
              + ("**passed**" if v.passed else "**FAILED** "
                 + "; ".join(f"{k}: {', '.join(f)}" for k, f in v.failures.items()))
              + f" ({v.trajectories} trajectories).", ""]
-    lines += rows_markdown(REPORT_COLUMNS + ("outcome",), rows)
+    lines += rows_markdown(report_columns(cell) + ("outcome",), rows)
     if figures:
         lines += ["", "Figures: [the cell](figures/cell.png), the kinematics of each move ("
                   + ", ".join(f"[{r.move}](figures/{r.move}_kinematics.png)" for r in rows if r.method == "optimal"

@@ -8,8 +8,20 @@ def _plain(pairs) -> dict:
 
 
 class _Json:
+    # fields left out of the JSON while None (a cell without an arm writes what it always wrote)
+    _OMIT_NONE: tuple[str, ...] = ()
+
     def to_json(self) -> dict:
-        return asdict(self, dict_factory=_plain)
+        out = asdict(self, dict_factory=_plain)
+        for name in self._OMIT_NONE:
+            if out.get(name, 0) is None:
+                del out[name]
+        for value in out.values():   # nested summaries
+            if isinstance(value, dict):
+                for inner in value.values():
+                    if isinstance(inner, dict) and inner.get("arm", 0) is None:
+                        del inner["arm"]
+        return out
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -50,6 +62,7 @@ class MoveSummary(_Json):
     route_length_m: float
     gap_to_bound_pct: float
     gap_to_estimate_pct: float
+    arm: dict | None = None    # the arm's figures along the trajectory: peaks as % of limits, manipulability
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -69,6 +82,8 @@ class CellSummary(_Json):
     all_feasible: bool
     verification: VerificationSummary
     versions: dict[str, str | None]
+    arm: dict | None = None    # urdf, tool_frame, tool_offset_m, base_pose, joints (the joints files' columns)
+    _OMIT_NONE = ("arm",)
 
     @property
     def ok(self) -> bool:
@@ -122,6 +137,10 @@ class ReportRow:
     route_estimate_s: float = float("nan")
     gap_to_bound_pct: float = float("nan")
     gap_to_estimate_pct: float = float("nan")
+    peak_joint_speed_pct: float = float("nan")
+    peak_joint_acc_pct: float = float("nan")
+    min_manipulability: float = float("nan")
+    min_link_clearance_m: float = float("nan")
 
     def cell(self, column: str):
         return getattr(self, column)

@@ -4,7 +4,7 @@ This module is what one worker runs; it never imports joblib (the runner is inje
 """
 import time
 from dataclasses import dataclass, field, replace
-from typing import Callable
+from typing import TYPE_CHECKING, Callable
 
 import numpy as np
 
@@ -28,6 +28,9 @@ from cobotplan.planning.stages import (
 from cobotplan.planning.roadmap import shortest_route
 from cobotplan.profile.setpoints import Trajectory
 from cobotplan.verification.checks import VerifyReport
+
+if TYPE_CHECKING:
+    from cobotplan.arm.checks import ArmReport
 
 # No path beats the straight line's time (shortest, no curvature limits): reaching it ends the search.
 # The relative slack only absorbs rounding between two evaluations of the same time.
@@ -89,6 +92,10 @@ class MovePlan:
     lower_bound_s: float = float("nan")     # the straight line's time: no path is faster
     route_estimate_s: float = float("nan")  # the shortest known collision-free route, timed as a straight move
     route_length_m: float = float("nan")
+    joints: np.ndarray | None = None        # the arm's joints at every setpoint of trajectory (None: no arm)
+    arm_report: "ArmReport | None" = None
+    manual_joints: np.ndarray | None = None
+    manual_arm_report: "ArmReport | None" = None
 
     @property
     def time_s(self) -> float:
@@ -96,7 +103,8 @@ class MovePlan:
 
     @property
     def outcome_text(self) -> str:
-        return f"{self.outcome.value}: {self.failure}" if self.outcome is Outcome.FAILED else self.outcome.value
+        failed = self.outcome in (Outcome.FAILED, Outcome.ARM_INFEASIBLE) and self.failure
+        return f"{self.outcome.value}: {self.failure}" if failed else self.outcome.value
 
 
 def plan_move(move: Move, bounds: np.ndarray, settings: PlanSettings, seed: np.random.SeedSequence,
@@ -117,19 +125,62 @@ def plan_move(move: Move, bounds: np.ndarray, settings: PlanSettings, seed: np.r
 
     searched = _escalate(problem, settings, rng, route, known_routes, lower_bound, reporter)
     candidates = candidate_routes(searched.problem, manual, manual_report, route, known_routes)
-    best, outcome, level = searched.best, searched.outcome, searched.level
-    fastest = min(candidates, key=lambda c: c.found.trajectory.duration, default=None)
-    if fastest is not None and (best is None or fastest.found.trajectory.duration < best.trajectory.duration):
-        outcome = fastest.outcome if best is None else fastest.outcome.faster
-        best, level = fastest.found, 0
     route_length, estimate = _route_estimate(searched.problem, route, candidates)
-    return MovePlan(move=move.name, feasible=best is not None, outcome=outcome,
+    arm = _follow_fastest(move, searched, candidates)
+    best, outcome, level = arm.best, arm.outcome, arm.level
+    manual_arm = follow_move(move, manual) if move.arm is not None else None
+    return MovePlan(move=move.name, feasible=best is not None, outcome=outcome, failure=arm.failure,
+                    joints=arm.joints, arm_report=arm.report,
+                    manual_joints=manual_arm.joints if manual_arm else None,
+                    manual_arm_report=manual_arm.report if manual_arm else None,
                     trajectory=best.trajectory if best else None,
                     control_points=best.control_points if best else None, knots=best.knots if best else None,
                     verification=best.report if best else None, evaluations=searched.nfev, iterations=searched.nit,
                     wall_s=time.perf_counter() - start_time, seed=seed_words(seed), manual=manual,
                     manual_verification=manual_report, history=searched.history, n_control_points=level,
                     lower_bound_s=lower_bound, route_estimate_s=estimate, route_length_m=route_length)
+
+
+@dataclass(frozen=True)
+class ArmChoice:
+    """The fastest verified result the arm can follow (without an arm: the fastest verified result)."""
+
+    best: Verified | None
+    outcome: Outcome
+    level: int
+    joints: np.ndarray | None = None
+    report: "ArmReport | None" = None
+    failure: str | None = None      # why the arm follows none (the fastest's first failure)
+
+
+def follow_move(move: Move, traj: Trajectory):
+    """The arm's joints along a trajectory, checked at every setpoint (see arm.checks)."""
+    from cobotplan.arm.checks import follow
+
+    return follow(move.arm, traj.t, traj.xyz, move.keepouts.shapes)
+
+
+def _follow_fastest(move: Move, searched: "Escalation", candidates) -> ArmChoice:
+    """The search's best and every candidate route, fastest first; with an arm, the first it can follow.
+    A path the tool can take but the arm cannot never wins."""
+    ranked = ([(searched.best, searched.outcome, searched.level)] if searched.best is not None else [])
+    ranked += [(c.found, c.outcome, 0) for c in candidates]
+    ranked.sort(key=lambda r: r[0].trajectory.duration)
+
+    def named(found, outcome, level) -> ArmChoice:
+        beat_search = searched.best is not None and found is not searched.best and \
+            found.trajectory.duration < searched.best.trajectory.duration
+        return ArmChoice(found, outcome.faster if beat_search else outcome, level)
+
+    if move.arm is None:
+        return named(*ranked[0]) if ranked else ArmChoice(None, searched.outcome, 0)
+    failure = None
+    for found, outcome, level in ranked:
+        motion = follow_move(move, found.trajectory)
+        if motion.report.ok:
+            return replace(named(found, outcome, level), joints=motion.joints, report=motion.report)
+        failure = failure or f"the arm cannot follow the fastest route ({outcome.value}): {motion.report.first_failure}"
+    return ArmChoice(None, Outcome.ARM_INFEASIBLE if ranked else searched.outcome, 0, failure=failure)
 
 
 @dataclass(frozen=True)

@@ -143,6 +143,7 @@ class Outcome(str, Enum):
     STRAIGHT_FASTER = "straight-faster"       # the search verified, but the straight line was faster
     KNOWN_FASTER = "known-route-faster"       # the search verified, but another planner's route was faster
     INFEASIBLE = "infeasible"                 # nothing verified: no trajectory
+    ARM_INFEASIBLE = "arm-infeasible"         # the tool's routes verified, but the arm can follow none of them
     FAILED = "failed"                         # the computation never finished (see MovePlan.failure)
 
     @property

@@ -1,0 +1,136 @@
+"""The arm follows a trajectory: IK at every setpoint, then every joint-space check at every setpoint.
+
+`follow` solves the joints; `check_joints` judges joints against setpoints from their numbers alone
+(forward kinematics, differences, link clearance), so `verify` runs the same checks on a joints file.
+"""
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from cobotplan.arm.clearance import link_clearance
+from cobotplan.arm.model import IK_TOLERANCE, Arm
+from cobotplan.geometry.shapes import Shape
+from cobotplan.verification.checks import Check
+
+
+@dataclass(frozen=True)
+class JointTolerances:
+    tool_position_m: float = 1e-8     # forward kinematics of the joints onto the setpoint
+    tool_axis_rad: float = 1e-8       # the tool's z axis from straight down
+    limit_rad: float = 1e-9           # joint position limits
+    speed: float = 1e-3               # relative, on one-period differences
+    acceleration: float = 1e-2        # relative, on two-period differences
+    clearance_m: float = 1e-9
+
+
+@dataclass(frozen=True)
+class ArmReport:
+    checks: list[Check]
+    peak_speed_pct: float              # largest joint speed, as % of its limit
+    peak_acceleration_pct: float
+    min_manipulability: float
+    min_link_clearance_m: float        # smallest link distance to a shape, less that shape's margin
+    first_failure: str | None          # the setpoint, the joint and the limit of the earliest failure
+
+    @property
+    def ok(self) -> bool:
+        return all(c.ok for c in self.checks)
+
+    def failures(self) -> list[str]:
+        return [f"{c.name} {c.value:.6g} > {c.limit:.6g} {c.unit}" for c in self.checks if not c.ok]
+
+
+@dataclass(frozen=True)
+class JointMotion:
+    joints: np.ndarray                 # (n, dof) rad, continuous joints unwrapped
+    report: ArmReport
+
+
+def follow(arm: Arm, t: np.ndarray, xyz: np.ndarray, shapes: tuple[Shape, ...]) -> JointMotion:
+    """IK at every setpoint (the first from home, every other warm-started from the one before)."""
+    dt = float(t[1] - t[0]) if len(t) > 1 else 1e-3
+    q0, _ = arm.solve(xyz[0])
+    joints, _, _ = arm.track(xyz, q0, dt)
+    return JointMotion(joints, check_joints(arm, t, joints, xyz, shapes))
+
+
+def _first(mask: np.ndarray) -> int:
+    return int(np.argmax(mask)) if mask.any() else -1
+
+
+def check_joints(arm: Arm, t: np.ndarray, joints: np.ndarray, xyz: np.ndarray, shapes: tuple[Shape, ...],
+                 tol: JointTolerances = JointTolerances()) -> ArmReport:
+    joints = np.ascontiguousarray(joints, float)
+    n = len(joints)
+    names = arm.joint_names
+    dt = float(np.median(np.diff(t))) if n > 1 else 1.0
+    pos, zax, xax = arm.tool_points(joints)
+    checks: list[Check] = []
+    failures: list[tuple[int, str]] = []
+
+    def add(name, values, limit, unit, what, offset=0):
+        """values per setpoint (or (setpoint, joint)); the worst judged against limit. Row k of a difference
+        belongs to setpoint k + offset (a step: the later setpoint; a second difference: the middle one)."""
+        values = np.asarray(values, float)
+        flat = values.max(axis=1) if values.ndim == 2 else values
+        worst = float(np.nanmax(flat)) if flat.size else 0.0
+        ok = bool(worst <= limit)
+        checks.append(Check(name, worst, limit, ok, unit))
+        if not ok:
+            row = _first(flat > limit)
+            k = row + offset
+            joint = f"{names[int(np.argmax(values[row]))]} " if values.ndim == 2 else ""
+            failures.append((k, f"setpoint {k} (t = {t[min(k, n - 1)]:.3f} s): {joint}{what} "
+                                f"{flat[row]:.6g} > {limit:.6g} {unit}"))
+
+    add("arm tool position", np.linalg.norm(pos - xyz, axis=1), tol.tool_position_m, "m", "tool point off by")
+    add("arm tool axis", np.arctan2(np.hypot(zax[:, 0], zax[:, 1]), -zax[:, 2]), tol.tool_axis_rad, "rad",
+        "tool axis off vertical by")
+    lo, hi = arm.yaw_range
+    if hi - lo < 2 * math.pi:
+        yaw = arm.tool_yaw(xax)
+        mid = 0.5 * (lo + hi)
+        off = np.abs(np.arctan2(np.sin(yaw - mid), np.cos(yaw - mid))) - 0.5 * (hi - lo)
+        add("arm tool yaw outside range", off, tol.tool_axis_rad, "rad", "tool yaw outside its range by")
+    limited = arm.limited
+    if limited.any():
+        over = np.maximum(joints[:, limited] - arm.upper[limited], arm.lower[limited] - joints[:, limited])
+        full = np.full((n, arm.dof), -np.inf)
+        full[:, limited] = over
+        add("joint position beyond limit", full, tol.limit_rad, "rad", "position beyond its limit by")
+    peak_speed = peak_acc = 0.0
+    if n > 1:
+        step = np.abs(np.diff(joints, axis=0))
+        add("joint step", step, arm.max_joint_step_rad, "rad", "step", offset=1)
+        speed_ratio = step / dt / arm.speed_limit
+        peak_speed = float(speed_ratio.max()) * 100
+        add("joint speed / limit", speed_ratio, 1 + tol.speed, "", "speed / limit", offset=1)
+    if n > 2:
+        acc_ratio = np.abs(np.diff(joints, 2, axis=0)) / dt**2 / arm.acceleration_limit
+        peak_acc = float(acc_ratio.max()) * 100
+        add("joint acceleration / limit", acc_ratio, 1 + tol.acceleration, "", "acceleration / limit",
+            offset=1)
+    from cobotplan.arm import _kinematics
+
+    manip = _kinematics.manipulabilities(joints, arm.placements, arm.axes, arm.tool, arm.fixed_yaw)
+    add("manipulability shortfall", arm.min_manipulability - manip, 0.0, "m^3",
+        "manipulability below the threshold by")
+    links = link_clearance(arm, joints, shapes)
+    ok = links.violations == 0 and links.min_clearance_m >= -tol.clearance_m
+    checks.append(Check("link clearance shortfall", max(-links.min_clearance_m, 0.0), tol.clearance_m, ok, "m"))
+    if not ok:
+        failures.append((links.setpoint, f"setpoint {links.setpoint} (t = {t[links.setpoint]:.3f} s): link "
+                                         f"{links.link} within {links.shape}'s margin by {-links.min_clearance_m:.4g} m"))
+    first = min(failures)[1] if failures else None
+    return ArmReport(checks, peak_speed, peak_acc, float(manip.min()) if n else math.nan, links.min_clearance_m,
+                     first)
+
+
+def ik_reach(arm: Arm, point: np.ndarray) -> float:
+    """How far the point is out of reach with the tool pointing down (0: reachable) [m]."""
+    q, residual = arm.solve(point)
+    pos = arm.tool_pose(q)[:3, 3]
+    if residual <= 1e3 * IK_TOLERANCE:
+        return 0.0
+    return float(max(np.linalg.norm(pos - point), residual))

@@ -1,0 +1,137 @@
+"""Clearance of every arm link to the keep-out shapes, exact (coal, convex hulls) where it is close.
+
+The links are checked at every setpoint, without computing every setpoint: between two setpoints a
+point of a link moves at most sum over the joints below it of (reach of the link from that joint) x
+|joint step|, so a link with clearance c at setpoint a stays clear until that bound reaches c. Where
+a lower bound from the link's bounding sphere already shows it clear, coal is not called.
+"""
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+
+from cobotplan.arm.model import Arm
+from cobotplan.geometry.shapes import Role, Shape, ShapeKind
+
+# A bounding-sphere bound this much above the margin is taken as it is, without the exact distance.
+EXACT_WITHIN_M = 0.05
+
+
+@dataclass(frozen=True)
+class LinkClearance:
+    min_clearance_m: float        # smallest link-to-shape distance seen minus that shape's margin [m]
+    link: str                     # where that was
+    shape: str
+    setpoint: int
+    violations: int               # checked setpoints with a link inside a margin
+    exact_checks: int
+
+
+def link_shapes(shapes: tuple[Shape, ...]) -> tuple[Shape, ...]:
+    """The shapes links must keep clear of: obstacles and safety areas (the tool-point reach is not one)."""
+    return tuple(s for s in shapes if s.role in (Role.OBSTACLE, Role.SAFETY_AREA))
+
+
+@lru_cache(maxsize=64)
+def _coal_shape(kind: ShapeKind, params: tuple[float, ...]):
+    import coal
+
+    if kind == ShapeKind.SPHERE:
+        return coal.Sphere(params[3]), np.array(params[:3])
+    if kind == ShapeKind.BOX:
+        lo, hi = np.array(params[:3]), np.array(params[3:6])
+        return coal.Box(*(hi - lo)), 0.5 * (lo + hi)
+    if kind == ShapeKind.CYLINDER:
+        cx, cy, r, z0, z1 = params[:5]
+        return coal.Cylinder(r, z1 - z0), np.array([cx, cy, 0.5 * (z0 + z1)])
+    raise ValueError(kind)
+
+
+@lru_cache(maxsize=8)
+def _hulls(arm_key: str, vertices: tuple):
+    import coal
+    import pinocchio  # noqa: F401 - registers the std::vector<Vec3> converter convexHull takes
+
+    return [coal.Convex.convexHull([np.asarray(p) for p in v], False, "") for v in vertices]
+
+
+def _reach_from_joints(arm: Arm) -> np.ndarray:
+    """(links, dof): how far a link's points can be from each joint's axis (0 for joints above it)."""
+    lengths = np.linalg.norm(arm.placements[:, :3, 3], axis=1)
+    lengths = np.append(lengths, 0.0)
+    reach = np.zeros((len(arm.links), arm.dof))
+    for k, link in enumerate(arm.links):
+        for m in range(link.joint + 1):
+            reach[k, m] = float(np.sum(lengths[m + 1: link.joint + 1])) + link.radius
+    return reach
+
+
+def link_clearance(arm: Arm, joints: np.ndarray, shapes: tuple[Shape, ...]) -> LinkClearance:
+    """The smallest clearance of any link to any shape over every row of joints (rows: setpoints)."""
+    import coal
+
+    from cobotplan.arm import _kinematics
+
+    shapes = link_shapes(shapes)
+    if not shapes or not arm.links or len(joints) == 0:
+        return LinkClearance(np.inf, "", "", -1, 0, 0)
+    joints = np.ascontiguousarray(joints, float)
+    hulls = _hulls(arm.urdf_sha256, tuple(tuple(map(tuple, link.vertices)) for link in arm.links))
+    coal_shapes = [_coal_shape(s.kind, s.params) for s in shapes]
+    identity = np.eye(3)
+    shape_tf = [coal.Transform3s(identity, centre) for _, centre in coal_shapes]
+    margins = np.array([s.margin for s in shapes])
+    steps = np.abs(np.diff(joints, axis=0))
+    travel = np.vstack([np.zeros((1, arm.dof)), np.cumsum(steps, axis=0)])   # per joint, cumulative
+    reach = _reach_from_joints(arm)
+    motion = travel @ reach.T                                                 # (n, links) bound on distance moved
+    request, result = coal.DistanceRequest(), coal.DistanceResult()
+    frames_cache: dict[int, np.ndarray] = {}
+
+    def frames(i):
+        f = frames_cache.get(i)
+        if f is None:
+            f = _kinematics.joint_frames(joints[i], arm.placements, arm.axes, arm.tool)
+            if len(frames_cache) > 4096:
+                frames_cache.clear()
+            frames_cache[i] = f
+        return f
+
+    best = loose = (np.inf, "", "", -1)
+    violations, exact = set(), 0
+    n = len(joints)
+    for k, link in enumerate(arm.links):
+        a = 0
+        while a < n:
+            F = frames(a)
+            pose = F[link.joint] @ link.placement
+            centre = F[link.joint][:3, 3]
+            clearance = np.inf
+            where = ""
+            for s, (shape, _), tf, margin in zip(shapes, coal_shapes, shape_tf, margins):
+                bound = float(s.signed_distance(centre[None, :])[0]) - link.radius - margin
+                if bound > EXACT_WITHIN_M:
+                    c = bound
+                else:
+                    result.clear()
+                    c = coal.distance(hulls[k], coal.Transform3s(pose[:3, :3], pose[:3, 3]), shape, tf,
+                                      request, result) - margin
+                    exact += 1
+                    if c < best[0]:
+                        best = (c, link.name, s.name, a)
+                if c < clearance:
+                    clearance, where = c, s.name
+            if clearance < 0:
+                violations.add(a)
+                if clearance < best[0]:
+                    best = (clearance, link.name, where, a)
+                a += 1
+                continue
+            # the first setpoint the link may have moved `clearance` by
+            limit = motion[a, k] + clearance
+            a = max(a + 1, int(np.searchsorted(motion[:, k], limit, side="right")))
+            if clearance < loose[0]:
+                loose = (clearance, link.name, where, a)
+    if best[3] < 0:   # nothing came near: the bounds are the figures
+        best = loose
+    return LinkClearance(float(best[0]), best[1], best[2], int(best[3]), len(violations), exact)

@@ -1,0 +1,97 @@
+"""Where the tool point can go with the tool pointing down: a shell the search reads as two shapes.
+
+Pointing down, the tool point hangs a fixed distance below the wrist, so the tool points the arm
+reaches form (about) a shell around a centre on the base's vertical axis. The shell's radii are found
+by IK along rays from that centre (marching out and in until IK, a joint limit or the manipulability
+threshold fails), and the shell kept is the one every ray reaches: an inner bound, so the search never
+counts on a point the arm cannot take. The exact check at every setpoint still decides.
+"""
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from cobotplan.arm.model import IK_TOLERANCE, Arm
+
+RAY_ELEVATIONS_DEG = tuple(range(-40, 51, 10))
+RAY_STEP_M = 0.005
+# kept inside the radii the rays found, so a point on the shell is not on the edge of reach
+SHELL_INSET_M = 0.01
+
+
+@dataclass(frozen=True)
+class ReachShell:
+    centre: tuple[float, float, float]
+    inner_m: float
+    outer_m: float
+
+
+def _feasible(arm: Arm, q: np.ndarray, residual: float) -> bool:
+    if residual > 1e3 * IK_TOLERANCE:
+        return False
+    if np.any(q[arm.limited] < arm.lower[arm.limited] + 1e-6) or np.any(q[arm.limited] > arm.upper[arm.limited] - 1e-6):
+        return False
+    joints = q[None, :]
+    frames = arm.frames(joints)
+    from cobotplan.arm import _kinematics
+
+    e, J, _ = _kinematics._task(q, arm.placements, arm.axes, arm.tool, frames[0, -1, :3, 3], 0.0, False)
+    return _kinematics.manipulability(J) >= arm.min_manipulability
+
+
+def _centre(arm: Arm) -> np.ndarray:
+    """On the base's vertical axis, the wrist's height less the wrist-to-tool drop, with the arm at home
+    and the tool pointing down."""
+    base = arm.placements[0][:3, 3]
+    q, _ = arm.solve(arm.tool_pose(arm.home)[:3, 3])
+    frames = arm.frames(q)[0]
+    shoulder = frames[1][:3, 3] if arm.dof > 1 else frames[0][:3, 3]
+    wrist = frames[max(arm.dof - 2, 0)][:3, 3]
+    drop = wrist[2] - frames[-1][2, 3]
+    return np.array([base[0], base[1], shoulder[2] - drop])
+
+
+def _ray(arm: Arm, centre: np.ndarray, direction: np.ndarray, r0: float) -> tuple[float, float] | None:
+    q, residual = arm.solve(centre + r0 * direction)
+    if not _feasible(arm, q, residual):
+        return None
+    ends = []
+    for sign in (1.0, -1.0):
+        r, qk = r0, q
+        while 0.0 < r < 2.5:
+            step = r + sign * RAY_STEP_M
+            qn, res = arm.solve(centre + step * direction, q0=qk, iterations=60)
+            if not _feasible(arm, qn, res):
+                break
+            r, qk = step, qn
+        ends.append(r)
+    return ends[1], ends[0]
+
+
+_SHELLS: dict[str, ReachShell] = {}
+
+
+def _shell(arm: Arm) -> ReachShell:
+    centre = _centre(arm)
+    inner, outer = 0.0, math.inf
+    for elevation in RAY_ELEVATIONS_DEG:
+        e = math.radians(elevation)
+        direction = np.array([math.cos(e), 0.0, math.sin(e)])
+        found = None
+        for r0 in (0.45, 0.35, 0.55, 0.3, 0.6):
+            found = _ray(arm, centre, direction, r0)
+            if found:
+                break
+        if found is None:
+            continue
+        inner, outer = max(inner, found[0]), min(outer, found[1])
+    return ReachShell(tuple(float(c) for c in centre), inner + SHELL_INSET_M, outer - SHELL_INSET_M)
+
+
+def reach_shell(arm: Arm) -> ReachShell:
+    """Computed once per arm and process."""
+    key = arm.urdf_sha256 + repr((arm.base_xyz, arm.base_rpy, arm.tool.tolist(), arm.home.tolist(),
+                                  arm.min_manipulability, arm.yaw_range))
+    if key not in _SHELLS:
+        _SHELLS[key] = _shell(arm)
+    return _SHELLS[key]

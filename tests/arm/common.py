@@ -1,0 +1,52 @@
+"""The Gen3 of the shipped models, and an independent forward kinematics (pinocchio's own) to judge ours."""
+from functools import lru_cache
+
+import numpy as np
+
+from cobotplan.arm.model import cached_arm
+from cobotplan.config.arm_schema import ArmConfig
+
+# A small cell the Gen3 reaches everywhere, tool pointing down; the coworker's area is in front.
+ARM_MINI = {
+    "name": "arm_mini",
+    "robot": {"base": [0, 0, 0], "min_distance": 0.2, "max_reach": 1.0, "arm": {"urdf": "kinova_gen3"}},
+    "obstacles": [{"shape": "box", "name": "block", "min": [0.3, 0.1, 0.0], "max": [0.4, 0.2, 0.2], "margin": 0.02}],
+    "safety_areas": [{"shape": "box", "name": "coworker", "min": [-1.0, 0.7, 0.0], "max": [1.0, 1.0, 1.0],
+                      "margin": 0.05}],
+    "points": {"P": [0.5, 0.0, 0.3], "Q": [0.0, 0.5, 0.3], "R": [0.45, 0.3, 0.25]},
+    "sequences": [{"name": "S", "safety_area": "coworker", "moves": [{"start": "P", "end": "Q"},
+                                                                     {"start": "Q", "end": "R"}]}],
+    "optimizer": {"iterations": 50, "colony_size": 8, "nelder_mead_evaluations": 50},
+}
+
+
+def gen3():
+    return cached_arm(ArmConfig(urdf="kinova_gen3"), None)
+
+
+@lru_cache(maxsize=1)
+def _pinocchio_model():
+    import pinocchio as pin
+
+    arm = gen3()
+    model = pin.buildModelFromUrdf(str(arm.urdf))
+    return model, model.createData()
+
+
+def pinocchio_tool_pose(q: np.ndarray) -> np.ndarray:
+    """The tool point's world pose by pinocchio's forward kinematics on the full URDF (gripper at rest)."""
+    import pinocchio as pin
+
+    arm = gen3()
+    model, data = _pinocchio_model()
+    config = pin.neutral(model)
+    for angle, name in zip(q, arm.joint_names):
+        joint = model.joints[model.getJointId(name)]
+        if joint.nq == 2:   # continuous: cos, sin
+            config[joint.idx_q:joint.idx_q + 2] = [np.cos(angle), np.sin(angle)]
+        else:
+            config[joint.idx_q] = angle
+    pin.framesForwardKinematics(model, data, config)
+    offset = np.eye(4)
+    offset[:3, 3] = arm.tool_offset_m
+    return data.oMf[model.getFrameId(arm.tool_frame)].homogeneous @ offset

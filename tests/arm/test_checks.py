@@ -1,0 +1,67 @@
+"""The joint-space checks catch what the tool-point checks cannot see."""
+import numpy as np
+
+from arm.common import gen3
+from cobotplan.arm.checks import check_joints, follow
+from cobotplan.geometry.shapes import KeepOuts, Role, Shape, ShapeKind
+
+
+def _timed(points: np.ndarray, dt: float = 1e-3) -> np.ndarray:
+    return np.arange(len(points)) * dt
+
+
+def test_a_clear_line_passes():
+    arm = gen3()
+    line = np.linspace([0.5, -0.2, 0.25], [0.2, 0.45, 0.3], 6000)
+    motion = follow(arm, _timed(line), line, ())
+    assert motion.report.ok, motion.report.failures()
+    assert 0 < motion.report.peak_speed_pct < 100
+
+
+def test_a_path_through_a_singularity_is_caught():
+    """Over the base's axis, tool down, joints 1 and 7 line up: the task loses rank."""
+    arm = gen3()
+    line = np.linspace([0.3, 0.02, 0.45], [-0.3, 0.02, 0.45], 6000)
+    report = follow(arm, _timed(line), line, ()).report
+    assert not report.ok
+    failed = {c.name for c in report.checks if not c.ok}
+    assert failed & {"manipulability shortfall", "joint speed / limit", "joint acceleration / limit", "joint step",
+                     "arm tool position"}, failed
+    assert report.first_failure and report.first_failure.startswith("setpoint ")
+
+
+def test_a_link_in_the_safety_area_is_caught_while_the_tool_stays_outside():
+    arm = gen3()
+    line = np.linspace([0.5, -0.2, 0.25], [0.5, 0.2, 0.25], 3000)
+    motion = follow(arm, _timed(line), line, ())
+    frames = arm.frames(motion.joints)
+    elbow = frames[len(frames) // 2, 3, :3, 3]      # joint_4's frame: the elbow, high above the tool
+    area = Shape("coworker", ShapeKind.BOX, (*(elbow - 0.05), *(elbow + 0.05)), 0.05, Role.SAFETY_AREA)
+    keep = KeepOuts((area,))
+    assert keep.clearance(line).min() > 0.0, "the tool point itself stays clear of the area and its margin"
+    report = check_joints(arm, _timed(line), motion.joints, line, (area,))
+    assert not report.ok
+    assert "link" in report.first_failure and "coworker" in report.first_failure
+    assert report.min_link_clearance_m < 0
+
+
+def test_joints_that_leave_the_setpoints_are_caught():
+    arm = gen3()
+    line = np.linspace([0.5, -0.2, 0.25], [0.2, 0.45, 0.3], 2000)
+    motion = follow(arm, _timed(line), line, ())
+    moved = motion.joints.copy()
+    moved[700, 2] += 1e-4
+    report = check_joints(arm, _timed(line), moved, line, ())
+    position = next(c for c in report.checks if c.name == "arm tool position")
+    assert not position.ok and position.value > 1e-5
+    assert report.first_failure.startswith(("setpoint 699 ", "setpoint 700 "))
+
+
+def test_joint_speed_beyond_the_limit_is_caught():
+    arm = gen3()
+    line = np.linspace([0.5, -0.2, 0.25], [0.2, 0.45, 0.3], 6000)
+    motion = follow(arm, _timed(line), line, ())
+    fast = _timed(line, 1e-3) / 20    # the same setpoints twenty times faster
+    report = check_joints(arm, fast, motion.joints, line, ())
+    assert not report.ok
+    assert "speed / limit" in " ".join(report.failures())

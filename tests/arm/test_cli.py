@@ -1,0 +1,97 @@
+"""The arm as a user meets it: optimize writes joints files that verify re-checks; bad arm input is refused."""
+import copy
+import json
+
+import numpy as np
+import pytest
+import yaml
+
+from arm.common import ARM_MINI, gen3, pinocchio_tool_pose
+from hardening.common import invoke, refused
+from cobotplan.output.files import read_table
+
+
+def _cell(tmp_path, **arm_changes):
+    cell = copy.deepcopy(ARM_MINI)
+    cell["robot"]["arm"].update(arm_changes)
+    path = tmp_path / "cell.yaml"
+    path.write_text(yaml.safe_dump(cell))
+    return path
+
+
+@pytest.fixture(scope="module")
+def optimised(tmp_path_factory):
+    root = tmp_path_factory.mktemp("arm")
+    cell = _cell(root)
+    res = invoke("optimize", cell, "-o", root / "out", "--no-figures")
+    assert res.exit_code == 0, res.output
+    return root / "out"
+
+
+def test_joints_files_beside_each_trajectory_agree_with_independent_kinematics(optimised):
+    arm = gen3()
+    for move in ("S1-2", "S2-3"):
+        traj = read_table(optimised / "trajectories" / f"{move}.csv", ("t", "x", "y", "z"))
+        joints = read_table(optimised / "joints" / f"{move}.csv", ("t",) + arm.joint_names)
+        assert np.array_equal(traj["t"], joints["t"])
+        q = np.column_stack([joints[n] for n in arm.joint_names])
+        xyz = np.column_stack([traj["x"], traj["y"], traj["z"]])
+        for k in range(0, len(q), max(len(q) // 200, 1)):
+            pose = pinocchio_tool_pose(q[k])
+            assert np.linalg.norm(pose[:3, 3] - xyz[k]) < 1e-8
+            assert -pose[2, 2] > 1 - 1e-12      # the tool points down
+
+
+def test_summary_and_report_carry_the_arm(optimised):
+    summary = json.loads((optimised / "summary.json").read_text())
+    arm = summary["arm"]
+    assert arm["urdf"].endswith("kinova_robotiq.urdf") and arm["tool_frame"] == "end_effector_link"
+    assert arm["joints"] == [f"joint_{k}" for k in range(1, 8)]
+    assert arm["base_pose"] == {"xyz": [0.0, 0.0, 0.0], "rpy": [0.0, 0.0, 0.0]}
+    figures = summary["moves"]["S1-2"]["arm"]
+    assert figures["ok"] and 0 < figures["peak_joint_speed_pct"] < 100 and figures["min_link_clearance_m"] > 0
+    header = (optimised / "report.csv").read_text().splitlines()[0].split(",")
+    for column in ("peak_joint_speed_pct", "peak_joint_acc_pct", "min_manipulability", "min_link_clearance_m"):
+        assert column in header
+
+
+def test_verify_rechecks_the_joints_files(optimised, tmp_path):
+    assert invoke("verify", optimised).exit_code == 0
+    import shutil
+
+    copy_dir = tmp_path / "copy"
+    shutil.copytree(optimised, copy_dir)
+    path = copy_dir / "joints" / "S1-2.csv"
+    lines = path.read_text().splitlines()
+    cells = lines[500].split(",")
+    cells[3] = repr(float(cells[3]) + 1e-3)     # joint_3 at one setpoint
+    lines[500] = ",".join(cells)
+    path.write_text("\n".join(lines) + "\n")
+    res = invoke("verify", copy_dir)
+    assert res.exit_code == 1
+    (copy_dir / "joints" / "S2-3.csv").unlink()
+    res = invoke("verify", copy_dir)
+    assert res.exit_code == 1 and "missing" in res.output
+
+
+def test_unknown_urdf_is_refused(tmp_path):
+    refused(invoke("check", _cell(tmp_path, urdf="no_such_arm")), "robot.arm.urdf", "no_such_arm")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["cell.yaml"]
+
+
+def test_unknown_tool_frame_is_refused(tmp_path):
+    refused(invoke("optimize", _cell(tmp_path, tool_frame="no_such_frame"), "-o", tmp_path / "out"),
+            "robot.arm.tool_frame", "no_such_frame")
+    assert not (tmp_path / "out").exists()
+
+
+def test_unreachable_point_is_refused_naming_it_and_by_how_much(tmp_path):
+    cell = copy.deepcopy(ARM_MINI)
+    cell["points"]["Q"] = [0.0, 0.85, 0.3]
+    cell["safety_areas"] = []
+    cell["sequences"][0]["safety_area"] = None
+    path = tmp_path / "cell.yaml"
+    path.write_text(yaml.safe_dump(cell))
+    line = refused(invoke("optimize", path, "-o", tmp_path / "out"), "'Q'", "reach")
+    assert " m" in line
+    assert not (tmp_path / "out").exists()
