@@ -7,7 +7,7 @@ import pytest
 
 PACKAGE = Path(__file__).resolve().parents[1] / "cobotplan"
 CORE = ("path", "profile", "geometry", "optimize", "verification")
-ABOVE_CORE = ("model", "config", "planning", "baselines", "batch", "jobs", "output", "cli")
+ABOVE_CORE = ("model", "config", "arm", "planning", "baselines", "batch", "jobs", "output", "cli")
 
 
 def _imports(module: Path) -> set[str]:
