@@ -11,7 +11,9 @@ from pathlib import Path
 
 import numpy as np
 
-from cobotplan.model.cell import load_cell
+from cobotplan.arm.checks import follow
+from cobotplan.baselines.manual import manual_trajectory
+from cobotplan.model.cell import build_cell, load_cell
 from cobotplan.profile.limits import Limits
 from cobotplan.optimize.abc import ABCSettings, abc_minimize
 from cobotplan.optimize.termination import Termination
@@ -105,6 +107,28 @@ def main(quick: bool):
         print(f"    j_max = {j_max:7g} m/s^3: " + "   ".join(cells) + ("   (target <= 1.005)" if j_max == 1000 else ""))
     print(f"  objective evaluations per second:   {statistics.median(rates):12,.0f} (one core, ABC on A2-3 over "
           f"{iters} cycles; target >= 50,000)")
+    if cell.arm is not None:
+        bare = build_cell(cell.config.model_copy(update={"robot": cell.config.robot.model_copy(update={"arm": None})}))
+        bare_move = next(m for m in bare.moves if m.name == "A2-3")
+        bare_problem = MoveProblem(bare_move, 8, 4, bare.bounds, 50)
+        bare_rates = []
+        for r in range(1 if quick else 3):
+            t = time.perf_counter()
+            res = abc_minimize(bare_problem, ABCSettings(), Termination(iters), np.random.default_rng(r),
+                               (bare_problem.straight_seed(), bare_problem.route_seed(bare_move.route)))
+            bare_rates.append(res.nfev / (time.perf_counter() - t))
+        print(f"    the same cell without its arm:    {statistics.median(bare_rates):12,.0f} (the arm adds "
+              f"{len(move.keepouts.shapes) - len(bare_move.keepouts.shapes)} shapes: reach, axis, tool envelopes)")
+        manual = manual_trajectory(move.route, move.limits)
+        follow(cell.arm, manual.t[:50], manual.xyz[:50], move.keepouts.shapes)   # compiled before timing
+        walls = []
+        for _ in range(3):
+            t = time.perf_counter()
+            motion = follow(cell.arm, manual.t, manual.xyz, move.keepouts.shapes)
+            walls.append(time.perf_counter() - t)
+        print(f"  arm: IK and every joint check at every setpoint: {statistics.median(walls) / len(manual.t) * 1e6:6.2f} "
+              f"us per setpoint ({len(manual.t):,} setpoints of A2-3's manual route, "
+              f"{'passed' if motion.report.ok else 'failed'})")
     if not quick:
         walls = []
         for r in range(3):

@@ -19,6 +19,34 @@ RAY_STEP_M = 0.005
 SHELL_INSET_M = 0.01
 
 
+# Near the base's vertical axis joint 1 must turn fast for any sideways motion of the tool.
+AXIS_KEEPOUT_M = 0.15
+
+
+@dataclass(frozen=True)
+class ToolEnvelope:
+    """A vertical cylinder around the tool axis that holds every link fixed to the last joint (the gripper, the
+    bracelet): with the tool pointing down and any yaw, those links stay inside it."""
+
+    radius_m: float
+    below_m: float    # how far the links reach below the tool point
+    above_m: float    # and above it
+
+
+def tool_envelope(arm: Arm) -> ToolEnvelope:
+    last = arm.dof - 1
+    to_tool = np.linalg.inv(arm.tool)
+    radius, below, above = 0.0, 0.0, 0.0
+    for link in arm.links:
+        if link.joint != last:
+            continue
+        in_joint = link.vertices @ link.placement[:3, :3].T + link.placement[:3, 3]
+        v = in_joint @ to_tool[:3, :3].T + to_tool[:3, 3]     # tool frame: z along the tool, pointing down
+        radius = max(radius, float(np.max(np.hypot(v[:, 0], v[:, 1]))))
+        below, above = max(below, float(np.max(v[:, 2]))), max(above, float(np.max(-v[:, 2])))
+    return ToolEnvelope(radius, below, above)
+
+
 @dataclass(frozen=True)
 class ReachShell:
     centre: tuple[float, float, float]

@@ -13,3 +13,4 @@ class Role(IntEnum):
     OBSTACLE = 0
     ROBOT = 1
     SAFETY_AREA = 2
+    TOOL_ENVELOPE = 3   # an obstacle or safety area grown by the tool's envelope: the search's stand-in for the gripper

@@ -24,12 +24,15 @@ from cobotplan.output.results_dir import results_lock, results_session
 from cobotplan.output.quality import path_length, smoothness_deg
 from cobotplan.output.report import (
     manual_outcome,
-    with_bounds,
     method_row,
     sequence_totals,
     trajectory_file,
     verification_summary,
+    with_arm,
+    with_bounds,
+    write_joints,
 )
+from cobotplan.planning.plan import follow_move
 from cobotplan.output.summary import CompareSummary, ReportRow
 from cobotplan.profile.setpoints import COLUMNS
 from cobotplan.profile.shapes import ProfileShape, motion_indicators, shaped_trajectory
@@ -89,17 +92,21 @@ def _compare(cell: Cell, out: Path, runner, options: CompareOptions, view) -> Co
     run = optimise_cells([(cell, out)], runner, BatchOptions(figures=options.figures, timing=options.timing,
                                                              known_routes=known or None), view)[0]
     moves = {m.name: m for m in cell.moves}
-    rows, trajectories = [], {}
+    rows, trajectories, joints = [], {}, {}
     for p in run.plans:
-        rows.append(with_bounds(_row(p.move, "optimal", p.trajectory, p.verification, evaluations=p.evaluations,
-                                     wall_s=wall(p.wall_s), feasible=p.feasible, outcome=p.outcome_text), p))
+        rows.append(with_arm(with_bounds(_row(p.move, "optimal", p.trajectory, p.verification,
+                                              evaluations=p.evaluations, wall_s=wall(p.wall_s), feasible=p.feasible,
+                                              outcome=p.outcome_text), p), p.arm_report))
         rows[-1].control_points = p.n_control_points
         trajectories[("optimal", p.move)] = p.trajectory
         manual_ok = bool(p.manual_verification and p.manual_verification.ok)
-        rows.append(with_bounds(_row(p.move, "manual", p.manual, p.manual_verification, evaluations=0,
-                                     wall_s=wall(0.0), feasible=manual_ok, outcome=manual_outcome(p),
-                                     waypoints=moves[p.move].route), p))
+        rows.append(with_arm(with_bounds(_row(p.move, "manual", p.manual, p.manual_verification, evaluations=0,
+                                              wall_s=wall(0.0), feasible=manual_ok, outcome=manual_outcome(p),
+                                              waypoints=moves[p.move].route), p), p.manual_arm_report))
         trajectories[("manual", p.move)] = p.manual
+        if p.manual_joints is not None:
+            joints[("manual", p.move)] = (p.manual_joints, p.manual_arm_report)
+            _arm_verdict(rows[-1], p.manual_arm_report)
     plans = {p.move: p for p in run.plans}
     for m in cell.moves:
         if m.name not in rrt_runs:
@@ -112,21 +119,35 @@ def _compare(cell: Cell, out: Path, runner, options: CompareOptions, view) -> Co
                                          wall_s=wall(r.wall_s), feasible=b.feasible, outcome=b.outcome),
                                     plans[m.name]))
             trajectories[(method, m.name)] = b.trajectory
+            if cell.arm is not None and b.trajectory is not None:
+                motion = follow_move(m, b.trajectory)
+                joints[(method, m.name)] = (motion.joints, motion.report)
+                with_arm(rows[-1], motion.report)
+                _arm_verdict(rows[-1], motion.report)
     cdir = out / COMPARE_DIR
     with results_session(cdir) as session:
-        summary = _report(cell, out, cdir, run, rows, trajectories, options)
+        summary = _report(cell, out, cdir, run, rows, trajectories, joints, options)
     return CompareRun(summary, rows, tuple(session.removed))
 
 
-def _report(cell: Cell, out: Path, cdir: Path, run, rows, trajectories, options: CompareOptions) -> CompareSummary:
-    written = _write_trajectories(cdir, trajectories)
+def _arm_verdict(row: ReportRow, report) -> None:
+    """A baseline the tool can take but the arm cannot follow is a failed baseline, its reason in the row."""
+    if row.feasible and not report.ok:
+        row.feasible, row.outcome = False, f"arm-infeasible: {report.first_failure}"
+
+
+def _report(cell: Cell, out: Path, cdir: Path, run, rows, trajectories, joints, options: CompareOptions) \
+        -> CompareSummary:
+    written = _write_trajectories(cdir, trajectories, joints, cell.arm.joint_names if cell.arm else ())
     optimal_files = [trajectory_file(out, p.move) for p in run.plans if p.trajectory is not None]
     verification = verify_files(optimal_files + written, cell)
-    # a manual route that collides is reported, and counted as a failed baseline, never as a pass
-    colliding_manual = {r.move for r in rows if r.method == "manual" and not r.feasible}
+    # a manual route that collides, or a baseline the arm cannot follow, is reported and counted as a failed
+    # baseline, never as a pass
+    failed_baselines = {(r.method, r.move) for r in rows if r.method != "optimal" and not r.feasible
+                        and (r.method == "manual" or r.outcome.startswith("arm-infeasible"))}
 
     def expected(checked: VerifiedFile) -> bool:
-        return checked.method == "manual" and checked.move in colliding_manual
+        return (checked.method, checked.move) in failed_baselines
 
     methods = [m for m in METHODS if any(r.method == m for r in rows)]
     totals = sequence_totals(rows, cell)
@@ -159,14 +180,16 @@ def _rrt(cell: Cell, options: CompareOptions) -> dict:
     return {r.move: r for r in plan_all(queries, options.jobs)}
 
 
-def _write_trajectories(cdir: Path, trajectories: dict) -> list[Path]:
-    """compare/trajectories/<method>/<move>.csv for every baseline with a trajectory (the results
-    session removes what an earlier run wrote for the others)."""
+def _write_trajectories(cdir: Path, trajectories: dict, joints: dict, joint_names: tuple[str, ...]) -> list[Path]:
+    """compare/trajectories/<method>/<move>.csv for every baseline with a trajectory, and with an arm
+    compare/joints/<method>/<move>.csv (the results session removes what an earlier run wrote for the others)."""
     written = []
     for (method, move), traj in sorted(trajectories.items()):
         if traj is not None and method != "optimal":
             f = cdir / "trajectories" / method / f"{move}.csv"
             write_atomic(f, table_csv(COLUMNS, traj.table()))
+            if (method, move) in joints:
+                write_joints(f, traj.t, joints[(method, move)][0], joint_names)
             written.append(f)
     return written
 

@@ -86,13 +86,35 @@ def _shape(cfg, role: Role, field: str) -> Shape:
     raise TypeError(cfg)
 
 
-def _arm_shapes(arm) -> tuple[Shape, ...]:
-    """The tool-point shell the arm reaches with the tool pointing down (see arm.reach)."""
-    from cobotplan.arm.reach import reach_shell
+def _arm_shapes(arm, bounds: np.ndarray) -> tuple[Shape, ...]:
+    """The tool-point shell the arm reaches with the tool pointing down, and the base's vertical axis
+    (see arm.reach)."""
+    from cobotplan.arm.reach import AXIS_KEEPOUT_M, reach_shell
 
     shell = reach_shell(arm)
+    base = arm.placements[0][:3, 3]
     return (Shape("arm keep-out", ShapeKind.SPHERE, (*shell.centre, shell.inner_m), 0.0, Role.ROBOT),
-            Shape("arm reach", ShapeKind.REACH, (*shell.centre, shell.outer_m), 0.0, Role.ROBOT))
+            Shape("arm reach", ShapeKind.REACH, (*shell.centre, shell.outer_m), 0.0, Role.ROBOT),
+            Shape("arm axis keep-out", ShapeKind.CYLINDER, (base[0], base[1], AXIS_KEEPOUT_M, bounds[2, 0] - 1.0,
+                                                             bounds[2, 1] + 1.0), 0.0, Role.ROBOT))
+
+
+def _enveloped(shape: Shape, envelope) -> Shape:
+    """The shape grown by the tool's envelope (a vertical cylinder around the tool point): the tool point
+    clear of it keeps the gripper clear of the shape (a box or cylinder grown sideways by the radius, down by
+    the height above the tool point, up by the depth below it; a sphere taken as its bounding cylinder)."""
+    r, lo, hi = envelope.radius_m, envelope.above_m, envelope.below_m
+    name = f"{shape.name} (tool envelope)"
+    if shape.kind == ShapeKind.BOX:
+        x0, y0, z0, x1, y1, z1 = shape.params
+        return Shape(name, ShapeKind.BOX, (x0 - r, y0 - r, z0 - lo, x1 + r, y1 + r, z1 + hi), shape.margin,
+                     Role.TOOL_ENVELOPE)
+    if shape.kind == ShapeKind.CYLINDER:
+        cx, cy, radius, z0, z1 = shape.params
+        return Shape(name, ShapeKind.CYLINDER, (cx, cy, radius + r, z0 - lo, z1 + hi), shape.margin, Role.TOOL_ENVELOPE)
+    cx, cy, cz, radius = shape.params
+    return Shape(name, ShapeKind.CYLINDER, (cx, cy, radius + r, cz - radius - lo, cz + radius + hi), shape.margin,
+                 Role.TOOL_ENVELOPE)
 
 
 def build_cell(cfg: CellConfig, source: str = "cell", cell_dir: Path | None = None) -> Cell:
@@ -122,16 +144,22 @@ def build_cell(cfg: CellConfig, source: str = "cell", cell_dir: Path | None = No
     if r.arm is not None:
         from cobotplan.arm.model import cached_arm
 
+        from cobotplan.arm.reach import tool_envelope
+
         arm = cached_arm(r.arm, cell_dir, f"{source}: robot.arm")
-        robot = robot + _arm_shapes(arm)
+        robot = robot + _arm_shapes(arm, np.array([cfg.bounds.x, cfg.bounds.y, cfg.bounds.z]))
+        envelope = tool_envelope(arm)
+    grown = tuple(_enveloped(o, envelope) for o in obstacles) if arm is not None else ()
     bounds = np.array([cfg.bounds.x, cfg.bounds.y, cfg.bounds.z])
     shared = cfg.limits.to_limits()
-    moves, seen = [], set()
+    moves, seen, out_of_reach = [], set(), {}
     for si, seq in enumerate(cfg.sequences):
         if seq.safety_area is not None and seq.safety_area not in areas:
             raise InputError(f"{source}: sequences.{si}.safety_area", seq.safety_area, "no safety area of that name")
         active = (areas[seq.safety_area],) if seq.safety_area else ()
-        keep = KeepOuts(tuple(obstacles) + robot + active)
+        if arm is not None:
+            active = active + tuple(_enveloped(a, envelope) for a in active)
+        keep = KeepOuts(tuple(obstacles) + grown + robot + active)
         for mi, m in enumerate(seq.moves):
             field = f"{source}: sequences.{si}.moves.{mi}"
             name = m.name or f"{seq.name}{mi + 1}-{mi + 2}"
@@ -150,22 +178,39 @@ def build_cell(cfg: CellConfig, source: str = "cell", cell_dir: Path | None = No
             labelled = [(f"{field}.start", m.start, start), (f"{field}.end", m.end, end)]
             labelled += [(f"{field}.waypoints.{k}", w, p) for k, (w, p) in enumerate(zip(m.waypoints, wps))]
             for f, label, p in labelled:
-                _check_point(f, label, p, keep, bounds)
                 if arm is not None:
-                    _check_arm_reach(f, label, p, arm)
+                    _arm_reach(f, label if isinstance(label, str) else f"{name} waypoint {f.rsplit('.', 1)[-1]}",
+                               p, arm, out_of_reach)
+            if arm is not None and m.waypoints and not out_of_reach:
+                from cobotplan.arm.checks import route_reach
+
+                short = route_reach(arm, np.vstack([start, wps, end]))
+                if short > 0:
+                    out_of_reach.setdefault(f"the manual route of {name}", (f"{field}.waypoints", short))
+            if not out_of_reach:
+                for f, label, p in labelled:
+                    _check_point(f, label, p, keep, bounds)
             limits = shared.replace(**m.limits.model_dump()) if m.limits else shared
             _check_setpoint_count(field, np.vstack([start, wps, end]), limits)
             moves.append(Move(name, seq.name, start, end, wps, limits, keep, seq.safety_area, arm))
+    if out_of_reach:   # every point and route the arm cannot reach, in one line
+        first_field = next(iter(out_of_reach.values()))[0]
+        listed = ", ".join(f"{what} by {short:.3g} m" for what, (_, short) in out_of_reach.items())
+        raise InputError(first_field, list(out_of_reach)[0], f"out of the arm's reach with the tool pointing down: "
+                                                             f"{listed}")
     return Cell(cfg, tuple(moves), tuple(obstacles), tuple(areas.values()), robot, arm=arm)
 
 
-def _check_arm_reach(field: str, label, p: np.ndarray, arm) -> None:
+def _arm_reach(field: str, label: str, p: np.ndarray, arm, out_of_reach: dict) -> None:
+    """Record the point if the arm cannot reach it with the tool pointing down (each point once)."""
     from cobotplan.arm.checks import ik_reach
 
+    name = label
+    if name in out_of_reach:
+        return
     short = ik_reach(arm, p)
     if short > 0:
-        raise InputError(field, label if isinstance(label, str) else p.tolist(),
-                         f"out of the arm's reach with the tool pointing down, by {short:.4g} m")
+        out_of_reach[name] = (field, short)
 
 
 def _check_setpoint_count(field: str, route: np.ndarray, limits: Limits) -> None:
@@ -196,7 +241,8 @@ def _check_point(field: str, label, p: np.ndarray, keep: KeepOuts, bounds: np.nd
             what = {"robot reach": "out of the robot's reach",
                     "robot keep-out": "inside the robot's keep-out",
                     "arm reach": "outside the shell the search keeps the tool in (the arm's reach, tool down)",
-                    "arm keep-out": "inside the arm's inner keep-out (tool down, too close to its base)"}.get(shape.name, f"inside {shape.role.name.lower().replace('_', ' ')} '{shape.name}' (with its margin)")
+                    "arm keep-out": "inside the arm's inner keep-out (tool down, too close to its base)",
+                    "arm axis keep-out": "too close to the arm base's vertical axis (joint 1 would spin)"}.get(shape.name, f"inside {shape.role.name.lower().replace('_', ' ')} '{shape.name}' (with its margin)")
             raise InputError(field, label if isinstance(label, str) else p.tolist(),
                              f"{what}: clearance {d:.4g} m < {shape.margin:.4g} m")
 

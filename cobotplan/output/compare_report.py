@@ -4,7 +4,7 @@ from pathlib import Path
 from cobotplan.model.cell import Cell
 from cobotplan.output import paper
 from cobotplan.output.files import write_atomic, write_json
-from cobotplan.output.report import rows_csv, rows_markdown
+from cobotplan.output.report import ARM_COLUMNS, rows_csv, rows_markdown
 from cobotplan.output.summary import CompareSummary, ReportRow
 
 COMPARE_COLUMNS = ("move", "method", "time_s", "length_m", "smoothness_deg", "min_clearance_m", "evaluations",
@@ -12,9 +12,13 @@ COMPARE_COLUMNS = ("move", "method", "time_s", "length_m", "smoothness_deg", "mi
                    "lower_bound_s", "route_estimate_s", "gap_to_bound_pct", "gap_to_estimate_pct", "outcome")
 
 
+def compare_columns(cell: Cell) -> tuple[str, ...]:
+    return COMPARE_COLUMNS[:-1] + (ARM_COLUMNS if cell.arm is not None else ()) + COMPARE_COLUMNS[-1:]
+
+
 def write_compare_reports(cdir: Path, cell: Cell, rows: list[ReportRow], summary: CompareSummary,
                           figures: bool = True) -> None:
-    write_atomic(cdir / "report.csv", rows_csv(COMPARE_COLUMNS, rows))
+    write_atomic(cdir / "report.csv", rows_csv(compare_columns(cell), rows))
     write_atomic(cdir / "table3.csv", _table3_csv(summary.table3))
     write_json(cdir / "summary.json", summary.to_json())
     write_atomic(cdir / "report.md", _markdown(cell, rows, summary, figures))
@@ -43,7 +47,7 @@ def _markdown(cell: Cell, rows: list[ReportRow], summary: CompareSummary, figure
         ours = f"{red[m]:.2f} %" if m in red else "-"
         theirs = f"{pr[m]:.2f} %" if m in pr else "-"
         lines.append(f"| {m} | {c[m]:.3f} | {ours} | {pc.get(m, float('nan')):.1f} | {theirs} |")
-    lines += [""] + rows_markdown(COMPARE_COLUMNS, rows)
+    lines += [""] + rows_markdown(compare_columns(cell), rows)
     if figures:
         moves = [m.name for m in cell.moves]
         lines += ["", "Figures per move, every method: " + ", ".join(

@@ -143,8 +143,12 @@ def trajectory_file(out: Path, move: str) -> Path:
 
 
 def joints_file(trajectory: Path) -> Path:
-    """joints/<move>.csv beside trajectories/<move>.csv."""
-    return trajectory.parent.parent / "joints" / trajectory.name
+    """joints/<move>.csv beside trajectories/<move>.csv (and joints/<method>/<move>.csv beside
+    trajectories/<method>/<move>.csv)."""
+    parts = list(Path(trajectory).parts)
+    at = len(parts) - 1 - parts[::-1].index("trajectories")
+    parts[at] = "joints"
+    return Path(*parts)
 
 
 def write_joints(trajectory: Path, t: np.ndarray, joints: np.ndarray, names: tuple[str, ...]) -> Path:

@@ -95,3 +95,39 @@ def test_unreachable_point_is_refused_naming_it_and_by_how_much(tmp_path):
     line = refused(invoke("optimize", path, "-o", tmp_path / "out"), "'Q'", "reach")
     assert " m" in line
     assert not (tmp_path / "out").exists()
+
+
+def test_check_lists_every_point_out_of_reach_and_by_how_much(tmp_path):
+    cell = copy.deepcopy(ARM_MINI)
+    cell["points"]["Q"] = [0.0, 0.85, 0.3]
+    cell["points"]["R"] = [0.95, 0.3, 0.25]
+    cell["safety_areas"] = []
+    cell["sequences"][0]["safety_area"] = None
+    path = tmp_path / "cell.yaml"
+    path.write_text(yaml.safe_dump(cell))
+    line = refused(invoke("check", path), "reach")
+    assert "Q by " in line and "R by " in line and "P by" not in line
+
+
+def test_a_manual_route_out_of_reach_is_named(tmp_path):
+    cell = copy.deepcopy(ARM_MINI)
+    # both waypoints within reach; the segment between them passes under the shoulder, where the arm cannot fold
+    cell["sequences"][0]["moves"][0]["waypoints"] = [[0.35, 0.0, 0.1], [-0.35, 0.05, 0.1]]
+    path = tmp_path / "cell.yaml"
+    path.write_text(yaml.safe_dump(cell))
+    refused(invoke("check", path), "the manual route of S1-2 by ")
+
+
+@pytest.mark.slow
+def test_compare_writes_and_verifies_the_baselines_joints(tmp_path):
+    cell = _cell(tmp_path)
+    out = tmp_path / "out"
+    assert invoke("optimize", cell, "-o", out, "--no-figures").exit_code == 0
+    res = invoke("compare", cell, "--results", out, "--rrt", "--no-figures")
+    assert res.exit_code == 0, res.output
+    for method in ("manual", "rrtstar", "rrtstar+shortcut"):
+        for move in ("S1-2", "S2-3"):
+            assert (out / "compare" / "joints" / method / f"{move}.csv").is_file()
+    header = (out / "compare" / "report.csv").read_text().splitlines()[0]
+    assert "peak_joint_speed_pct" in header
+    assert invoke("verify", out).exit_code == 0
