@@ -128,12 +128,13 @@ def _step(q, e, J, pull, damping):
 
 @njit(cache=True)
 def _pull(q, home, lower, upper, limited, gain):
-    """Toward home (continuous joints: the nearest turn of home) and away from the limits."""
+    """Toward home (continuous joints: sin of the gap, smooth through the antipode, where a wrapped gap would
+    flip the pull and jerk the joint) and away from the limits."""
     g = np.empty(q.shape[0])
     for i in range(q.shape[0]):
         d = home[i] - q[i]
         if not limited[i]:
-            d = math.atan2(math.sin(d), math.cos(d))
+            d = math.sin(d)
         g[i] = d
         if limited[i]:
             mid, half = 0.5 * (lower[i] + upper[i]), 0.5 * (upper[i] - lower[i])

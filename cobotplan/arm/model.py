@@ -36,8 +36,8 @@ IK_TOLERANCE = 1e-10
 IK_ITERATIONS_TRACK = 20
 IK_ITERATIONS_COLD = 400
 # The home pull rate [1/s]: a tenth of the way home per second, at most a tenth of each joint's speed limit.
-HOME_PULL_RATE = 0.1
-HOME_PULL_SPEED_SHARE = 0.1
+HOME_PULL_RATE = 1.0
+HOME_PULL_SPEED_SHARE = 0.3
 
 
 @dataclass(frozen=True)

@@ -20,7 +20,7 @@ SHELL_INSET_M = 0.01
 
 
 # Near the base's vertical axis joint 1 must turn fast for any sideways motion of the tool.
-AXIS_KEEPOUT_M = 0.15
+AXIS_KEEPOUT_M = 0.22
 
 
 @dataclass(frozen=True)

@@ -178,6 +178,7 @@ def build_cell(cfg: CellConfig, source: str = "cell", cell_dir: Path | None = No
             labelled = [(f"{field}.start", m.start, start), (f"{field}.end", m.end, end)]
             labelled += [(f"{field}.waypoints.{k}", w, p) for k, (w, p) in enumerate(zip(m.waypoints, wps))]
             for f, label, p in labelled:
+                _check_bounds(f, label, p, bounds)
                 if arm is not None:
                     _arm_reach(f, label if isinstance(label, str) else f"{name} waypoint {f.rsplit('.', 1)[-1]}",
                                p, arm, out_of_reach)
@@ -230,12 +231,16 @@ def _point(cfg: CellConfig, ref, field: str) -> np.ndarray:
     return np.array(ref, dtype=float)
 
 
-def _check_point(field: str, label, p: np.ndarray, keep: KeepOuts, bounds: np.ndarray) -> None:
+def _check_bounds(field: str, label, p: np.ndarray, bounds: np.ndarray) -> None:
     out = (p < bounds[:, 0] - 1e-12) | (p > bounds[:, 1] + 1e-12)
     if out.any():
         axis = "xyz"[int(np.argmax(out))]
         raise InputError(field, label if isinstance(label, str) else p.tolist(),
                          f"{axis} = {p[int(np.argmax(out))]:.4g} m is outside the search bounds")
+
+
+def _check_point(field: str, label, p: np.ndarray, keep: KeepOuts, bounds: np.ndarray) -> None:
+    _check_bounds(field, label, p, bounds)
     for shape, d in zip(keep.shapes, keep.min_distances(p[None, :])):
         if d < shape.margin - 1e-12:
             what = {"robot reach": "out of the robot's reach",
