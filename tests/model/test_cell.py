@@ -61,23 +61,27 @@ CASES = {
     "point inside obstacle": (("points", "A3"), None, "inside obstacle"),
     "point out of reach": (("points", "A3"), [0.9, 0.9, 0.5], "reach"),
     "point outside bounds": (("points", "A3"), [0.2, 0.7, -0.1], "bounds"),
-    "point in robot keep-out": (("points", "A3"), [0.05, 0.05, 0.05], "keep-out"),
+    "point in robot keep-out": (("points", "A3"), [0.05, 0.05, 0.05], "keep-out", "without the arm"),
+    "point at the arm's base": (("points", "A3"), [0.05, 0.05, 0.05], "out of the arm's reach"),
     "start equals end": (("sequences", 0, "moves", 0, "end"), "A1", "a move spans at least"),
     "unknown point": (("sequences", 0, "moves", 0, "end"), "Z9", "unknown point"),
     "non-positive limit": (("limits", "v_max"), 0.0, "v_max"),
     "unknown key": (("robot", "colour"), "red", "unknown key"),
-    "point in active safety area": (("points", "A3"), [0.2, 0.92, 0.2], "safety area"),
+    # within coworker_right's margin, yet within the arm's reach
+    "point in active safety area": (("points", "A3"), [0.1, 0.63, 0.2], "safety area"),
 }
 
 
 @pytest.mark.parametrize("case", list(CASES))
 def test_bad_cells_name_the_field(tmp_path, case):
-    path, value, needle = CASES[case]
+    path, value, needle, *without_arm = CASES[case]
     cfg = base_config()
     if value is None:   # inside the first fixture
         fx = cfg["obstacles"][4]
         value = [0.5 * (a + b) for a, b in zip(fx["min"], fx["max"])]
     cfg = mutate(path, value)
+    if without_arm:
+        del cfg["robot"]["arm"]
     f = tmp_path / "cell.yaml"
     f.write_text(yaml.safe_dump(cfg))
     out = tmp_path / "out"
