@@ -40,15 +40,16 @@ def _box_gap(lo, hi, b0, b1, b2, b3, b4, b5):
 
 @njit(cache=True)
 def _may_violate(kind, prm, margin, lo, hi):
-    """Conservative: could any point of the box [lo, hi] lie within margin of the shape?"""
+    """Conservative: could any point of the box [lo, hi] lie within margin of the shape? (<=: with a zero
+    margin, a point inside the shape's bounding box has gap 0 and must not be skipped)"""
     if kind == SPHERE:
         r = prm[3]
-        return _box_gap(lo, hi, prm[0], prm[1], prm[2], prm[0], prm[1], prm[2]) < r + margin
+        return _box_gap(lo, hi, prm[0], prm[1], prm[2], prm[0], prm[1], prm[2]) <= r + margin
     if kind == BOX:
-        return _box_gap(lo, hi, prm[0], prm[1], prm[2], prm[3], prm[4], prm[5]) < margin
+        return _box_gap(lo, hi, prm[0], prm[1], prm[2], prm[3], prm[4], prm[5]) <= margin
     if kind == CYLINDER:
         r = prm[2]
-        return _box_gap(lo, hi, prm[0] - r, prm[1] - r, prm[3], prm[0] + r, prm[1] + r, prm[4]) < margin
+        return _box_gap(lo, hi, prm[0] - r, prm[1] - r, prm[3], prm[0] + r, prm[1] + r, prm[4]) <= margin
     # REACH: the box's farthest corner from the base decides
     fx = max(abs(lo[0] - prm[0]), abs(hi[0] - prm[0]))
     fy = max(abs(lo[1] - prm[1]), abs(hi[1] - prm[1]))

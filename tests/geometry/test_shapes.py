@@ -28,3 +28,14 @@ def test_violation_is_zero_exactly_when_every_margin_is_kept():
     assert keep.violation(close) > 0.0
     assert keep.violation(np.array([[0.0, 0.0, 0.0]])) > keep.violation(close)  # deeper is worse
     assert keep.min_distances(clear)[0] == pytest.approx(0.11)  # the nearer point, 0.61 - 0.5
+
+
+@pytest.mark.parametrize("kind, params", [(ShapeKind.BOX, (0.0, 0.0, 0.0, 0.2, 0.2, 0.2)),
+                                          (ShapeKind.CYLINDER, (0.1, 0.1, 0.1, 0.0, 0.2)),
+                                          (ShapeKind.SPHERE, (0.1, 0.1, 0.1, 0.1))])
+def test_a_point_inside_a_shape_with_zero_margin_is_a_violation(kind, params):
+    """The culling test once skipped shapes with margin 0 (gap 0 < 0 is false), so an axis keep-out
+    never constrained the search or RRT*."""
+    keep = KeepOuts((Shape("s", kind, params, 0.0, Role.ROBOT),))
+    assert keep.violation(np.array([[0.1, 0.1, 0.1]])) > 0
+    assert keep.violation(np.array([[0.1, 0.1, 0.1], [0.15, 0.1, 0.1]])) > 0
