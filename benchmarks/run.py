@@ -60,6 +60,17 @@ def toppra_time(path: BSpline):
     return median_time(run, repeats=5, number=5)
 
 
+def evaluation_rates(problem: MoveProblem, iters: int, repeats: int) -> list[float]:
+    """Objective evaluations per second of whole ABC searches (seeds: the straight line and the manual route)."""
+    rates = []
+    for r in range(repeats):
+        t = time.perf_counter()
+        res = abc_minimize(problem, ABCSettings(), Termination(iters), np.random.default_rng(r),
+                           (problem.straight_seed(), problem.route_seed(problem.move.route)))
+        rates.append(res.nfev / (time.perf_counter() - t))
+    return rates
+
+
 def main(quick: bool):
     path = BSpline(CTRL)
     grid = PathGrid.for_path(path)
@@ -84,12 +95,7 @@ def main(quick: bool):
     problem = MoveProblem(move, 8, 4, cell.bounds, 50)
     iters = 2000 if quick else cell.config.optimizer.iterations  # a whole Table 1 search, as the optimiser runs it
     abc_minimize(problem, ABCSettings(), Termination(20), np.random.default_rng(1), (problem.straight_seed(),))
-    rates = []
-    for r in range(1 if quick else 3):
-        t = time.perf_counter()
-        res = abc_minimize(problem, ABCSettings(), Termination(iters), np.random.default_rng(r),
-                           (problem.straight_seed(), problem.route_seed(move.route)))
-        rates.append(res.nfev / (time.perf_counter() - t))
+    rates = evaluation_rates(problem, iters, 1 if quick else 3)
     print("cobotplan benchmarks (medians; 2-core machine, noisy)")
     print(f"  full-path profile, 8-point cubic:   {t_profile * 1e6:9.1f} us   | toppra on the same path: "
           f"{t_toppra * 1e6:9.1f} us   -> {t_toppra / t_profile:6.1f}x faster (target >= 10x)")
@@ -110,13 +116,7 @@ def main(quick: bool):
     if cell.arm is not None:
         bare = build_cell(cell.config.model_copy(update={"robot": cell.config.robot.model_copy(update={"arm": None})}))
         bare_move = next(m for m in bare.moves if m.name == "A2-3")
-        bare_problem = MoveProblem(bare_move, 8, 4, bare.bounds, 50)
-        bare_rates = []
-        for r in range(1 if quick else 3):
-            t = time.perf_counter()
-            res = abc_minimize(bare_problem, ABCSettings(), Termination(iters), np.random.default_rng(r),
-                               (bare_problem.straight_seed(), bare_problem.route_seed(bare_move.route)))
-            bare_rates.append(res.nfev / (time.perf_counter() - t))
+        bare_rates = evaluation_rates(MoveProblem(bare_move, 8, 4, bare.bounds, 50), iters, 1 if quick else 3)
         print(f"    the same cell without its arm:    {statistics.median(bare_rates):12,.0f} (the arm adds "
               f"{len(move.keepouts.shapes) - len(bare_move.keepouts.shapes)} shapes: reach, axis, tool envelopes)")
         manual = manual_trajectory(move.route, move.limits)
