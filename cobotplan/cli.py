@@ -99,13 +99,19 @@ def profile(
     shape: str = typer.Option("scurve", "--shape",
                               help="Velocity profile shape: scurve (jerk-limited), trapezoidal (no jerk limit) "
                                    "or rectangular (speed limit only); Table 3."),
+    arm_cell: Optional[Path] = typer.Option(None, "--arm",
+                                            help="A cell YAML whose robot.arm must follow the trajectory (its obstacles "
+                                                 "and safety areas keep the links out); with -o, the joints [rad] go "
+                                                 "to <output>.joints.csv."),
 ):
     """Profile one path: the fastest jerk-limited motion along it. A trajectory is written only if it
-    passes the setpoint checks; the motion stops at the path's cusps."""
+    passes the setpoint checks (and, with --arm, the arm's joint-space checks); the motion stops at the
+    path's cusps."""
     try:
         from cobotplan.output.files import check_output, table_csv, write_atomic
         from cobotplan.profile.setpoints import COLUMNS
-        from cobotplan.jobs.profile import path_from_csv, run_profile, summary
+        from cobotplan.jobs.profile import arm_for, follow_arm, path_from_csv, run_profile, summary, write_joints_table
+        from cobotplan.output.report import arm_figures
 
         from cobotplan.profile.shapes import ProfileShape
 
@@ -113,18 +119,28 @@ def profile(
             chosen = ProfileShape(shape)
         except ValueError:
             raise InputError("--shape", shape, "must be rectangular, trapezoidal or scurve") from None
-        inputs = tuple(p for p in (path_csv, limits_file) if p is not None)
-        for target in (output, plot):
+        inputs = tuple(p for p in (path_csv, limits_file, arm_cell) if p is not None)
+        joints_out = output.with_name(output.stem + ".joints.csv") if output and arm_cell else None
+        for target in (output, plot, joints_out):
             if target is not None:
                 check_output(target, inputs)
         limits = _limits(limits_file, v_max=v_max, a_max=a_max, j_max=j_max, chord_error=chord_error, dt=dt)
+        arm_of = arm_for(arm_cell) if arm_cell else None
         run = run_profile(path_from_csv(path_csv, through), limits, chosen)
         data = summary(run)
         if output and not run.verification.ok:
             raise InputError("-o", str(output), "the profiler could not make a trajectory that passes the checks "
                                                 f"({'; '.join(run.verification.failures())}): nothing written")
+        motion = follow_arm(arm_of, run.trajectory) if arm_of else None
+        if motion is not None:
+            data["arm"] = arm_figures(motion.report)
+            if output and not motion.report.ok:
+                raise InputError("--arm", str(arm_cell), f"the arm cannot follow the trajectory "
+                                                         f"({motion.report.first_failure}): nothing written")
         if output:
             write_atomic(output, table_csv(COLUMNS, run.trajectory.table()), inputs)
+            if motion is not None:
+                write_joints_table(joints_out, run.trajectory, motion, arm_of.arm.joint_names, inputs)
         if plot:
             from cobotplan.output.figures import plot_kinematics
 
@@ -137,7 +153,8 @@ def profile(
         from cobotplan.output.console import profile_summary
 
         profile_summary(data)
-    raise typer.Exit(EXIT_OK if run.verification.ok else EXIT_FAILED)
+    arm_ok = motion is None or motion.report.ok
+    raise typer.Exit(EXIT_OK if run.verification.ok and arm_ok else EXIT_FAILED)
 
 
 class Backend(str, Enum):

@@ -75,6 +75,30 @@ def run_profile(path: BSpline, limits: Limits, shape: ProfileShape = ProfileShap
     return ProfileRun(path, tuple(profiles), traj, report, shape, stops_s)
 
 
+def arm_for(cell_yaml: Path):
+    """The cell `profile --arm` takes its arm from (its obstacles and safety areas are the links' keep-outs)."""
+    from cobotplan.model.cell import load_cell
+
+    cell = load_cell(cell_yaml)
+    if cell.arm is None:
+        raise InputError("--arm", str(cell_yaml), "the cell has no robot.arm")
+    return cell
+
+
+def follow_arm(cell, traj: Trajectory):
+    """IK and every joint-space check at every setpoint (links against every obstacle and safety area)."""
+    from cobotplan.arm.checks import follow
+
+    return follow(cell.arm, traj.t, traj.xyz, cell.obstacles + cell.safety_areas)
+
+
+def write_joints_table(path: Path, traj: Trajectory, motion, names: tuple[str, ...], inputs) -> None:
+    """t and the joints [rad] on the trajectory's time grid."""
+    from cobotplan.output.files import table_csv, write_atomic
+
+    write_atomic(path, table_csv(("t",) + tuple(names), np.column_stack([traj.t, motion.joints])), inputs)
+
+
 def summary(run: ProfileRun) -> dict:
     traj = run.trajectory
     if not run.profiles:

@@ -131,3 +131,47 @@ def test_compare_writes_and_verifies_the_baselines_joints(tmp_path):
     header = (out / "compare" / "report.csv").read_text().splitlines()[0]
     assert "peak_joint_speed_pct" in header
     assert invoke("verify", out).exit_code == 0
+
+
+def test_profile_with_an_arm_writes_the_joints_beside_and_refuses_what_the_arm_cannot_follow(tmp_path):
+    cell = _cell(tmp_path)
+    path = tmp_path / "path.csv"
+    path.write_text("x,y,z\n0.5,0.0,0.3\n0.35,0.2,0.35\n0.2,0.4,0.3\n0.0,0.5,0.3\n")
+    out = tmp_path / "prof.csv"
+    res = invoke("profile", path, "--arm", cell, "-o", out)
+    assert res.exit_code == 0, res.output
+    arm = gen3()
+    joints = read_table(tmp_path / "prof.joints.csv", ("t",) + arm.joint_names)
+    traj = read_table(out, ("t", "x", "y", "z"))
+    assert np.array_equal(joints["t"], traj["t"])
+    q = np.column_stack([joints[n] for n in arm.joint_names])
+    k = len(q) // 2
+    assert np.linalg.norm(pinocchio_tool_pose(q[k])[:3, 3] - [traj["x"][k], traj["y"][k], traj["z"][k]]) < 1e-8
+    # over the base's axis, tool down: the arm cannot follow, nothing is written
+    over = tmp_path / "over.csv"
+    over.write_text("x,y,z\n0.3,0.02,0.45\n0.1,0.02,0.45\n-0.1,0.02,0.45\n-0.3,0.02,0.45\n")
+    res = invoke("profile", over, "--arm", cell, "-o", tmp_path / "over_out.csv")
+    refused(res, "--arm", "the arm cannot follow")
+    assert not (tmp_path / "over_out.csv").exists() and not (tmp_path / "over_out.joints.csv").exists()
+
+
+def test_a_move_no_joint_feasible_path_can_do_exits_1_naming_setpoint_joint_and_limit(tmp_path):
+    """A manipulability threshold no pose of the move reaches: the tool's routes verify, the arm's never."""
+    cell = _cell(tmp_path, min_manipulability=0.5)
+    res = invoke("optimize", cell, "-o", tmp_path / "out", "--no-figures", "--json")
+    assert res.exit_code == 1, res.output
+    summary = json.loads((tmp_path / "out" / "summary.json").read_text())
+    outcome = summary["moves"]["S1-2"]["outcome"]
+    assert outcome.startswith("arm-infeasible") and "setpoint 0 " in outcome and "manipulability" in outcome
+    assert not (tmp_path / "out" / "trajectories" / "S1-2.csv").exists()
+
+
+@pytest.mark.slow
+def test_the_paper_cell_is_joint_feasible_on_every_move(tmp_path):
+    res = invoke("optimize", "configs/paper_cell.yaml", "-o", tmp_path / "out", "--iterations", "1500", "--no-figures")
+    assert res.exit_code == 0, res.output
+    summary = json.loads((tmp_path / "out" / "summary.json").read_text())
+    assert len(summary["moves"]) == 12
+    for name, move in summary["moves"].items():
+        assert move["feasible"] and move["verified"] and move["arm"]["ok"], (name, move["outcome"])
+    assert invoke("verify", tmp_path / "out").exit_code == 0
