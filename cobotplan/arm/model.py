@@ -203,7 +203,8 @@ def load_arm(cfg: ArmConfig, cell_dir: Path | None, field_name: str = "robot.arm
         if not urdf.is_file():
             raise InputError(f"{field_name}.urdf", cfg.urdf,
                              f"neither a shipped model ({', '.join(sorted(SHIPPED))}) nor a URDF file")
-        package_dirs = [str(urdf.parent), str(urdf.parent.parent)]
+        # package:// meshes: any ancestor of the URDF may be the directory holding the package
+        package_dirs = [str(d) for d in urdf.resolve().parents][:8]
     urdf = urdf.resolve()
     try:
         full, collision = pin.buildModelsFromUrdf(str(urdf), package_dirs=package_dirs,

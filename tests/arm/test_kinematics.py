@@ -52,3 +52,19 @@ def test_tracking_stays_on_one_branch(rng):
     assert np.abs(np.diff(joints, axis=0)).max() < 0.01
     poses = np.array([pinocchio_tool_pose(q)[:3, 3] for q in joints[::100]])
     assert np.max(np.linalg.norm(poses - line[::100], axis=1)) < 1e-8
+
+
+def test_a_urdf_given_by_path_loads_with_its_package_meshes():
+    """Another arm by path (the UR5 of the same package, its meshes named package://...): FK meets IK."""
+    from cobotplan.arm.model import load_arm, models_dir
+    from cobotplan.config.arm_schema import ArmConfig
+
+    urdf = models_dir() / "ur_robot_model" / "ur5_gripper.urdf"
+    arm = load_arm(ArmConfig(urdf=str(urdf), tool_frame="tool0", joint_acceleration_limit=3.0,
+                             home=[0.0, -1.57, 1.57, -1.57, -1.57, 0.0]), None)
+    assert arm.dof == 6 and arm.links
+    target = np.array([0.4, 0.1, 0.3])
+    q, residual = arm.solve(target)
+    assert residual < 1e-9
+    pose = arm.tool_pose(q)
+    assert np.linalg.norm(pose[:3, 3] - target) < 1e-9 and -pose[2, 2] > 1 - 1e-12
