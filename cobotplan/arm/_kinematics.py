@@ -3,7 +3,8 @@ Jacobian and a damped least-squares IK that tracks setpoints from a warm start.
 
 The chain: joint i's frame is parent @ placements[i] @ Rot(axes[i], q[i]); the tool point frame is
 the last joint's frame @ tool. The tool task holds the tool point on the target and the tool's z axis
-pointing down; with a fixed yaw it also holds the tool's x axis at that yaw about the vertical.
+pointing down; with a yaw range narrower than a turn it also holds the tool's x axis within yaw +- yaw_half
+about the vertical (a fixed yaw: yaw_half 0).
 """
 import math
 
@@ -71,8 +72,9 @@ def tool_pose(q, placements, axes, tool):
 
 
 @njit(cache=True)
-def _task(q, placements, axes, tool, target, yaw, fixed_yaw):
-    """Error e and Jacobian J of the tool task (rows: position 3, axis tilt 2, yaw 1 if fixed)."""
+def _task(q, placements, axes, tool, target, yaw, fixed_yaw, yaw_half=0.0):
+    """Error e and Jacobian J of the tool task (rows: position 3, axis tilt 2, and yaw when it is held: the
+    error is how far the yaw is outside yaw +- yaw_half)."""
     n = q.shape[0]
     F = joint_frames(q, placements, axes, tool)
     p = F[n, :3, 3]
@@ -102,8 +104,8 @@ def _task(q, placements, axes, tool, target, yaw, fixed_yaw):
     if fixed_yaw:
         xt = F[n, :3, 0]
         current = math.atan2(xt[1], xt[0])
-        d = yaw - current
-        e[5] = math.atan2(math.sin(d), math.cos(d))
+        off = math.atan2(math.sin(current - yaw), math.cos(current - yaw))
+        e[5] = min(max(off, -yaw_half), yaw_half) - off
     return e, J, F
 
 
@@ -145,12 +147,12 @@ def _pull(q, home, lower, upper, limited, gain):
 
 @njit(cache=True)
 def solve(q0, target, yaw, fixed_yaw, placements, axes, tool, home, lower, upper, limited,
-          pull_gain, max_pull, tolerance, max_iterations):
+          pull_gain, max_pull, tolerance, max_iterations, yaw_half=0.0):
     """IK from q0. Returns (q, residual norm, manipulability at q)."""
     q = q0.copy()
     residual = math.inf
     for it in range(max_iterations):
-        e, J, F = _task(q, placements, axes, tool, target, yaw, fixed_yaw)
+        e, J, F = _task(q, placements, axes, tool, target, yaw, fixed_yaw, yaw_half)
         residual = math.sqrt(np.sum(e * e))
         if residual < tolerance and it > 0:
             return q, residual, manipulability(J)
@@ -169,13 +171,13 @@ def solve(q0, target, yaw, fixed_yaw, placements, axes, tool, home, lower, upper
         for i in range(q.shape[0]):   # a limited joint never leaves its range
             if limited[i]:
                 q[i] = min(max(q[i], lower[i]), upper[i])
-    e, J, F = _task(q, placements, axes, tool, target, yaw, fixed_yaw)
+    e, J, F = _task(q, placements, axes, tool, target, yaw, fixed_yaw, yaw_half)
     return q, math.sqrt(np.sum(e * e)), manipulability(J)
 
 
 @njit(cache=True)
 def track(q_start, targets, yaws, fixed_yaw, placements, axes, tool, home, lower, upper, limited,
-          pull_gain, max_pull, tolerance, max_iterations):
+          pull_gain, max_pull, tolerance, max_iterations, yaw_half=0.0):
     """IK at every target, each warm-started from the previous solution (one continuous branch).
 
     Returns joints (n, dof), residuals (n,) and manipulability (n,)."""
@@ -186,7 +188,7 @@ def track(q_start, targets, yaws, fixed_yaw, placements, axes, tool, home, lower
     q = q_start.copy()
     for k in range(n):
         q, r, m = solve(q, targets[k], yaws[k], fixed_yaw, placements, axes, tool, home, lower, upper, limited,
-                        pull_gain, max_pull, tolerance, max_iterations)
+                        pull_gain, max_pull, tolerance, max_iterations, yaw_half)
         joints[k] = q
         residuals[k] = r
         manip[k] = m

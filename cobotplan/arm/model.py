@@ -78,7 +78,16 @@ class Arm:
 
     @property
     def fixed_yaw(self) -> bool:
-        return self.yaw_range[0] == self.yaw_range[1]
+        """The IK holds the yaw (a fixed angle, or a range narrower than a turn)."""
+        return self.yaw_range[1] - self.yaw_range[0] < 2 * math.pi - 1e-9
+
+    @property
+    def yaw_mid(self) -> float:
+        return 0.5 * (self.yaw_range[0] + self.yaw_range[1])
+
+    @property
+    def yaw_half(self) -> float:
+        return 0.5 * (self.yaw_range[1] - self.yaw_range[0])
 
     def summary(self) -> dict:
         """The `arm` block of summary.json."""
@@ -122,7 +131,8 @@ class Arm:
         for start in starts:
             q, residual, _ = self._kernels.solve(
                 start, target, self._yaw(yaw), self.fixed_yaw, self.placements, self.axes, self.tool,
-                self.home, self.lower, self.upper, self.limited, 1.0, 0.2, IK_TOLERANCE, iterations)
+                self.home, self.lower, self.upper, self.limited, 1.0, 0.2, IK_TOLERANCE, iterations,
+                0.0 if yaw is not None else self.yaw_half)
             if best is None or residual < best[1]:
                 best = (q, float(residual))
             if residual < IK_TOLERANCE:
@@ -136,12 +146,12 @@ class Arm:
         max_pull = float(np.min(self.speed_limit)) * HOME_PULL_SPEED_SHARE * dt
         return self._kernels.track(np.asarray(q_start, float), targets, yaws, self.fixed_yaw, self.placements,
                                    self.axes, self.tool, self.home, self.lower, self.upper, self.limited,
-                                   HOME_PULL_RATE * dt, max_pull, IK_TOLERANCE, IK_ITERATIONS_TRACK)
+                                   HOME_PULL_RATE * dt, max_pull, IK_TOLERANCE, IK_ITERATIONS_TRACK, self.yaw_half)
 
     def _yaw(self, yaw: float | None) -> float:
         if yaw is not None:
             return float(yaw)
-        return float(self.yaw_range[0]) if self.fixed_yaw else 0.0
+        return self.yaw_mid if self.fixed_yaw else 0.0
 
     def tool_yaw(self, x_axes: np.ndarray) -> np.ndarray:
         return np.arctan2(x_axes[:, 1], x_axes[:, 0])

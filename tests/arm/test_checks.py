@@ -1,5 +1,6 @@
 """The joint-space checks catch what the tool-point checks cannot see."""
 import numpy as np
+import pytest
 
 from arm.common import gen3
 from cobotplan.arm.checks import check_joints, follow
@@ -65,3 +66,18 @@ def test_joint_speed_beyond_the_limit_is_caught():
     report = check_joints(arm, fast, motion.joints, line, ())
     assert not report.ok
     assert "speed / limit" in " ".join(report.failures())
+
+
+@pytest.mark.parametrize("yaw", [0.5, (0.2, 0.3)])
+def test_a_fixed_yaw_or_a_yaw_range_is_held_along_the_path(yaw):
+    from cobotplan.arm.model import cached_arm
+    from cobotplan.config.arm_schema import ArmConfig
+
+    arm = cached_arm(ArmConfig(urdf="kinova_gen3", tool_yaw_rad=yaw), None)
+    line = np.linspace([0.5, -0.2, 0.25], [0.2, 0.45, 0.3], 4000)
+    motion = follow(arm, _timed(line), line, ())
+    assert motion.report.ok, motion.report.failures()
+    _, _, x_axes = arm.tool_points(motion.joints)
+    yaws = arm.tool_yaw(x_axes)
+    lo, hi = (yaw, yaw) if isinstance(yaw, float) else yaw
+    assert yaws.min() >= lo - 1e-8 and yaws.max() <= hi + 1e-8
