@@ -179,15 +179,8 @@ def build_cell(cfg: CellConfig, source: str = "cell", cell_dir: Path | None = No
             labelled += [(f"{field}.waypoints.{k}", w, p) for k, (w, p) in enumerate(zip(m.waypoints, wps))]
             for f, label, p in labelled:
                 _check_bounds(f, label, p, bounds)
-                if arm is not None:
-                    _arm_reach(f, label if isinstance(label, str) else f"{name} waypoint {f.rsplit('.', 1)[-1]}",
-                               p, arm, out_of_reach)
-            if arm is not None and m.waypoints and not out_of_reach:
-                from cobotplan.arm.checks import route_reach
-
-                short = route_reach(arm, np.vstack([start, wps, end]))
-                if short > 0:
-                    out_of_reach.setdefault(f"the manual route of {name}", (f"{field}.waypoints", short))
+            if arm is not None:
+                _record_out_of_reach(arm, name, labelled, np.vstack([start, wps, end]), field, out_of_reach)
             if not out_of_reach:
                 for f, label, p in labelled:
                     _check_point(f, label, p, keep, bounds)
@@ -202,16 +195,21 @@ def build_cell(cfg: CellConfig, source: str = "cell", cell_dir: Path | None = No
     return Cell(cfg, tuple(moves), tuple(obstacles), tuple(areas.values()), robot, arm=arm)
 
 
-def _arm_reach(field: str, label: str, p: np.ndarray, arm, out_of_reach: dict) -> None:
-    """Record the point if the arm cannot reach it with the tool pointing down (each point once)."""
-    from cobotplan.arm.checks import ik_reach
+def _record_out_of_reach(arm, move: str, labelled, route: np.ndarray, field: str, out_of_reach: dict) -> None:
+    """Record the move's points (each point once over the cell) and its manual route if the arm cannot reach
+    them with the tool pointing down, and by how much; the route only when its own points are reachable."""
+    from cobotplan.arm.checks import ik_reach, route_reach
 
-    name = label
-    if name in out_of_reach:
-        return
-    short = ik_reach(arm, p)
-    if short > 0:
-        out_of_reach[name] = (field, short)
+    names = [label if isinstance(label, str) else f"{move} waypoint {f.rsplit('.', 1)[-1]}" for f, label, _ in labelled]
+    for name, (f, _, p) in zip(names, labelled):
+        if name not in out_of_reach:
+            short = ik_reach(arm, p)
+            if short > 0:
+                out_of_reach[name] = (f, short)
+    if route.shape[0] > 2 and not any(name in out_of_reach for name in names):
+        short = route_reach(arm, route)
+        if short > 0:
+            out_of_reach[f"the manual route of {move}"] = (f"{field}.waypoints", short)
 
 
 def _check_setpoint_count(field: str, route: np.ndarray, limits: Limits) -> None:
