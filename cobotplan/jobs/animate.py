@@ -1,8 +1,9 @@
 """`cobotplan animate`: a results directory as one scene of the whole cycle (the page is output/cycle_page.py).
 
 The scene is plain data: the cell's shapes as triangle meshes, its named points, and per method the
-moves' setpoints decimated to what the eye needs (about 50 Hz), each sample with its speed and the
-tool's nearest clearance and the shape it belongs to. Values are rounded, so the page is the same bytes
+moves' setpoints decimated to what the eye needs (about 50 Hz), each sample with its speed, the
+tool's nearest clearance and the shape it belongs to, and with an arm its skeleton (base, joint
+origins, tool point) from the joints file. Values are rounded, so the page is the same bytes
 for the same results.
 """
 from pathlib import Path
@@ -20,6 +21,23 @@ METHODS = ("optimal", "manual", "rrtstar", "rrtstar+shortcut")
 
 def _clean(values, digits: int) -> list:
     return [float(f"{float(v):.{digits}g}") for v in np.asarray(values)]
+
+
+def _arm_skeleton(cell, traj_file: Path, idx: np.ndarray) -> dict:
+    """With an arm and its joints file: per sample, the base, every joint origin and the tool point (x, y, z
+    lists), for the page's arm skeleton; else nothing."""
+    from cobotplan.output.report import joints_file
+
+    joints_path = joints_file(traj_file)
+    if cell.arm is None or not joints_path.is_file():
+        return {}
+    names = tuple(n.lower() for n in cell.arm.joint_names)
+    table = read_table(joints_path, ("t",) + names)
+    q = np.column_stack([table[n] for n in names])[idx]
+    points = cell.arm.frames(q)[:, :, :3, 3]
+    base = np.broadcast_to(np.asarray(cell.arm.base_xyz, float), (len(q), 1, 3))
+    chain = np.concatenate([base, points], axis=1)
+    return {f"arm_{axis}": [_clean(row, 5) for row in chain[:, :, k]] for k, axis in enumerate("xyz")}
 
 
 def _trajectory_file(results: Path, method: str, move: str) -> Path:
@@ -80,7 +98,8 @@ def load_scene(results: Path, methods: tuple[str, ...] = ("optimal",)) -> CycleS
             moves.append({"move": move.name, "sequence": move.sequence, "safety_area": move.safety_area,
                           "t": _clean(t["t"][idx], 7), "x": _clean(xyz[:, 0], 6), "y": _clean(xyz[:, 1], 6),
                           "z": _clean(xyz[:, 2], 6), "v": _clean(t["v"][idx], 5), "clear": clear,
-                          "nearest": nearest})
+                          "nearest": nearest,
+                          **(_arm_skeleton(cell, f, idx) if method == methods[0] else {})})  # the one that moves
         if moves:
             data["methods"][method] = moves
     if not data["methods"]:

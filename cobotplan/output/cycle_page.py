@@ -53,6 +53,10 @@ Object.entries(S.methods).forEach(([method, ms], n) => {
 const tool = traces.length;
 traces.push({type: 'scatter3d', mode: 'markers', x: [moves[0].x[0]], y: [moves[0].y[0]], z: [moves[0].z[0]],
   marker: {size: 7, color: '#ef476f', line: {color: '#000', width: 1}}, name: 'tool', showlegend: false});
+const arm = moves[0].arm_x ? traces.length : -1;   // the arm's skeleton: base, joint origins, tool point
+if (arm >= 0) traces.push({type: 'scatter3d', mode: 'lines+markers', x: moves[0].arm_x[0], y: moves[0].arm_y[0],
+  z: moves[0].arm_z[0], line: {width: 10, color: '#118ab2'}, marker: {size: 4, color: '#073b4c'}, name: 'arm',
+  hoverinfo: 'skip', showlegend: false});
 const VIEWS = {iso: {eye: {x: 1.5, y: -1.5, z: 1.1}}, top: {eye: {x: 0, y: 0, z: 2.4}, up: {x: 0, y: 1, z: 0}},
   front: {eye: {x: 0, y: -2.4, z: 0.3}}};
 const layout = {margin: {l: 0, r: 0, t: 0, b: 0}, paper_bgcolor: '#fff',
@@ -83,6 +87,7 @@ function show(tc) {
   now = Math.min(Math.max(tc, 0), cycle);
   const [k, i] = locate(now), m = moves[k];
   Plotly.restyle('view', {x: [[m.x[i]]], y: [[m.y[i]]], z: [[m.z[i]]]}, [tool]);
+  if (arm >= 0 && m.arm_x) Plotly.restyle('view', {x: [m.arm_x[i]], y: [m.arm_y[i]], z: [m.arm_z[i]]}, [arm]);
   if (m.safety_area !== area) {
     Object.entries(areaTrace).forEach(([name, idx]) => Plotly.restyle('view', {opacity: name === m.safety_area ? 0.35 : 0.06}, [idx]));
     area = m.safety_area;

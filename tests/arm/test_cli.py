@@ -175,3 +175,18 @@ def test_the_paper_cell_is_joint_feasible_on_every_move(tmp_path):
     for name, move in summary["moves"].items():
         assert move["feasible"] and move["verified"] and move["arm"]["ok"], (name, move["outcome"])
     assert invoke("verify", tmp_path / "out").exit_code == 0
+
+
+def test_the_cycle_page_carries_the_arm_skeleton(optimised, tmp_path):
+    from cobotplan.jobs.animate import load_scene
+
+    scene = load_scene(optimised).data
+    for m in scene["methods"]["optimal"]:
+        arm_x, arm_y, arm_z = (np.array(m[f"arm_{a}"]) for a in "xyz")
+        assert arm_x.shape == (len(m["t"]), 9)      # the base, 7 joints, the tool point
+        assert np.allclose(arm_x[:, 0], 0.0) and np.allclose(arm_z[:, 0], 0.0)
+        tool = np.column_stack([arm_x[:, -1], arm_y[:, -1], arm_z[:, -1]])
+        assert np.max(np.abs(tool - np.column_stack([m["x"], m["y"], m["z"]]))) < 1e-4
+    page = tmp_path / "page.html"
+    assert invoke("animate", optimised, "-o", page).exit_code == 0
+    assert "arm_x" in page.read_text()
