@@ -110,8 +110,8 @@ def profile(
     try:
         from cobotplan.output.files import check_output, table_csv, write_atomic
         from cobotplan.profile.setpoints import COLUMNS
-        from cobotplan.jobs.profile import arm_for, follow_arm, path_from_csv, run_profile, summary, write_joints_table
-        from cobotplan.output.report import arm_figures
+        from cobotplan.jobs.profile import arm_for, follow_arm, path_from_csv, run_profile, summary
+        from cobotplan.output.report import arm_figures, write_joints_table
 
         from cobotplan.profile.shapes import ProfileShape
 
@@ -125,13 +125,13 @@ def profile(
             if target is not None:
                 check_output(target, inputs)
         limits = _limits(limits_file, v_max=v_max, a_max=a_max, j_max=j_max, chord_error=chord_error, dt=dt)
-        arm_of = arm_for(arm_cell) if arm_cell else None
+        cell_with_arm = arm_for(arm_cell) if arm_cell else None
         run = run_profile(path_from_csv(path_csv, through), limits, chosen)
         data = summary(run)
         if output and not run.verification.ok:
             raise InputError("-o", str(output), "the profiler could not make a trajectory that passes the checks "
                                                 f"({'; '.join(run.verification.failures())}): nothing written")
-        motion = follow_arm(arm_of, run.trajectory) if arm_of else None
+        motion = follow_arm(cell_with_arm, run.trajectory) if cell_with_arm else None
         if motion is not None:
             data["arm"] = arm_figures(motion.report)
             if output and not motion.report.ok:
@@ -140,7 +140,7 @@ def profile(
         if output:
             write_atomic(output, table_csv(COLUMNS, run.trajectory.table()), inputs)
             if motion is not None:
-                write_joints_table(joints_out, run.trajectory, motion, arm_of.arm.joint_names, inputs)
+                write_joints_table(joints_out, run.trajectory.t, motion.joints, cell_with_arm.arm.joint_names, inputs)
         if plot:
             from cobotplan.output.figures import plot_kinematics
 

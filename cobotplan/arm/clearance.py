@@ -11,7 +11,7 @@ from functools import lru_cache
 import numpy as np
 
 from cobotplan.arm.model import Arm
-from cobotplan.geometry.shapes import Role, Shape, ShapeKind
+from cobotplan.geometry.shapes import KeepOuts, Role, Shape, ShapeKind
 
 # A bounding-sphere bound this much above the margin is taken as it is, without the exact distance.
 EXACT_WITHIN_M = 0.05
@@ -47,12 +47,19 @@ def _coal_shape(kind: ShapeKind, params: tuple[float, ...]):
     raise ValueError(kind)
 
 
-@lru_cache(maxsize=8)
-def _hulls(arm_key: str, vertices: tuple):
-    import coal
-    import pinocchio  # noqa: F401 - registers the std::vector<Vec3> converter convexHull takes
+_HULLS: dict[tuple[str, str], list] = {}
 
-    return [coal.Convex.convexHull([np.asarray(p) for p in v], False, "") for v in vertices]
+
+def _hulls(arm: Arm) -> list:
+    """coal's convex hull of every link, built once per arm and process (the links follow from the URDF and
+    the tool frame's chain)."""
+    key = (arm.urdf_sha256, arm.tool_frame)
+    if key not in _HULLS:
+        import coal
+        import pinocchio  # noqa: F401 - registers the std::vector<Vec3> converter convexHull takes
+
+        _HULLS[key] = [coal.Convex.convexHull(list(link.vertices), False, "") for link in arm.links]
+    return _HULLS[key]
 
 
 def _reach_from_joints(arm: Arm) -> np.ndarray:
@@ -76,7 +83,8 @@ def link_clearance(arm: Arm, joints: np.ndarray, shapes: tuple[Shape, ...]) -> L
     if not shapes or not arm.links or len(joints) == 0:
         return LinkClearance(np.inf, "", "", -1, 0, 0)
     joints = np.ascontiguousarray(joints, float)
-    hulls = _hulls(arm.urdf_sha256, tuple(tuple(map(tuple, link.vertices)) for link in arm.links))
+    hulls = _hulls(arm)
+    keep = KeepOuts(shapes)
     coal_shapes = [_coal_shape(s.kind, s.params) for s in shapes]
     identity = np.eye(3)
     shape_tf = [coal.Transform3s(identity, centre) for _, centre in coal_shapes]
@@ -108,8 +116,8 @@ def link_clearance(arm: Arm, joints: np.ndarray, shapes: tuple[Shape, ...]) -> L
             centre = F[link.joint][:3, 3]
             clearance = np.inf
             where = ""
-            for s, (shape, _), tf, margin in zip(shapes, coal_shapes, shape_tf, margins):
-                bound = float(s.signed_distance(centre[None, :])[0]) - link.radius - margin
+            bounds = keep.min_distances(centre[None, :]) - link.radius - margins
+            for s, (shape, _), tf, margin, bound in zip(shapes, coal_shapes, shape_tf, margins, bounds):
                 if bound > EXACT_WITHIN_M:
                     c = bound
                 else:
@@ -127,11 +135,11 @@ def link_clearance(arm: Arm, joints: np.ndarray, shapes: tuple[Shape, ...]) -> L
                     best = (clearance, link.name, where, a)
                 a += 1
                 continue
+            if clearance < loose[0]:
+                loose = (clearance, link.name, where, a)
             # the first setpoint the link may have moved `clearance` by
             limit = motion[a, k] + clearance
             a = max(a + 1, int(np.searchsorted(motion[:, k], limit, side="right")))
-            if clearance < loose[0]:
-                loose = (clearance, link.name, where, a)
     if best[3] < 0:   # nothing came near: the bounds are the figures
         best = loose
     return LinkClearance(float(best[0]), best[1], best[2], int(best[3]), len(violations), exact)

@@ -59,12 +59,11 @@ def _feasible(arm: Arm, q: np.ndarray, residual: float) -> bool:
         return False
     if np.any(q[arm.limited] < arm.lower[arm.limited] + 1e-6) or np.any(q[arm.limited] > arm.upper[arm.limited] - 1e-6):
         return False
-    joints = q[None, :]
-    frames = arm.frames(joints)
     from cobotplan.arm import _kinematics
 
-    e, J, _ = _kinematics._task(q, arm.placements, arm.axes, arm.tool, frames[0, -1, :3, 3], 0.0, False)
-    return _kinematics.manipulability(J) >= arm.min_manipulability
+    # the position and tilt task (the shell is for any yaw)
+    return _kinematics.manipulabilities(q[None, :], arm.placements, arm.axes, arm.tool, False)[0] >= \
+        arm.min_manipulability
 
 
 def _centre(arm: Arm) -> np.ndarray:

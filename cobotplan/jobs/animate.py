@@ -26,14 +26,12 @@ def _clean(values, digits: int) -> list:
 def _arm_skeleton(cell, traj_file: Path, idx: np.ndarray) -> dict:
     """With an arm and its joints file: per sample, the base, every joint origin and the tool point (x, y, z
     lists), for the page's arm skeleton; else nothing."""
-    from cobotplan.output.report import joints_file
+    from cobotplan.output.report import joints_file, read_joints
 
     joints_path = joints_file(traj_file)
     if cell.arm is None or not joints_path.is_file():
         return {}
-    names = tuple(n.lower() for n in cell.arm.joint_names)
-    table = read_table(joints_path, ("t",) + names)
-    q = np.column_stack([table[n] for n in names])[idx]
+    q = read_joints(joints_path, cell.arm.joint_names)[1][idx]
     points = cell.arm.frames(q)[:, :, :3, 3]
     base = np.broadcast_to(np.asarray(cell.arm.base_xyz, float), (len(q), 1, 3))
     chain = np.concatenate([base, points], axis=1)

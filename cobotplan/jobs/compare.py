@@ -105,7 +105,7 @@ def _compare(cell: Cell, out: Path, runner, options: CompareOptions, view) -> Co
                                               waypoints=moves[p.move].route), p), p.manual_arm_report))
         trajectories[("manual", p.move)] = p.manual
         if p.manual_joints is not None:
-            joints[("manual", p.move)] = (p.manual_joints, p.manual_arm_report)
+            joints[("manual", p.move)] = p.manual_joints
             _arm_verdict(rows[-1], p.manual_arm_report)
     plans = {p.move: p for p in run.plans}
     for m in cell.moves:
@@ -121,7 +121,7 @@ def _compare(cell: Cell, out: Path, runner, options: CompareOptions, view) -> Co
             trajectories[(method, m.name)] = b.trajectory
             if cell.arm is not None and b.trajectory is not None:
                 motion = follow_move(m, b.trajectory)
-                joints[(method, m.name)] = (motion.joints, motion.report)
+                joints[(method, m.name)] = motion.joints
                 with_arm(rows[-1], motion.report)
                 _arm_verdict(rows[-1], motion.report)
     cdir = out / COMPARE_DIR
@@ -189,7 +189,7 @@ def _write_trajectories(cdir: Path, trajectories: dict, joints: dict, joint_name
             f = cdir / "trajectories" / method / f"{move}.csv"
             write_atomic(f, table_csv(COLUMNS, traj.table()))
             if (method, move) in joints:
-                write_joints(f, traj.t, joints[(method, move)][0], joint_names)
+                write_joints(f, traj.t, joints[(method, move)], joint_names)
             written.append(f)
     return written
 

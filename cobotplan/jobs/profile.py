@@ -92,13 +92,6 @@ def follow_arm(cell, traj: Trajectory):
     return follow(cell.arm, traj.t, traj.xyz, cell.obstacles + cell.safety_areas)
 
 
-def write_joints_table(path: Path, traj: Trajectory, motion, names: tuple[str, ...], inputs) -> None:
-    """t and the joints [rad] on the trajectory's time grid."""
-    from cobotplan.output.files import table_csv, write_atomic
-
-    write_atomic(path, table_csv(("t",) + tuple(names), np.column_stack([traj.t, motion.joints])), inputs)
-
-
 def summary(run: ProfileRun) -> dict:
     traj = run.trajectory
     if not run.profiles:

@@ -92,16 +92,14 @@ def verify_joints(trajectory: Path, t: np.ndarray, xyz: np.ndarray, move) -> lis
     """joints/<move>.csv beside the trajectory, from its own numbers: the same time grid, forward kinematics
     onto the setpoints, the joint limits and the links' clearance."""
     from cobotplan.arm.checks import check_joints
-    from cobotplan.output.report import joints_file
+    from cobotplan.output.report import joints_file, read_joints
 
     path = joints_file(trajectory)
     if not path.is_file():
         return [Check(f"joints file {path.parent.name}/{path.name} missing", 1.0, 0.0, False, "")]
-    names = move.arm.joint_names
-    table = read_table(path, ("t",) + tuple(n.lower() for n in names))
-    if len(table["t"]) != len(t) or np.max(np.abs(table["t"] - t), initial=0.0) > 1e-12:
+    joints_t, joints = read_joints(path, move.arm.joint_names)
+    if len(joints_t) != len(t) or np.max(np.abs(joints_t - t), initial=0.0) > 1e-12:
         return [Check(f"joints file {path.name}: time grid differs from the trajectory's", 1.0, 0.0, False, "")]
-    joints = np.column_stack([table[n.lower()] for n in names])
     return check_joints(move.arm, t, joints, xyz, move.keepouts.shapes).checks
 
 

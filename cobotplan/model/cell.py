@@ -140,6 +140,7 @@ def build_cell(cfg: CellConfig, source: str = "cell", cell_dir: Path | None = No
         raise InputError(f"{source}: robot.max_reach", r.max_reach, f"must exceed robot.min_distance {r.min_distance}")
     robot = (Shape("robot keep-out", ShapeKind.SPHERE, (*r.base, r.min_distance), 0.0, Role.ROBOT),
              Shape("robot reach", ShapeKind.REACH, (*r.base, r.max_reach), 0.0, Role.ROBOT))
+    bounds = np.array([cfg.bounds.x, cfg.bounds.y, cfg.bounds.z])
     arm = None
     if r.arm is not None:
         from cobotplan.arm.model import cached_arm
@@ -147,10 +148,9 @@ def build_cell(cfg: CellConfig, source: str = "cell", cell_dir: Path | None = No
         from cobotplan.arm.reach import tool_envelope
 
         arm = cached_arm(r.arm, cell_dir, f"{source}: robot.arm")
-        robot = robot + _arm_shapes(arm, np.array([cfg.bounds.x, cfg.bounds.y, cfg.bounds.z]))
+        robot = robot + _arm_shapes(arm, bounds)
         envelope = tool_envelope(arm)
     grown = tuple(_enveloped(o, envelope) for o in obstacles) if arm is not None else ()
-    bounds = np.array([cfg.bounds.x, cfg.bounds.y, cfg.bounds.z])
     shared = cfg.limits.to_limits()
     moves, seen, out_of_reach = [], set(), {}
     for si, seq in enumerate(cfg.sequences):

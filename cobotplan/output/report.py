@@ -9,7 +9,7 @@ import numpy as np
 from cobotplan import __version__
 from cobotplan.model.cell import Cell
 from cobotplan.output import paper
-from cobotplan.output.files import table_csv, write_atomic, write_json
+from cobotplan.output.files import read_table, table_csv, write_atomic, write_json
 from cobotplan.output.quality import path_length, smoothness_deg
 from cobotplan.output.summary import CellSummary, MoveSummary, ReportRow, RunSettings, VerificationSummary
 from cobotplan.planning.plan import MovePlan
@@ -151,11 +151,21 @@ def joints_file(trajectory: Path) -> Path:
     return Path(*parts)
 
 
-def write_joints(trajectory: Path, t: np.ndarray, joints: np.ndarray, names: tuple[str, ...]) -> Path:
+def write_joints_table(path: Path, t: np.ndarray, joints: np.ndarray, names: tuple[str, ...], inputs=()) -> Path:
     """t and the joint angles [rad] (continuous joints unwrapped) on the trajectory's time grid."""
-    path = joints_file(trajectory)
-    write_atomic(path, table_csv(("t",) + tuple(names), np.column_stack([t, joints])))
+    write_atomic(path, table_csv(("t",) + tuple(names), np.column_stack([t, joints])), inputs)
     return path
+
+
+def write_joints(trajectory: Path, t: np.ndarray, joints: np.ndarray, names: tuple[str, ...]) -> Path:
+    """joints/<move>.csv beside the trajectory."""
+    return write_joints_table(joints_file(trajectory), t, joints, names)
+
+
+def read_joints(path: Path, names: tuple[str, ...]) -> tuple[np.ndarray, np.ndarray]:
+    """t (n,) and the joints (n, dof) of a joints file, columns by name (the header is read lowercased)."""
+    table = read_table(path, ("t",) + tuple(n.lower() for n in names))
+    return table["t"], np.column_stack([table[n.lower()] for n in names])
 
 
 def write_move_files(out: Path, plans: list[MovePlan], joint_names: tuple[str, ...] = ()) -> list[Path]:

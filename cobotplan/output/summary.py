@@ -1,10 +1,19 @@
 """What a run writes to summary.json, as named types. `to_json()` gives the file's content."""
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field, fields
 from enum import Enum
 
 
-def _plain(pairs) -> dict:
-    return {k: (v.value if isinstance(v, Enum) else v) for k, v in pairs}
+def _plain(value):
+    """A field's value as JSON data: nested summaries by their own to_json, enums by their value."""
+    if isinstance(value, _Json):
+        return value.to_json()
+    if isinstance(value, Enum):
+        return value.value
+    if isinstance(value, dict):
+        return {k: _plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return type(value)(_plain(v) for v in value)
+    return value
 
 
 class _Json:
@@ -12,16 +21,8 @@ class _Json:
     _OMIT_NONE: tuple[str, ...] = ()
 
     def to_json(self) -> dict:
-        out = asdict(self, dict_factory=_plain)
-        for name in self._OMIT_NONE:
-            if out.get(name, 0) is None:
-                del out[name]
-        for value in out.values():   # nested summaries
-            if isinstance(value, dict):
-                for inner in value.values():
-                    if isinstance(inner, dict) and inner.get("arm", 0) is None:
-                        del inner["arm"]
-        return out
+        return {f.name: _plain(getattr(self, f.name)) for f in fields(self)
+                if not (f.name in self._OMIT_NONE and getattr(self, f.name) is None)}
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -63,6 +64,7 @@ class MoveSummary(_Json):
     gap_to_bound_pct: float
     gap_to_estimate_pct: float
     arm: dict | None = None    # the arm's figures along the trajectory: peaks as % of limits, manipulability
+    _OMIT_NONE = ("arm",)
 
 
 @dataclass(frozen=True, kw_only=True)
