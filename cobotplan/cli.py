@@ -244,9 +244,10 @@ def optimize(
 def compare(
     cell_yaml: Path = typer.Argument(..., help="The cell config (YAML)."),
     rrt: bool = typer.Option(False, "--rrt", help="Add OMPL's RRT* and RRT* + shortcut baselines."),
-    results: Optional[Path] = typer.Option(None, "--results",
-                                           help="Results directory whose optimised moves are reused when their "
-                                                "cell and settings match (default results/<cell name>)."),
+    results: Optional[Path] = typer.Option(None, "--results", "--output", "-o",
+                                           help="Results directory (as optimize's --output): its optimised moves "
+                                                "are reused when their cell and settings match, compare/ is "
+                                                "written in it (default results/<cell name>)."),
     jobs: int = typer.Option(2, "--jobs", min=1, help="Moves (and RRT* queries) run in parallel."),
     shape_move: Optional[str] = typer.Option(None, "--shape-move",
                                              help="Move of the Table 3 profile-shape analogue (default: the first with manual waypoints)."),

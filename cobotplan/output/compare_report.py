@@ -19,34 +19,38 @@ def compare_columns(cell: Cell) -> tuple[str, ...]:
 def write_compare_reports(cdir: Path, cell: Cell, rows: list[ReportRow], summary: CompareSummary,
                           figures: bool = True) -> None:
     write_atomic(cdir / "report.csv", rows_csv(compare_columns(cell), rows))
-    write_atomic(cdir / "table3.csv", _table3_csv(summary.table3))
+    write_atomic(cdir / "table3.csv", _table3_csv(summary.table3, summary.paper is not None))
     write_json(cdir / "summary.json", summary.to_json())
     write_atomic(cdir / "report.md", _markdown(cell, rows, summary, figures))
 
 
-def _table3_csv(table3: dict) -> str:
+def _table3_csv(table3: dict, with_paper: bool) -> str:
+    """The paper's columns stay (one header for every cell) and are empty unless the cell is the paper's."""
     lines = ["move,indicator,profile,vel_mm_s,acc_mm_s2,jerk_mm_s3,paper_vel_mm_s,paper_acc_mm_s2,paper_jerk_mm_s3"]
     for shape, ind in table3.get("shapes", {}).items():
         for k in ("max", "S"):
-            ours = [ind[f"{k}_{q}"] for q in ("vel_mm_s", "acc_mm_s2", "jerk_mm_s3")]
-            theirs = paper.TABLE3[(k, shape)]
-            lines.append(",".join([table3["move"], k, shape] + [f"{x:.6g}" for x in ours + list(theirs)]))
+            ours = [f"{ind[f'{k}_{q}']:.6g}" for q in ("vel_mm_s", "acc_mm_s2", "jerk_mm_s3")]
+            theirs = [f"{x:.6g}" for x in paper.TABLE3[(k, shape)]] if with_paper else ["", "", ""]
+            lines.append(",".join([table3["move"], k, shape] + ours + theirs))
     return "\n".join(lines) + "\n"
 
 
 def _markdown(cell: Cell, rows: list[ReportRow], summary: CompareSummary, figures: bool = True) -> str:
     c, red = summary.cycle_time_s, summary.reduction_pct
     pc, pr = paper.CYCLE_S, paper.REDUCTION_PCT
+    with_paper = summary.paper is not None
     lines = [f"# {cell.name}: optimal against the baselines", "",
              "Same limits, profiler, collision model and margins for every method; every trajectory "
              "re-checked at its setpoints by `cobotplan verify`: "
              + ("**passed**." if summary.verification.passed else "**FAILED**."), "",
-             "| method | cycle [s] | optimal shorter by | the paper's cycle [s] | the paper's reduction |",
-             "|---|---|---|---|---|"]
+             "| method | cycle [s] | optimal shorter by |" + (" the paper's cycle [s] | the paper's reduction |"
+                                                             if with_paper else ""),
+             "|---|---|---|" + ("---|---|" if with_paper else "")]
     for m in summary.methods:
         ours = f"{red[m]:.2f} %" if m in red else "-"
-        theirs = f"{pr[m]:.2f} %" if m in pr else "-"
-        lines.append(f"| {m} | {c[m]:.3f} | {ours} | {pc.get(m, float('nan')):.1f} | {theirs} |")
+        theirs = f" {pc[m]:.1f} |" if m in pc else " - |"
+        theirs += f" {pr[m]:.2f} % |" if m in pr else " - |"
+        lines.append(f"| {m} | {c[m]:.3f} | {ours} |" + (theirs if with_paper else ""))
     lines += [""] + rows_markdown(compare_columns(cell), rows)
     if figures:
         moves = [m.name for m in cell.moves]
@@ -55,15 +59,16 @@ def _markdown(cell: Cell, rows: list[ReportRow], summary: CompareSummary, figure
             + "; [the whole cycle in a browser](cycle.html), with every method's paths to switch on."]
     t3 = summary.table3
     if t3:
-        lines += ["", f"## Profile shapes on {t3['move']} (Table 3 analogue; ours from setpoint differences, "
-                      "the paper's measured on a Kinova Gen3)", "",
-                  "| profile | duration [s] | max v [mm/s] | max a [mm/s^2] | max j [mm/s^3] | S v | S a | S j | "
-                  "paper max v | paper max a | paper max j |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+        lines += ["", f"## Profile shapes on {t3['move']} (Table 3 analogue; ours from setpoint differences"
+                      + (", the paper's measured on a Kinova Gen3)" if with_paper else ")"), "",
+                  "| profile | duration [s] | max v [mm/s] | max a [mm/s^2] | max j [mm/s^3] | S v | S a | S j |"
+                  + (" paper max v | paper max a | paper max j |" if with_paper else ""),
+                  "|---|---|---|---|---|---|---|---|" + ("---|---|---|" if with_paper else "")]
         for shape, ind in t3["shapes"].items():
             p = paper.TABLE3[("max", shape)]
             lines.append(f"| {shape} | {ind['duration_s']:.3f} | {ind['max_vel_mm_s']:.2f} | {ind['max_acc_mm_s2']:.2f} "
                          f"| {ind['max_jerk_mm_s3']:.2f} | {ind['S_vel_mm_s']:.3f} | {ind['S_acc_mm_s2']:.3f} | "
-                         f"{ind['S_jerk_mm_s3']:.2f} | {p[0]} | {p[1]} | {p[2]} |")
+                         f"{ind['S_jerk_mm_s3']:.2f} |" + (f" {p[0]} | {p[1]} | {p[2]} |" if with_paper else ""))
     return "\n".join(lines) + "\n"
 
 

@@ -123,7 +123,8 @@ def summary_table(summary) -> None:
                   m.outcome, str(m.verified))
     console.print(t)
     console.print(f"cycle: {summary.cycle_time_s:.3f} s optimal, {summary.manual_cycle_time_s:.3f} s manual "
-                  f"({summary.reduction_vs_manual_pct:.2f} % shorter; the paper: {paper.cycle_comparison()})")
+                  f"({summary.reduction_vs_manual_pct:.2f} % shorter"
+                  + (f"; the paper: {paper.cycle_comparison()})" if summary.paper_cycle_s is not None else ")"))
     _verification_line(summary.verification, "written trajectories")
 
 
@@ -179,13 +180,15 @@ def compare_table(run) -> None:
                   f"{r.min_clearance_m:.4f}", "yes" if r.feasible else "[red]no[/red]")
     console.print(t)
     c = Table(title="cycle")
-    for col in ("method", "cycle [s]", "optimal shorter by", "the paper's cycle [s]", "the paper's reduction"):
+    theirs = summary.paper is not None
+    for col in ("method", "cycle [s]", "optimal shorter by") + (
+            ("the paper's cycle [s]", "the paper's reduction") if theirs else ()):
         c.add_column(col)
     for m in summary.methods:
         red = summary.reduction_pct.get(m)
-        c.add_row(m, f"{summary.cycle_time_s[m]:.3f}", f"{red:.2f} %" if red is not None else "-",
-                  f"{paper.CYCLE_S[m]:.1f}" if m in paper.CYCLE_S else "-",
-                  f"{paper.REDUCTION_PCT[m]:.2f} %" if m in paper.REDUCTION_PCT else "-")
+        ours = (m, f"{summary.cycle_time_s[m]:.3f}", f"{red:.2f} %" if red is not None else "-")
+        c.add_row(*ours, *((f"{paper.CYCLE_S[m]:.1f}" if m in paper.CYCLE_S else "-",
+                            f"{paper.REDUCTION_PCT[m]:.2f} %" if m in paper.REDUCTION_PCT else "-") if theirs else ()))
     console.print(c)
     if summary.optimal_reused_from_cache:
         console.print(f"optimal moves reused from the results cache: {len(summary.optimal_reused_from_cache)}")

@@ -1,7 +1,15 @@
 """The paper's published figures that reports are compared with (../shared/paper/table2.csv, table3.csv)."""
 
+# Table 2's moves: a cell made of exactly these reproduces the paper's cycle, and only then are its figures shown
+TABLE2_MOVES = frozenset([f"A{i}-{i + 1}" for i in range(1, 7)] + [f"B{i}-{i + 1}" for i in range(1, 7)])
+
 CYCLE_S = {"optimal": 117.2, "manual": 132.1, "rrtstar": 276.0}
 REDUCTION_PCT = {"manual": 11.28, "rrtstar": 57.5}  # optimal cycle shorter than ... by
+
+
+def reproduces(move_names) -> bool:
+    """Does a cell with these moves stand for the paper's (so that its cycle compares with the paper's)?"""
+    return frozenset(move_names) == TABLE2_MOVES
 
 
 def cycle_comparison() -> str:

@@ -218,7 +218,8 @@ def write_reports(out: Path, cell: Cell, plans: list[MovePlan], settings: RunSet
         cycle_time_s=cycle.get("optimal", float("nan")),
         manual_cycle_time_s=cycle.get("manual", float("nan")),
         reduction_vs_manual_pct=100 * (1 - cycle.get("optimal", np.nan) / cycle.get("manual", np.nan)),
-        paper_cycle_s=paper.CYCLE_S, all_feasible=all(p.feasible for p in plans),
+        paper_cycle_s=paper.CYCLE_S if paper.reproduces(m.name for m in cell.moves) else None,
+        all_feasible=all(p.feasible for p in plans),
         verification=verification_summary(verification), versions=_versions(),
         arm=cell.arm.summary() if cell.arm is not None else None)
     write_json(out / "summary.json", summary.to_json())
@@ -240,7 +241,8 @@ def _markdown(cell: Cell, rows: list[ReportRow], totals, summary: CellSummary, f
     v = summary.verification
     lines = [f"# {cell.name}: optimised cycle", "",
              f"Cycle time: **{summary.cycle_time_s:.3f} s** optimal, {summary.manual_cycle_time_s:.3f} s manual "
-             f"({summary.reduction_vs_manual_pct:.2f} % shorter). The paper: {paper.cycle_comparison()}.",
+             f"({summary.reduction_vs_manual_pct:.2f} % shorter)."
+             + (f" The paper: {paper.cycle_comparison()}." if summary.paper_cycle_s is not None else ""),
              "", "Every trajectory was checked at every setpoint (limits and clearance) before it was reported, "
              "and `cobotplan verify` re-checked the written files from their positions: "
              + ("**passed**" if v.passed else "**FAILED** "

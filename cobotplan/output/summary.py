@@ -80,12 +80,12 @@ class CellSummary(_Json):
     cycle_time_s: float
     manual_cycle_time_s: float
     reduction_vs_manual_pct: float
-    paper_cycle_s: dict[str, float]
+    paper_cycle_s: dict[str, float] | None  # None: the cell is not the paper's (output.paper.reproduces)
     all_feasible: bool
     verification: VerificationSummary
     versions: dict[str, str | None]
     arm: dict | None = None    # urdf, tool_frame, tool_offset_m, base_pose, joints (the joints files' columns)
-    _OMIT_NONE = ("arm",)
+    _OMIT_NONE = ("arm", "paper_cycle_s")
 
     @property
     def ok(self) -> bool:
@@ -105,12 +105,13 @@ class CompareSummary(_Json):
     sequences: dict[str, dict[str, float]]
     cycle_time_s: dict[str, float]
     reduction_pct: dict[str, float]
-    paper: dict
+    paper: dict | None         # the paper's cycles and reductions; None: the cell is not the paper's
     all_feasible: dict[str, bool]
     verification: VerificationSummary
     rrt: dict | None
     table3: dict
     trajectories: list[str]    # the baselines' files, relative to the results directory
+    _OMIT_NONE = ("paper",)
 
     @property
     def ok(self) -> bool:

@@ -174,6 +174,8 @@ def test_the_paper_cell_is_joint_feasible_on_every_move(tmp_path):
     assert len(summary["moves"]) == 12
     for name, move in summary["moves"].items():
         assert move["feasible"] and move["verified"] and move["arm"]["ok"], (name, move["outcome"])
+    assert summary["paper_cycle_s"]["optimal"] == 117.2  # the whole paper cell: compared with the paper
+    assert "The paper: 117.2 s optimal" in (tmp_path / "out" / "report.md").read_text()
     assert invoke("verify", tmp_path / "out").exit_code == 0
 
 

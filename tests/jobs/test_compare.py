@@ -33,7 +33,8 @@ def compared(small_cell, tmp_path_factory):
     out = {}
     for run in ("first", "second"):
         d = tmp_path_factory.mktemp(run)
-        res = CliRunner().invoke(app, ["compare", str(small_cell), "--rrt", "--results", str(d), "--no-timing",
+        where = "--results" if run == "first" else "-o"  # the same option, named as in optimize
+        res = CliRunner().invoke(app, ["compare", str(small_cell), "--rrt", where, str(d), "--no-timing",
                                        "--no-figures", "--json"])
         assert res.exit_code == 0, res.output
         out[run] = (d, json.loads(res.stdout))
@@ -67,7 +68,9 @@ def test_optimal_is_never_slower_and_the_cycle_is_shorter(compared):
     assert cycle["optimal"] < cycle["rrtstar"] and cycle["optimal"] < cycle["rrtstar+shortcut"]
     assert cycle["optimal"] < cycle["manual"]
     assert summary["reduction_pct"]["rrtstar"] == pytest.approx(100 * (1 - cycle["optimal"] / cycle["rrtstar"]))
-    assert summary["paper"]["reduction_pct"] == {"manual": 11.28, "rrtstar": 57.5}
+    # two of Table 2's moves are not the paper's cycle: no paper figures beside it
+    assert "paper" not in summary
+    assert "the paper" not in (d / "compare" / "report.md").read_text()
     manual = [r for r in rows if r[col["method"]] == "manual" and r[col["move"]] == "A2-3"][0]
     assert float(manual[col["waypoint_length_m"]]) > 0  # Table 2's convention: over the waypoints too
 
@@ -88,6 +91,7 @@ def test_table3_analogue(compared):
     assert s["scurve"]["max_jerk_mm_s3"] <= 150 * 1.02
     lines = (d / "compare" / "table3.csv").read_text().splitlines()
     assert lines[0].endswith("paper_vel_mm_s,paper_acc_mm_s2,paper_jerk_mm_s3") and len(lines) == 7
+    assert all(ln.endswith(",,,") for ln in lines[1:])  # not the paper's cell: its columns left empty
 
 
 def test_optimal_moves_are_reused_when_cell_settings_and_known_routes_match(compared, small_cell, tmp_path):
