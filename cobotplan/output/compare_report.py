@@ -43,14 +43,15 @@ def _markdown(cell: Cell, rows: list[ReportRow], summary: CompareSummary, figure
              "Same limits, profiler, collision model and margins for every method; every trajectory "
              "re-checked at its setpoints by `cobotplan verify`: "
              + ("**passed**." if summary.verification.passed else "**FAILED**."), "",
-             "| method | cycle [s] | optimal shorter by |" + (" the paper's cycle [s] | the paper's reduction |"
-                                                             if with_paper else ""),
-             "|---|---|---|" + ("---|---|" if with_paper else "")]
+             "| method | cycle [s] | every move feasible | optimal shorter by |"
+             + (" the paper's cycle [s] | the paper's reduction |" if with_paper else ""),
+             "|---|---|---|---|" + ("---|---|" if with_paper else "")]
     for m in summary.methods:
         ours = f"{red[m]:.2f} %" if m in red else "-"
         theirs = f" {pc[m]:.1f} |" if m in pc else " - |"
         theirs += f" {pr[m]:.2f} % |" if m in pr else " - |"
-        lines.append(f"| {m} | {c[m]:.3f} | {ours} |" + (theirs if with_paper else ""))
+        feasible = "yes" if summary.all_feasible[m] else "no"
+        lines.append(f"| {m} | {c[m]:.3f} | {feasible} | {ours} |" + (theirs if with_paper else ""))
     lines += [""] + rows_markdown(compare_columns(cell), rows)
     if figures:
         moves = [m.name for m in cell.moves]

@@ -119,12 +119,12 @@ def summary_table(summary) -> None:
     for col in ("move", "time [s]", "manual [s]", "outcome", "verified"):
         t.add_column(col)
     for name, m in summary.moves.items():
-        t.add_row(name, f"{m.time_s:.3f}", f"{m.manual_time_s:.3f}" if m.manual_time_s else "-",
-                  m.outcome, str(m.verified))
+        manual = "-" if m.manual_time_s is None else \
+            f"{m.manual_time_s:.3f}" + ("" if m.manual_ok else " [red](not feasible)[/red]")
+        t.add_row(name, f"{m.time_s:.3f}", manual, m.outcome, str(m.verified))
     console.print(t)
-    console.print(f"cycle: {summary.cycle_time_s:.3f} s optimal, {summary.manual_cycle_time_s:.3f} s manual "
-                  f"({summary.reduction_vs_manual_pct:.2f} % shorter"
-                  + (f"; the paper: {paper.cycle_comparison()})" if summary.paper_cycle_s is not None else ")"))
+    console.print(f"cycle: {summary.cycle_time_s:.3f} s optimal, {escape(summary.versus_manual())}"
+                  + (f"; the paper: {paper.cycle_comparison()}" if summary.paper_cycle_s is not None else ""))
     _verification_line(summary.verification, "written trajectories")
 
 
@@ -181,12 +181,13 @@ def compare_table(run) -> None:
     console.print(t)
     c = Table(title="cycle")
     theirs = summary.paper is not None
-    for col in ("method", "cycle [s]", "optimal shorter by") + (
+    for col in ("method", "cycle [s]", "every move feasible", "optimal shorter by") + (
             ("the paper's cycle [s]", "the paper's reduction") if theirs else ()):
         c.add_column(col)
     for m in summary.methods:
         red = summary.reduction_pct.get(m)
-        ours = (m, f"{summary.cycle_time_s[m]:.3f}", f"{red:.2f} %" if red is not None else "-")
+        ours = (m, f"{summary.cycle_time_s[m]:.3f}", "yes" if summary.all_feasible[m] else "[red]no[/red]",
+                f"{red:.2f} %" if red is not None else "-")
         c.add_row(*ours, *((f"{paper.CYCLE_S[m]:.1f}" if m in paper.CYCLE_S else "-",
                             f"{paper.REDUCTION_PCT[m]:.2f} %" if m in paper.REDUCTION_PCT else "-") if theirs else ()))
     console.print(c)

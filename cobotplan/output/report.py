@@ -45,7 +45,11 @@ def method_row(move: str, method: str, traj, verification, *, evaluations: int, 
 
 
 def manual_outcome(plan: MovePlan) -> str:
-    return "verified" if plan.manual_verification and plan.manual_verification.ok else "collides or breaks a limit"
+    if plan.manual_ok:
+        return "verified"
+    if plan.manual_verification and plan.manual_verification.ok:
+        return f"arm-infeasible: {plan.manual_arm_report.first_failure}"
+    return "collides or breaks a limit"
 
 
 def with_bounds(row: ReportRow, plan: MovePlan) -> ReportRow:
@@ -208,6 +212,7 @@ def write_reports(out: Path, cell: Cell, plans: list[MovePlan], settings: RunSet
                                    verified=bool(p.verification and p.verification.ok), evaluations=p.evaluations,
                                    iterations=p.iterations, seed=p.seed,
                                    manual_time_s=p.manual.duration if p.manual else None,
+                                   manual_ok=p.manual_ok,
                                    trajectory=str(trajectory_file(Path(), p.move)) if p.trajectory is not None
                                    else None, control_points=p.n_control_points, lower_bound_s=p.lower_bound_s,
                                    route_estimate_s=p.route_estimate_s, route_length_m=p.route_length_m,
@@ -240,8 +245,7 @@ def write_reports(out: Path, cell: Cell, plans: list[MovePlan], settings: RunSet
 def _markdown(cell: Cell, rows: list[ReportRow], totals, summary: CellSummary, figures: bool = True) -> str:
     v = summary.verification
     lines = [f"# {cell.name}: optimised cycle", "",
-             f"Cycle time: **{summary.cycle_time_s:.3f} s** optimal, {summary.manual_cycle_time_s:.3f} s manual "
-             f"({summary.reduction_vs_manual_pct:.2f} % shorter)."
+             f"Cycle time: **{summary.cycle_time_s:.3f} s** optimal, {summary.versus_manual()}."
              + (f" The paper: {paper.cycle_comparison()}." if summary.paper_cycle_s is not None else ""),
              "", "Every trajectory was checked at every setpoint (limits and clearance) before it was reported, "
              "and `cobotplan verify` re-checked the written files from their positions: "

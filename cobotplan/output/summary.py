@@ -56,6 +56,7 @@ class MoveSummary(_Json):
     iterations: int
     seed: list[int]
     manual_time_s: float | None
+    manual_ok: bool | None     # the manual route clear, within the limits and the arm's; None: no manual route
     trajectory: str | None     # its file, relative to the results directory; None: no trajectory
     control_points: int        # the count of the reported path's level; 0: a fallback route, not a search result
     lower_bound_s: float       # the straight line's time: a proven lower bound
@@ -91,6 +92,19 @@ class CellSummary(_Json):
     def ok(self) -> bool:
         """Every move feasible and every written trajectory verified."""
         return self.all_feasible and self.verification.passed
+
+    @property
+    def manual_infeasible(self) -> list[str]:
+        """The moves whose manual route collides, breaks a limit or the arm cannot follow."""
+        return [name for name, m in self.moves.items() if m.manual_ok is False]
+
+    def versus_manual(self) -> str:
+        """The cycle against the manual one, in words; no percentage against manual routes that are infeasible."""
+        bad = self.manual_infeasible
+        if bad:
+            return (f"{self.manual_cycle_time_s:.3f} s manual, not a comparison: the manual route of "
+                    f"{', '.join(bad)} is not feasible")
+        return f"{self.manual_cycle_time_s:.3f} s manual ({self.reduction_vs_manual_pct:.2f} % shorter)"
 
 
 @dataclass(frozen=True, kw_only=True)

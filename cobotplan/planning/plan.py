@@ -102,6 +102,14 @@ class MovePlan:
         return self.trajectory.duration if self.trajectory is not None else float("nan")
 
     @property
+    def manual_ok(self) -> bool | None:
+        """The manual route clear, within the limits and (with an arm) joint-feasible; None: no manual route."""
+        if self.manual is None:
+            return None
+        arm_ok = self.manual_arm_report is None or self.manual_arm_report.ok
+        return bool(self.manual_verification and self.manual_verification.ok and arm_ok)
+
+    @property
     def outcome_text(self) -> str:
         failed = self.outcome in (Outcome.FAILED, Outcome.ARM_INFEASIBLE) and self.failure
         return f"{self.outcome.value}: {self.failure}" if failed else self.outcome.value

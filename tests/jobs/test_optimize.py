@@ -104,3 +104,33 @@ def test_a_move_without_feasible_path_exits_1_and_keeps_the_others(tmp_path):
     assert not (tmp_path / "out" / "trajectories" / "S2-3.csv").exists()
     rows = (tmp_path / "out" / "report.csv").read_text().splitlines()
     assert any(r.startswith("S2-3,optimal,nan") for r in rows)
+
+
+def test_a_manual_route_through_an_obstacle_is_flagged_and_not_compared(tmp_path):
+    """A ball on the straight line, no waypoints: the manual route collides, so it is shown as not feasible
+    and the cycle is not called shorter or longer than it."""
+    cell = {
+        "name": "ball",
+        "limits": {"v_max": 0.3, "a_max": 0.8, "j_max": 4.0},
+        "robot": {"base": [0.0, 0.0, 0.0], "min_distance": 0.1, "max_reach": 1.5},
+        "bounds": {"x": [-1.0, 1.0], "y": [-1.0, 1.0], "z": [0.0, 1.0]},
+        "obstacles": [{"shape": "sphere", "name": "ball", "center": [0.5, 0.0, 0.3], "radius": 0.1,
+                       "margin": 0.02}],
+        "points": {"p": [0.3, 0.0, 0.3], "q": [0.7, 0.0, 0.3], "r": [0.7, 0.2, 0.3]},
+        "sequences": [{"name": "S", "moves": [{"start": "p", "end": "q"}, {"start": "q", "end": "r"}]}],
+        "optimizer": {"iterations": 300, "nelder_mead_evaluations": 200},
+    }
+    import yaml
+
+    (tmp_path / "ball.yaml").write_text(yaml.safe_dump(cell))
+    res = CliRunner().invoke(app, ["optimize", str(tmp_path / "ball.yaml"), "-o", str(tmp_path / "out"),
+                                   "--jobs", "1", "--no-figures"])
+    assert res.exit_code == 0, res.output
+    summary = json.loads((tmp_path / "out" / "summary.json").read_text())
+    assert summary["moves"]["S1-2"]["manual_ok"] is False and summary["moves"]["S2-3"]["manual_ok"] is True
+    assert summary["moves"]["S1-2"]["time_s"] > summary["moves"]["S1-2"]["manual_time_s"]  # it goes around
+    printed = " ".join(res.output.split())  # as read, whatever the console wrapped
+    assert "the manual route of S1-2 is not feasible" in printed and "% shorter" not in printed
+    assert "the paper" not in printed  # not the paper's cell
+    report = (tmp_path / "out" / "report.md").read_text()
+    assert "the manual route of S1-2 is not feasible" in report and "% shorter" not in report
