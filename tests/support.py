@@ -1,4 +1,6 @@
 """Helpers shared by the test packages (tests/ is on pytest's pythonpath) and the benchmarks."""
+from dataclasses import dataclass
+
 import numpy as np
 import pytest
 
@@ -57,3 +59,28 @@ def topp_paths(rng):
     return [BSpline(np.array([[0, 0, 0], [0.2, 0.0, 0], [0.3, 0.25, 0], [0.1, 0.35, 0.05],
                                [0.25, 0.55, 0.1], [0.5, 0.5, 0.1], [0.6, 0.3, 0.1], [0.8, 0.3, 0.1]])),
              BSpline(rng.uniform(-0.4, 0.4, size=(8, 3)))]
+
+
+# a toy constrained problem with a known optimum, for the optimisers
+@dataclass
+class Ev:
+    times: np.ndarray
+    violations: np.ndarray
+
+
+class Toy:
+    """min sum (x - 0.3)^2  s.t.  x0 + x1 >= 1,  x in [0, 1]^4.  Optimum x0 = x1 = 0.5: f = 0.08."""
+
+    dim = 4
+    lower = np.zeros(4)
+    upper = np.ones(4)
+
+    def __init__(self):
+        self.nfev = 0
+
+    def evaluate(self, X):
+        X = np.atleast_2d(X)
+        self.nfev += X.shape[0]
+        v = np.maximum(0.0, 1.0 - X[:, 0] - X[:, 1])
+        f = np.where(v == 0, ((X - 0.3) ** 2).sum(axis=1), np.inf)
+        return Ev(f, v)

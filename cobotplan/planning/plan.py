@@ -21,6 +21,7 @@ from cobotplan.planning.stages import (
     Verified,
     candidate_routes,
     densify,
+    refine_locally,
     search,
     timed,
     verify_move,
@@ -43,8 +44,11 @@ AUTO_CONTROL_POINTS = (8, 12, 16, 24)
 ESCALATE_ABOVE_ESTIMATE = 0.02
 # ... and each finer level gains at least this fraction
 ESCALATE_MIN_GAIN = 0.005
+# the polish splits the best level's spline this much finer (with `auto`; a fixed count stays)
+POLISH_REFINEMENT = 1.5
 ROUTE_PERTURBATIONS, ROUTE_PERTURBATION_M = 6, 0.01  # seeds scattered around the roadmap route
 ROUTE_STREAM = 7  # the roadmap's Generator: its own child of the move's seed, apart from the search's
+LOCAL_STREAM = 8  # the repair's and the polish's: adding them leaves the colony's stream as it was
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -59,6 +63,8 @@ class PlanSettings:
     densify_factor: int = 8         # check points x this when a result collides between them
     densify_iterations: int = 1000  # warm-started cycles of the densified search
     densify_attempts: int = 1       # densified searches before falling back
+    repair_evaluations: int = 8000  # local search that pushes a colliding best clear (0: densify at once)
+    polish_evaluations: int = 24000  # local search from the best verified result, finer and densified (0: none)
     stall_iterations: int | None = None  # cycles without improvement that end a search (None: the full budget)
 
     @property
@@ -131,7 +137,9 @@ def plan_move(move: Move, bounds: np.ndarray, settings: PlanSettings, seed: np.r
     def reporter(stage: Stage, total: int):
         return (lambda nit, best, ok: progress(move.name, stage.value, nit, total, best, ok)) if progress else None
 
-    searched = _escalate(problem, settings, rng, route, known_routes, lower_bound, reporter)
+    local_rng = np.random.default_rng(_stream(seed, LOCAL_STREAM))
+    searched = _polish(_escalate(problem, settings, rng, local_rng, route, known_routes, lower_bound, reporter),
+                       settings, local_rng, lower_bound)
     candidates = candidate_routes(searched.problem, manual, manual_report, route, known_routes)
     route_length, estimate = _route_estimate(searched.problem, route, candidates)
     arm = _follow_fastest(move, searched, candidates)
@@ -204,8 +212,8 @@ class Escalation:
     history: list
 
 
-def _escalate(problem: MoveProblem, settings: PlanSettings, rng: np.random.Generator, route, known_routes,
-              lower_bound: float, reporter) -> Escalation:
+def _escalate(problem: MoveProblem, settings: PlanSettings, rng: np.random.Generator, local_rng: np.random.Generator,
+              route, known_routes, lower_bound: float, reporter) -> Escalation:
     """Search at each level while the best is infeasible, more than ESCALATE_ABOVE_ESTIMATE above the
     roadmap's route (pulled tight, timed as a straight move), and the last level gained ESCALATE_MIN_GAIN."""
     termination = Termination(settings.iterations, lower_bound * (1.0 + LOWER_BOUND_SLACK),
@@ -221,7 +229,7 @@ def _escalate(problem: MoveProblem, settings: PlanSettings, rng: np.random.Gener
         # a finer level starts from the coarser one's result: the finer levels share half the budget
         iterations = settings.iterations if k == 0 else max(settings.iterations // (2 * (len(settings.control_points) - 1)), 1)
         found, found_outcome, result = _search_level(problem, settings, replace(termination, max_iterations=iterations),
-                                                     rng, seeds, reporter)
+                                                     rng, local_rng, seeds, reporter)
         nfev, nit, history = nfev + result.nfev, nit + result.nit, history + result.search.history
         before = best.trajectory.duration if best is not None else np.inf
         if found is not None and found.trajectory.duration < before:
@@ -232,6 +240,31 @@ def _escalate(problem: MoveProblem, settings: PlanSettings, rng: np.random.Gener
                                  best.trajectory.duration > before * (1 - ESCALATE_MIN_GAIN)):
             break  # good enough, or the finer level no longer pays
     return Escalation(problem, best, outcome, level, nfev, nit, history)
+
+
+def _polish(searched: Escalation, settings: PlanSettings, rng: np.random.Generator, lower_bound: float) -> Escalation:
+    """The best verified search result refined by the local evolution strategy on the densified problem
+    (so what it finds verifies), split POLISH_REFINEMENT finer first when the count is `auto`: a finer
+    spline follows tight turns better, and the local search does not lose the shape, as a colony can.
+    Kept only if it verifies and is faster."""
+    best = searched.best
+    # a duration is a whole number of periods: within one of the straight line's time it is at the bound
+    at_bound = best is not None and best.trajectory.duration <= lower_bound + searched.problem.move.limits.dt
+    if best is None or settings.polish_evaluations <= 0 or at_bound:
+        return searched
+    level = MoveProblem(searched.problem.move, searched.level, settings.order, searched.problem.bounds,
+                        settings.check_points, searched.problem.grid.settings, knots=best.knots)
+    x = _inner(best)
+    if len(settings.control_points) > 1:
+        level, x = level.refined(int(round(searched.level * POLISH_REFINEMENT)), x)
+    result = refine_locally(level, x, rng, check_points=settings.check_points * settings.densify_factor,
+                            evaluations=settings.polish_evaluations, stage=Stage.POLISHED)
+    nfev = searched.nfev + result.nfev
+    if result.feasible and result.fun < best.trajectory.duration:
+        found = timed(result.problem, result.x)
+        if found.report.ok and found.trajectory.duration < best.trajectory.duration:
+            return replace(searched, best=found, level=result.problem.n_ctrl, nfev=nfev)
+    return replace(searched, nfev=nfev)
 
 
 def _route_estimate(problem: MoveProblem, route, candidates) -> tuple[float, float]:
@@ -268,26 +301,47 @@ def _seeds(problem: MoveProblem, route, rng: np.random.Generator) -> list[np.nda
     return seeds
 
 
-def _search_level(problem, settings: PlanSettings, termination, rng, seeds, reporter):
-    """Search, then densify while the result collides between check points; the verified result or None."""
+def _search_level(problem, settings: PlanSettings, termination, rng, local_rng, seeds, reporter):
+    """Search; if its best collides between check points, both repair it locally (local_rng: the colony's
+    stream stays as it was) and densify the search, and keep the faster that verifies.
+    Returns (the verified result or None, its outcome, its stage; the stage counts every evaluation)."""
     result: StageResult = search(problem, settings.search, termination, rng, seeds,
                                  reporter(Stage.SEARCH, termination.max_iterations))
-    outcome = Outcome.VERIFIED
-    for attempt in range(settings.densify_attempts + 1):
-        if not result.feasible:
-            return None, outcome, result
-        candidate = timed(result.problem, result.x)
-        if candidate.report.ok:
-            return candidate, outcome, result
-        if attempt == settings.densify_attempts:
+    if not result.feasible:
+        return None, Outcome.VERIFIED, result
+    found = timed(result.problem, result.x)
+    if found.report.ok:
+        return found, Outcome.VERIFIED, result
+    dense = settings.check_points * settings.densify_factor
+    stages, verified = [], []
+    if settings.repair_evaluations > 0:
+        stages.append(refine_locally(result.problem, result.x, local_rng, check_points=dense,
+                                     evaluations=settings.repair_evaluations, stage=Stage.REPAIRED, prior=result))
+        if stages[-1].feasible:
+            verified.append((timed(stages[-1].problem, stages[-1].x), Outcome.REPAIRED, stages[-1]))
+    last = result
+    for _ in range(settings.densify_attempts):
+        last = densify(last, settings.search, termination, rng, check_points=dense,
+                       iterations=settings.densify_iterations,
+                       progress=reporter(Stage.DENSIFIED, settings.densify_iterations))
+        stages.append(last)
+        if not last.feasible:
             break
-        # collided between check points: densify the check and continue from the final colony
-        outcome = Outcome.DENSIFIED
-        result = densify(result, settings.search, termination, rng,
-                         check_points=settings.check_points * settings.densify_factor,
-                         iterations=settings.densify_iterations,
-                         progress=reporter(Stage.DENSIFIED, settings.densify_iterations))
-    return None, outcome, result
+        verified.append((timed(last.problem, last.x), Outcome.DENSIFIED, last))
+        if verified[-1][0].report.ok:
+            break
+    verified = [v for v in verified if v[0].report.ok]
+    if not verified:
+        return None, Outcome.DENSIFIED if settings.densify_attempts else Outcome.VERIFIED, \
+            _counting(last, stages, result)
+    best, outcome, stage = min(verified, key=lambda v: v[0].trajectory.duration)
+    return best, outcome, _counting(stage, stages, result)
+
+
+def _counting(chosen: StageResult, stages: list[StageResult], base: StageResult) -> StageResult:
+    """chosen, with the evaluations of the other stages that followed base added to its count."""
+    others = sum(s.nfev - base.nfev for s in stages if s is not chosen)
+    return replace(chosen, prior_nfev=chosen.prior_nfev + others)
 
 
 def seed_words(seed: np.random.SeedSequence) -> list[int]:

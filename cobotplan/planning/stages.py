@@ -1,8 +1,11 @@
 """The stages of one move's plan. Each returns its own result; none edits another's.
 
   search     ABC from the seeds (restarts), then Nelder-Mead from the best;
-  densify    the same search warm-started from the final colony, with more
-             check points and the conservative (Lipschitz) clearance test;
+  repair     a best that collides between check points, pushed clear and refined by a local
+             evolution strategy on the densified problem (more check points, the conservative
+             Lipschitz clearance test): cheap, and it keeps the search's shape;
+  densify    if that fails, the same search warm-started from the final colony, on the densified problem;
+  polish     the best verified result, split finer, refined by the same local search;
   candidates the straight line, the manual route and the roadmap's route, each verified: the
              reported result is the fastest of them and the search's.
 """
@@ -13,6 +16,7 @@ from typing import Callable
 import numpy as np
 
 from cobotplan.optimize.abc import ABCSettings, abc_minimize
+from cobotplan.optimize.local_es import local_es
 from cobotplan.optimize.neldermead import refine
 from cobotplan.optimize.result import OptimizeResult, Status, deb_better
 from cobotplan.optimize.termination import Termination
@@ -26,7 +30,9 @@ IterationCallback = Callable[[int, float, bool], None]  # (cycle, best time [s],
 
 class Stage(str, Enum):
     SEARCH = "search"
+    REPAIRED = "repaired"
     DENSIFIED = "densified"
+    POLISHED = "polished"
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -118,6 +124,15 @@ class Verified:
     knots: np.ndarray | None = None  # None: control_points is a polyline (the path passes through it)
 
 
+def refine_locally(problem: MoveProblem, x: np.ndarray, rng: np.random.Generator, *, check_points: int,
+                   evaluations: int, stage: Stage, prior: StageResult | None = None) -> StageResult:
+    """x on the densified problem (check_points, the conservative clearance test), made feasible and
+    refined there by the local evolution strategy within `evaluations`: what it finds verifies."""
+    dense = problem.densified(check_points)
+    return StageResult(stage=stage, problem=dense, search=local_es(dense, x, evaluations, rng), refinement=None,
+                       prior_nfev=prior.nfev if prior else 0, prior_nit=prior.nit if prior else 0)
+
+
 def verify_move(move: Move, traj: Trajectory) -> VerifyReport:
     return verify_trajectory(traj, move.limits, move.keepouts, move.start, move.end)
 
@@ -133,7 +148,8 @@ class Outcome(str, Enum):
     """How a move's reported trajectory was found."""
 
     VERIFIED = "verified"                     # the search's best, verified at every setpoint
-    DENSIFIED = "densified"                   # after a densified search (the first collided between checks)
+    REPAIRED = "repaired"                     # the search's best collided between checks; pushed clear locally
+    DENSIFIED = "densified"                   # after a densified search (the search's best and its repair failed)
     FALLBACK_STRAIGHT = "fallback-straight"   # no search result verified; the straight line did
     FALLBACK_MANUAL = "fallback-manual"       # no search result verified; the manual route did, fastest
     FALLBACK_ROADMAP = "fallback-roadmap"     # no search result verified; the roadmap route did, fastest

@@ -1,6 +1,4 @@
 """The ABC optimiser, its termination and Nelder-Mead on a toy constrained problem with a known optimum."""
-from dataclasses import dataclass
-
 import numpy as np
 import pytest
 
@@ -8,30 +6,7 @@ from cobotplan.optimize.abc import ABCSettings, abc_minimize
 from cobotplan.optimize.neldermead import refine
 from cobotplan.optimize.result import Status, deb_better
 from cobotplan.optimize.termination import Termination
-
-
-@dataclass
-class Ev:
-    times: np.ndarray
-    violations: np.ndarray
-
-
-class Toy:
-    """min sum (x - 0.3)^2  s.t.  x0 + x1 >= 1,  x in [0, 1]^4.  Optimum x0 = x1 = 0.5: f = 0.08."""
-
-    dim = 4
-    lower = np.zeros(4)
-    upper = np.ones(4)
-
-    def __init__(self):
-        self.nfev = 0
-
-    def evaluate(self, X):
-        X = np.atleast_2d(X)
-        self.nfev += X.shape[0]
-        v = np.maximum(0.0, 1.0 - X[:, 0] - X[:, 1])
-        f = np.where(v == 0, ((X - 0.3) ** 2).sum(axis=1), np.inf)
-        return Ev(f, v)
+from support import Ev, Toy
 
 
 def test_finds_the_constrained_optimum():

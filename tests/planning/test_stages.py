@@ -1,4 +1,5 @@
-"""The stages that carry the README's "never reported as optimal" promise: densify and both fallbacks."""
+"""The stages that carry the README's "never reported as optimal" promise: repair, densify, the polish
+and the fallbacks."""
 from dataclasses import replace
 
 import numpy as np
@@ -10,7 +11,7 @@ from cobotplan.model.cell import build_cell
 from cobotplan.optimize.abc import ABCSettings
 from cobotplan.planning.plan import Outcome, PlanSettings, plan_move
 from cobotplan.planning.problem import MoveProblem
-from cobotplan.planning.stages import candidate_routes, verify_move
+from cobotplan.planning.stages import Stage, candidate_routes, refine_locally, timed, verify_move
 
 
 def _cell(obstacles, waypoints=(), check_points=50):
@@ -82,15 +83,51 @@ def test_fallback_reports_infeasible_when_nothing_verifies():
                                                   {Outcome.FALLBACK_MANUAL, Outcome.FALLBACK_ROADMAP}),
                                                  ([], {Outcome.FALLBACK_ROADMAP})])
 def test_a_search_result_that_fails_verification_is_never_reported(waypoints, outcomes):
-    """No densified search allowed: the coarse check passes the straight line through the plate, the
+    """No repair or densified search allowed: the coarse check passes the straight line through the plate, the
     setpoint check catches it, and the move falls back to the fastest verified route: the manual one or
     the roadmap's (found around the plate)."""
     cell = _cell([PLATE], waypoints=waypoints, check_points=5)
     move = cell.moves[0]
-    settings = replace(_settings(cell, 300), densify_attempts=0)
+    settings = replace(_settings(cell, 300), densify_attempts=0, repair_evaluations=0)
     plan = plan_move(move, cell.bounds, settings, np.random.SeedSequence(3))
     assert plan.outcome in outcomes and plan.verification.ok and verify_move(move, plan.trajectory).ok
     if plan.outcome is Outcome.FALLBACK_MANUAL:
         assert plan.trajectory is plan.manual
     if plan.manual_verification.ok:
         assert plan.time_s <= plan.manual.duration
+
+
+def test_a_path_grazing_an_obstacle_is_pushed_clear_by_the_local_repair():
+    """The straight line cuts 2 mm into a ball's margin: the repair (the local search on the densified
+    problem) moves it clear with a small detour, and what it returns verifies."""
+    ball = {"shape": "sphere", "name": "ball", "center": [0.5, 0.3, 0.3 - 0.058], "radius": 0.05, "margin": 0.01}
+    cell = _cell([ball])
+    move = cell.moves[0]
+    problem = MoveProblem(move, 8, 4, cell.bounds, 50)
+    x = problem.straight_seed()
+    assert problem.densified(400).evaluate(x[None, :]).violations[0] > 0
+    repaired = refine_locally(problem, x, np.random.default_rng(0), check_points=400, evaluations=8000,
+                              stage=Stage.REPAIRED)
+    assert repaired.stage is Stage.REPAIRED and repaired.feasible and repaired.nfev <= 8000
+    found = timed(repaired.problem, repaired.x)
+    assert found.report.ok
+    assert problem.straight_time() < found.trajectory.duration < 1.02 * problem.straight_time()
+
+
+@pytest.mark.parametrize("levels", [(8,), (8, 12)])
+def test_the_polish_only_ever_speeds_a_result_up_and_keeps_a_fixed_count(levels):
+    """The same seed with and without the polish: the same search, then a result at least as fast,
+    verified; with one fixed count the count stays, with levels it may be split 1.5 times finer."""
+    block = {"shape": "box", "name": "block", "min": [0.45, 0.2, 0.0], "max": [0.55, 0.4, 0.45], "margin": 0.01}
+    cell = _cell([block], waypoints=[[0.3, 0.3, 0.6], [0.7, 0.3, 0.6]])
+    move = cell.moves[0]
+    settings = replace(_settings(cell, 300), control_points=levels)
+    plain = plan_move(move, cell.bounds, replace(settings, polish_evaluations=0), np.random.SeedSequence(5))
+    polished = plan_move(move, cell.bounds, replace(settings, polish_evaluations=4000), np.random.SeedSequence(5))
+    assert plain.feasible and polished.verification.ok and verify_move(move, polished.trajectory).ok
+    assert polished.time_s <= plain.time_s
+    assert polished.evaluations > plain.evaluations
+    if len(levels) == 1:
+        assert polished.n_control_points in (0, 8)
+    elif polished.time_s < plain.time_s:
+        assert polished.n_control_points == round(1.5 * plain.n_control_points)
