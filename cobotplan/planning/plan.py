@@ -46,6 +46,8 @@ ESCALATE_ABOVE_ESTIMATE = 0.02
 ESCALATE_MIN_GAIN = 0.005
 # the polish splits the best level's spline this much finer (with `auto`; a fixed count stays)
 POLISH_REFINEMENT = 1.5
+# ... by this many independent local searches sharing the budget (a local search lands unevenly)
+POLISH_STARTS = 3
 ROUTE_PERTURBATIONS, ROUTE_PERTURBATION_M = 6, 0.01  # seeds scattered around the roadmap route
 ROUTE_STREAM = 7  # the roadmap's Generator: its own child of the move's seed, apart from the search's
 LOCAL_STREAM = 8  # the repair's and the polish's: adding them leaves the colony's stream as it was
@@ -243,10 +245,10 @@ def _escalate(problem: MoveProblem, settings: PlanSettings, rng: np.random.Gener
 
 
 def _polish(searched: Escalation, settings: PlanSettings, rng: np.random.Generator, lower_bound: float) -> Escalation:
-    """The best verified search result refined by the local evolution strategy on the densified problem
-    (so what it finds verifies), split POLISH_REFINEMENT finer first when the count is `auto`: a finer
-    spline follows tight turns better, and the local search does not lose the shape, as a colony can.
-    Kept only if it verifies and is faster."""
+    """The best verified search result refined by the local evolution strategy (8x check points, padded
+    margins) POLISH_STARTS times, split POLISH_REFINEMENT finer first when the count is `auto`: a finer
+    spline follows tight turns better, and a local search keeps the shape, as a colony may not. The
+    fastest that verifies is kept if it is faster."""
     best = searched.best
     # a duration is a whole number of periods: within one of the straight line's time it is at the bound
     at_bound = best is not None and best.trajectory.duration <= lower_bound + searched.problem.move.limits.dt
@@ -257,10 +259,11 @@ def _polish(searched: Escalation, settings: PlanSettings, rng: np.random.Generat
     x = _inner(best)
     if len(settings.control_points) > 1:
         level, x = level.refined(int(round(searched.level * POLISH_REFINEMENT)), x)
-    result = refine_locally(level, x, rng, check_points=settings.check_points * settings.densify_factor,
-                            evaluations=settings.polish_evaluations, stage=Stage.POLISHED)
-    nfev = searched.nfev + result.nfev
-    if result.feasible and result.fun < best.trajectory.duration:
+    runs = [refine_locally(level, x, rng, check_points=settings.check_points * settings.densify_factor,
+                           evaluations=settings.polish_evaluations // POLISH_STARTS, stage=Stage.POLISHED)
+            for _ in range(POLISH_STARTS)]
+    nfev = searched.nfev + sum(r.nfev for r in runs)
+    for result in sorted((r for r in runs if r.feasible and r.fun < best.trajectory.duration), key=lambda r: r.fun):
         found = timed(result.problem, result.x)
         if found.report.ok and found.trajectory.duration < best.trajectory.duration:
             return replace(searched, best=found, level=result.problem.n_ctrl, nfev=nfev)

@@ -15,7 +15,7 @@ class MoveProblem:
 
     def __init__(self, move: Move, n_ctrl: int, order: int, bounds: np.ndarray, check_points: int,
                  settings: ProfilerSettings = ProfilerSettings(), conservative: bool = False,
-                 knots: np.ndarray | None = None):
+                 knots: np.ndarray | None = None, margin_pad_m: float = 0.0):
         self.move = move
         self.n_ctrl, self.order = n_ctrl, order
         self.dim = 3 * (n_ctrl - 2)
@@ -28,11 +28,19 @@ class MoveProblem:
         self.c_spans, self.c_basis = grid_basis(knots, order, n_ctrl, u_check, 0)
         self.limits_array = move.limits.as_array()
         self.conservative = conservative  # inflate margins by half the largest check-point gap
+        self.margin_pad_m = margin_pad_m  # added to every margin [m]
 
     def densified(self, check_points: int) -> "MoveProblem":
         """The same problem with more check points and the conservative (Lipschitz) clearance test."""
         return MoveProblem(self.move, self.n_ctrl, self.order, self.bounds, check_points, self.grid.settings,
-                           conservative=True, knots=self.grid.knots)
+                           conservative=True, knots=self.grid.knots, margin_pad_m=self.margin_pad_m)
+
+    def padded(self, check_points: int, margin_pad_m: float) -> "MoveProblem":
+        """The same problem with more check points and every margin grown by margin_pad_m, not inflated:
+        for a local search from a verified path, which sits on its margins (the conservative test would
+        make it infeasible by half a check-point gap), the pad covering what dense points miss."""
+        return MoveProblem(self.move, self.n_ctrl, self.order, self.bounds, check_points, self.grid.settings,
+                           knots=self.grid.knots, margin_pad_m=margin_pad_m)
 
     @property
     def bounds(self) -> np.ndarray:
@@ -47,7 +55,7 @@ class MoveProblem:
             k = int(np.argmax(np.diff(inner)))
             path = path.insert_knot(0.5 * (inner[k] + inner[k + 1]))
         finer = MoveProblem(self.move, n_ctrl, self.order, self.bounds, self.check_points, self.grid.settings,
-                            self.conservative, knots=path.knots)
+                            self.conservative, knots=path.knots, margin_pad_m=self.margin_pad_m)
         return finer, np.clip(path.ctrl[1:-1].ravel(), finer.lower, finer.upper)
 
     def control_points(self, x: np.ndarray) -> np.ndarray:
@@ -59,8 +67,9 @@ class MoveProblem:
     def evaluate(self, X: np.ndarray) -> Evaluation:
         X = np.ascontiguousarray(np.atleast_2d(X), dtype=float)
         ko = self.move.keepouts
+        margins = ko.margins + self.margin_pad_m if self.margin_pad_m else ko.margins
         e = evaluate_batch(X, self.move.start, self.move.end, self.c_spans, self.c_basis, ko.kinds, ko.params,
-                              ko.margins, self.conservative, *self.grid.kernel_args, self.limits_array,
+                              margins, self.conservative, *self.grid.kernel_args, self.limits_array,
                               self.grid.settings.kernel_tuple)
         return Evaluation(e.times, e.violations)
 

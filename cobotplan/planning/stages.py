@@ -2,8 +2,8 @@
 
   search     ABC from the seeds (restarts), then Nelder-Mead from the best;
   repair     a best that collides between check points, pushed clear and refined by a local
-             evolution strategy on the densified problem (more check points, the conservative
-             Lipschitz clearance test): cheap, and it keeps the search's shape;
+             evolution strategy with 8x check points and margins padded by 0.1 mm: cheap, and it
+             keeps the search's shape (the result is verified at every setpoint like any other);
   densify    if that fails, the same search warm-started from the final colony, on the densified problem;
   polish     the best verified result, split finer, refined by the same local search;
   candidates the straight line, the manual route and the roadmap's route, each verified: the
@@ -16,7 +16,7 @@ from typing import Callable
 import numpy as np
 
 from cobotplan.optimize.abc import ABCSettings, abc_minimize
-from cobotplan.optimize.local_es import local_es
+from cobotplan.optimize.local_es import LocalESSettings, local_es
 from cobotplan.optimize.neldermead import refine
 from cobotplan.optimize.result import OptimizeResult, Status, deb_better
 from cobotplan.optimize.termination import Termination
@@ -124,13 +124,17 @@ class Verified:
     knots: np.ndarray | None = None  # None: control_points is a polyline (the path passes through it)
 
 
+LOCAL_CHECK_PAD_M = 1e-4     # the local stages' margin pad, with 8x check points (MoveProblem.padded)
+LOCAL_ES = LocalESSettings(initial_step=5e-4, max_step=2e-3)  # a verified path needs nudges, not jumps
+
+
 def refine_locally(problem: MoveProblem, x: np.ndarray, rng: np.random.Generator, *, check_points: int,
                    evaluations: int, stage: Stage, prior: StageResult | None = None) -> StageResult:
-    """x on the densified problem (check_points, the conservative clearance test), made feasible and
-    refined there by the local evolution strategy within `evaluations`: what it finds verifies."""
-    dense = problem.densified(check_points)
-    return StageResult(stage=stage, problem=dense, search=local_es(dense, x, evaluations, rng), refinement=None,
-                       prior_nfev=prior.nfev if prior else 0, prior_nit=prior.nit if prior else 0)
+    """x on the problem with check_points and padded margins, made feasible there and refined by the
+    local evolution strategy within `evaluations`; what it finds is verified by the caller."""
+    dense = problem.padded(check_points, LOCAL_CHECK_PAD_M)
+    return StageResult(stage=stage, problem=dense, search=local_es(dense, x, evaluations, rng, LOCAL_ES),
+                       refinement=None, prior_nfev=prior.nfev if prior else 0, prior_nit=prior.nit if prior else 0)
 
 
 def verify_move(move: Move, traj: Trajectory) -> VerifyReport:

@@ -67,3 +67,21 @@ def test_a_refined_problem_holds_the_same_curve_and_time():
     np.testing.assert_allclose(finer.path(y).evaluate(u), coarse.path(x).evaluate(u), atol=1e-12)
     a, b = coarse.evaluate(x), finer.evaluate(y)
     assert b.times[0] == pytest.approx(a.times[0], rel=2e-3)  # the same curve on a finer grid
+
+
+@pytest.mark.parametrize("name", ["A2-3", "B4-5"])
+def test_a_padded_problem_is_the_reference_with_every_margin_grown(name, rng):
+    """padded(n, pad): n check points, margins + pad, no Lipschitz inflation; its violation is the
+    plain reference's with the grown margins, and a pad of 0 changes nothing."""
+    move = next(m for m in CELL.moves if m.name == name)
+    problem = MoveProblem(move, 8, 4, CELL.bounds, 50)
+    X = np.clip(problem.route_seed(move.route) + rng.normal(0, 0.01, (20, problem.dim)), problem.lower, problem.upper)
+    for pad in (0.0, 0.003):
+        padded = problem.padded(120, pad)
+        assert padded.check_points == 120 and not padded.conservative
+        u = np.linspace(0, 1, 120)
+        ko = move.keepouts
+        for x, v in zip(X, padded.evaluate(X).violations):
+            pts = padded.path(x).evaluate(u)
+            want = sum(np.maximum(m + pad - _sdf(k, p, pts), 0).sum() for k, p, m in zip(ko.kinds, ko.params, ko.margins))
+            assert v == pytest.approx(want, rel=1e-9, abs=1e-12)

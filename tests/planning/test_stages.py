@@ -105,7 +105,7 @@ def test_a_path_grazing_an_obstacle_is_pushed_clear_by_the_local_repair():
     move = cell.moves[0]
     problem = MoveProblem(move, 8, 4, cell.bounds, 50)
     x = problem.straight_seed()
-    assert problem.densified(400).evaluate(x[None, :]).violations[0] > 0
+    assert problem.padded(400, 1e-4).evaluate(x[None, :]).violations[0] > 0
     repaired = refine_locally(problem, x, np.random.default_rng(0), check_points=400, evaluations=8000,
                               stage=Stage.REPAIRED)
     assert repaired.stage is Stage.REPAIRED and repaired.feasible and repaired.nfev <= 8000
