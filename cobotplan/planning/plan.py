@@ -44,8 +44,9 @@ AUTO_CONTROL_POINTS = (8, 12, 16, 24)
 ESCALATE_ABOVE_ESTIMATE = 0.02
 # ... and each finer level gains at least this fraction
 ESCALATE_MIN_GAIN = 0.005
-# the polish splits the best level's spline this much finer (with `auto`; a fixed count stays)
-POLISH_REFINEMENT = 1.5
+# the polish splits every span of the best level's spline in two (with `auto`; a fixed count stays): the
+# knots stay evenly spread, where splitting only some spans was measured to leave it slower; up to
+POLISH_MAX_CONTROL_POINTS = 32
 # ... by this many independent local searches sharing the budget (a local search lands unevenly)
 POLISH_STARTS = 3
 ROUTE_PERTURBATIONS, ROUTE_PERTURBATION_M = 6, 0.01  # seeds scattered around the roadmap route
@@ -246,7 +247,7 @@ def _escalate(problem: MoveProblem, settings: PlanSettings, rng: np.random.Gener
 
 def _polish(searched: Escalation, settings: PlanSettings, rng: np.random.Generator, lower_bound: float) -> Escalation:
     """The best verified search result refined by the local evolution strategy (8x check points, padded
-    margins) POLISH_STARTS times, split POLISH_REFINEMENT finer first when the count is `auto`: a finer
+    margins) POLISH_STARTS times, every span split in two first when the count is `auto`: a finer
     spline follows tight turns better, and a local search keeps the shape, as a colony may not. The
     fastest that verifies is kept if it is faster."""
     best = searched.best
@@ -257,8 +258,9 @@ def _polish(searched: Escalation, settings: PlanSettings, rng: np.random.Generat
     level = MoveProblem(searched.problem.move, searched.level, settings.order, searched.problem.bounds,
                         settings.check_points, searched.problem.grid.settings, knots=best.knots)
     x = _inner(best)
-    if len(settings.control_points) > 1:
-        level, x = level.refined(int(round(searched.level * POLISH_REFINEMENT)), x)
+    finer = 2 * searched.level - (settings.order - 1)  # one new knot in every span
+    if len(settings.control_points) > 1 and finer <= POLISH_MAX_CONTROL_POINTS:
+        level, x = level.refined(finer, x)
     runs = [refine_locally(level, x, rng, check_points=settings.check_points * settings.densify_factor,
                            evaluations=settings.polish_evaluations // POLISH_STARTS, stage=Stage.POLISHED)
             for _ in range(POLISH_STARTS)]

@@ -23,8 +23,8 @@ def test_an_escalated_plan_is_verified_and_no_slower_than_any_known_route():
     settings = plan_settings(WALL, iterations=300)
     plan = plan_move(move, WALL.bounds, settings, np.random.SeedSequence(4))
     assert plan.feasible and verify_move(move, plan.trajectory).ok
-    # a level, or the best level split 1.5 times finer by the polish
-    assert plan.n_control_points in (0,) + AUTO_CONTROL_POINTS + tuple(round(1.5 * n) for n in AUTO_CONTROL_POINTS)
+    # a level, or a level with every span split in two by the polish (n + n - 3 for cubics)
+    assert plan.n_control_points in (0,) + AUTO_CONTROL_POINTS + tuple(2 * n - 3 for n in AUTO_CONTROL_POINTS)
     assert plan.time_s >= plan.lower_bound_s * (1 - 1e-9)
     assert plan.manual_verification.ok and plan.time_s <= plan.manual.duration
     assert np.isfinite(plan.route_estimate_s) and plan.route_estimate_s >= plan.lower_bound_s * (1 - 1e-9)

@@ -117,7 +117,7 @@ def test_a_path_grazing_an_obstacle_is_pushed_clear_by_the_local_repair():
 @pytest.mark.parametrize("levels", [(8,), (8, 12)])
 def test_the_polish_only_ever_speeds_a_result_up_and_keeps_a_fixed_count(levels):
     """The same seed with and without the polish: the same search, then a result at least as fast,
-    verified; with one fixed count the count stays, with levels it may be split 1.5 times finer."""
+    verified; with one fixed count the count stays, with levels every span may be split in two."""
     block = {"shape": "box", "name": "block", "min": [0.45, 0.2, 0.0], "max": [0.55, 0.4, 0.45], "margin": 0.01}
     cell = _cell([block], waypoints=[[0.3, 0.3, 0.6], [0.7, 0.3, 0.6]])
     move = cell.moves[0]
@@ -130,4 +130,4 @@ def test_the_polish_only_ever_speeds_a_result_up_and_keeps_a_fixed_count(levels)
     if len(levels) == 1:
         assert polished.n_control_points in (0, 8)
     elif polished.time_s < plain.time_s:
-        assert polished.n_control_points == round(1.5 * plain.n_control_points)
+        assert polished.n_control_points == 2 * plain.n_control_points - 3  # a knot in each of its n - 3 spans
