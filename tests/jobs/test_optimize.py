@@ -28,7 +28,7 @@ def test_summary(batch_runs):
     for name in BLOCKED:  # blocked moves beat their manual route by not stopping at waypoints
         m = summary["moves"][name]
         assert m["time_s"] < m["manual_time_s"]
-        assert m["outcome"] in ("verified", "densified")
+        assert m["outcome"] in ("verified", "repaired", "densified")  # a search result, not a fallback
 
 
 def test_every_written_trajectory_passes_the_verifier(batch_runs):
