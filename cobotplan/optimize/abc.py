@@ -12,7 +12,7 @@ import numpy as np
 
 from cobotplan.optimize._abc_kernels import greedy_select
 from cobotplan.optimize.problem import Problem
-from cobotplan.optimize.result import OptimizeResult, Status, deb_better
+from cobotplan.optimize.result import OptimizeResult, Status, deb_best_index, deb_better
 from cobotplan.optimize.termination import Termination
 
 
@@ -43,7 +43,7 @@ def abc_minimize(problem: Problem, settings: ABCSettings, termination: Terminati
     f, v = ev.times.copy(), ev.violations.copy()
     nfev = fn
     trials = np.zeros(fn, dtype=np.int64)
-    best = int(_best_index(f, v))
+    best = deb_best_index(f, v)
     bx, bfv = X[best].copy(), np.array([f[best], v[best]])  # best ever, updated in place
     history = [(nfev, bfv[0] if bfv[1] == 0 else np.inf)]
     rows = np.arange(fn)
@@ -95,14 +95,6 @@ def abc_minimize(problem: Problem, settings: ABCSettings, termination: Terminati
     else:
         status, message = Status.INFEASIBLE, f"no feasible solution in {nit} cycles"
     return OptimizeResult(bx, float(bf), float(bv), nfev, nit, status, message, history, X.copy())
-
-
-def _best_index(f: np.ndarray, v: np.ndarray) -> int:
-    best = 0
-    for i in range(1, f.size):
-        if deb_better(f[i], v[i], f[best], v[best]):
-            best = i
-    return best
 
 
 def _onlooker_probabilities(f: np.ndarray, v: np.ndarray) -> np.ndarray:

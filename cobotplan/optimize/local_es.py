@@ -11,7 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from cobotplan.optimize.problem import Problem
-from cobotplan.optimize.result import OptimizeResult, Status, deb_better
+from cobotplan.optimize.result import OptimizeResult, Status, deb_best_index, deb_better
 
 
 @dataclass(frozen=True)
@@ -40,7 +40,7 @@ def local_es(problem: Problem, x0: np.ndarray, max_evaluations: int, rng: np.ran
         X = np.clip(x + step * rng.standard_normal((settings.offspring, x.size)) * mask, lo, hi)
         e = problem.evaluate(X)
         nfev += settings.offspring
-        k = _deb_best(e.times, e.violations)
+        k = deb_best_index(e.times, e.violations)
         if deb_better(e.times[k], e.violations[k], f, v):
             x, f, v = X[k], float(e.times[k]), float(e.violations[k])
             step = min(step * settings.grow, settings.max_step)
@@ -50,10 +50,3 @@ def local_es(problem: Problem, x0: np.ndarray, max_evaluations: int, rng: np.ran
     status = Status.FEASIBLE if v == 0 else Status.INFEASIBLE
     message = f"{'feasible' if v == 0 else 'still infeasible'} after {nit} generations, step {step:.3g} m"
     return OptimizeResult(x, f, v, nfev, nit, status, message, history)
-
-
-def _deb_best(f: np.ndarray, v: np.ndarray) -> int:
-    feasible = v == 0
-    if feasible.any():
-        return int(np.flatnonzero(feasible)[np.argmin(f[feasible])])
-    return int(np.argmin(v))

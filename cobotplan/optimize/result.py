@@ -6,7 +6,7 @@ import numpy as np
 
 from cobotplan.optimize._abc_kernels import deb_better
 
-__all__ = ["OptimizeResult", "Status", "deb_better"]
+__all__ = ["OptimizeResult", "Status", "deb_best_index", "deb_better"]
 
 
 class Status(Enum):
@@ -34,3 +34,12 @@ class OptimizeResult:
     def feasible(self) -> bool:
         return self.status is not Status.INFEASIBLE
 
+
+
+def deb_best_index(f: np.ndarray, v: np.ndarray) -> int:
+    """The Deb-best of a batch (the first, on a tie)."""
+    best = 0
+    for i in range(1, f.size):
+        if deb_better(f[i], v[i], f[best], v[best]):
+            best = i
+    return best

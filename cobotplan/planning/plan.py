@@ -67,8 +67,13 @@ class PlanSettings:
     densify_iterations: int = 1000  # warm-started cycles of the densified search
     densify_attempts: int = 1       # densified searches before falling back
     repair_evaluations: int = 8000  # local search that pushes a colliding best clear (0: densify at once)
-    polish_evaluations: int = 24000  # local search from the best verified result, finer and densified (0: none)
+    polish_evaluations: int = 24000  # local searches from the best verified result, split finer (0: none)
     stall_iterations: int | None = None  # cycles without improvement that end a search (None: the full budget)
+
+    @property
+    def dense_check_points(self) -> int:
+        """The check points of the stages after a collision between them (repair, densify, polish)."""
+        return self.check_points * self.densify_factor
 
     @property
     def search(self) -> SearchSettings:
@@ -261,7 +266,7 @@ def _polish(searched: Escalation, settings: PlanSettings, rng: np.random.Generat
     finer = 2 * searched.level - (settings.order - 1)  # one new knot in every span
     if len(settings.control_points) > 1 and finer <= POLISH_MAX_CONTROL_POINTS:
         level, x = level.refined(finer, x)
-    runs = [refine_locally(level, x, rng, check_points=settings.check_points * settings.densify_factor,
+    runs = [refine_locally(level, x, rng, check_points=settings.dense_check_points,
                            evaluations=settings.polish_evaluations // POLISH_STARTS, stage=Stage.POLISHED)
             for _ in range(POLISH_STARTS)]
     nfev = searched.nfev + sum(r.nfev for r in runs)
@@ -309,15 +314,16 @@ def _seeds(problem: MoveProblem, route, rng: np.random.Generator) -> list[np.nda
 def _search_level(problem, settings: PlanSettings, termination, rng, local_rng, seeds, reporter):
     """Search; if its best collides between check points, both repair it locally (local_rng: the colony's
     stream stays as it was) and densify the search, and keep the faster that verifies.
-    Returns (the verified result or None, its outcome, its stage; the stage counts every evaluation)."""
+    Returns (the verified result or None, its outcome (INFEASIBLE with None), its stage; the stage counts
+    every evaluation)."""
     result: StageResult = search(problem, settings.search, termination, rng, seeds,
                                  reporter(Stage.SEARCH, termination.max_iterations))
     if not result.feasible:
-        return None, Outcome.VERIFIED, result
+        return None, Outcome.INFEASIBLE, result
     found = timed(result.problem, result.x)
     if found.report.ok:
         return found, Outcome.VERIFIED, result
-    dense = settings.check_points * settings.densify_factor
+    dense = settings.dense_check_points
     stages, verified = [], []
     if settings.repair_evaluations > 0:
         stages.append(refine_locally(result.problem, result.x, local_rng, check_points=dense,
@@ -337,8 +343,7 @@ def _search_level(problem, settings: PlanSettings, termination, rng, local_rng, 
             break
     verified = [v for v in verified if v[0].report.ok]
     if not verified:
-        return None, Outcome.DENSIFIED if settings.densify_attempts else Outcome.VERIFIED, \
-            _counting(last, stages, result)
+        return None, Outcome.INFEASIBLE, _counting(last, stages, result)
     best, outcome, stage = min(verified, key=lambda v: v[0].trajectory.duration)
     return best, outcome, _counting(stage, stages, result)
 

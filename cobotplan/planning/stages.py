@@ -4,7 +4,8 @@
   repair     a best that collides between check points, pushed clear and refined by a local
              evolution strategy with 8x check points and margins padded by 0.1 mm: cheap, and it
              keeps the search's shape (the result is verified at every setpoint like any other);
-  densify    if that fails, the same search warm-started from the final colony, on the densified problem;
+  densify    and, beside it, the same search warm-started from the final colony, on the densified
+             problem (the faster of the two that verifies is kept);
   polish     the best verified result, split finer, refined by the same local search;
   candidates the straight line, the manual route and the roadmap's route, each verified: the
              reported result is the fastest of them and the search's.
@@ -152,8 +153,8 @@ class Outcome(str, Enum):
     """How a move's reported trajectory was found."""
 
     VERIFIED = "verified"                     # the search's best, verified at every setpoint
-    REPAIRED = "repaired"                     # the search's best collided between checks; pushed clear locally
-    DENSIFIED = "densified"                   # after a densified search (the search's best and its repair failed)
+    REPAIRED = "repaired"                     # the search's best collided between checks; its local repair won
+    DENSIFIED = "densified"                   # ... and the densified search beat the repair (or the repair failed)
     FALLBACK_STRAIGHT = "fallback-straight"   # no search result verified; the straight line did
     FALLBACK_MANUAL = "fallback-manual"       # no search result verified; the manual route did, fastest
     FALLBACK_ROADMAP = "fallback-roadmap"     # no search result verified; the roadmap route did, fastest
