@@ -178,11 +178,21 @@ def eval_many(knots, order, ctrl, u, n_der):
 
 @njit(cache=True)
 def arc_length(knots, order, ctrl, u0, u1, nodes, weights, buf, b, ws):
-    """Arc length from u0 to u1 by one Gauss rule (nodes, weights on [0, 1]); buf, b, ws: scratch of
-    eval_ders_ws with at least two rows."""
-    h = u1 - u0
-    acc = 0.0
-    for g in range(nodes.shape[0]):
-        eval_ders_ws(knots, order, ctrl, u0 + h * nodes[g], 1, buf, b, ws)
-        acc += weights[g] * math.sqrt(buf[1, 0] ** 2 + buf[1, 1] ** 2 + buf[1, 2] ** 2)
-    return acc * h
+    """Arc length from u0 to u1 (u0 <= u1) by one Gauss rule (nodes, weights on [0, 1]) per knot span
+    crossed: |C'| is smooth only within a span, and one rule across a knot errs by ~1e-10 m on a 1 mm
+    step, which a controller sees as a jerk spike at a 1 ms period. buf, b, ws: scratch of eval_ders_ws
+    with at least two rows."""
+    n_ctrl = ctrl.shape[0]
+    total = 0.0
+    a = u0
+    while a < u1:
+        edge = knots[find_span(knots, order, n_ctrl, a) + 1]
+        end = min(u1, edge) if edge > a else u1
+        h = end - a
+        acc = 0.0
+        for g in range(nodes.shape[0]):
+            eval_ders_ws(knots, order, ctrl, a + h * nodes[g], 1, buf, b, ws)
+            acc += weights[g] * math.sqrt(buf[1, 0] ** 2 + buf[1, 1] ** 2 + buf[1, 2] ** 2)
+        total += acc * h
+        a = end
+    return total

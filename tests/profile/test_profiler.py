@@ -127,3 +127,18 @@ def test_tight_corner_is_slow_but_valid():
     prof = profile_path(path, PAPER)
     assert prof.status in (PlanStatus.OK, PlanStatus.CORRECTED)
     assert np.all(np.isfinite(prof.node_v)) and prof.duration > 0
+
+
+def test_setpoints_have_no_jerk_spike_where_a_period_crosses_a_knot(rng):
+    """Period by period (stride 1), where a 1e-10 m position error is a 0.3 m/s^3 jerk spike at 1 ms:
+    the arc length of a period that crosses a knot must be as exact as one inside a span. Fast limits
+    and many knots, so max-jerk phases cross several; the profile's own jerk is the reference."""
+    lim = Limits(v_max=1.0, a_max=2.0, j_max=10.0)
+    for _ in range(3):
+        # a wandering path of 21 control points: 18 inner knots, an uneven parameterisation at each
+        ctrl = np.cumsum(rng.uniform(-0.05, 0.05, size=(21, 3)) + [0.04, 0.0, 0.0], axis=0)
+        path = BSpline(ctrl)
+        traj = interpolate(path, profile_path(path, lim))
+        speed = np.linalg.norm(np.diff(traj.xyz, axis=0), axis=1) / lim.dt
+        jerk = np.diff(speed, 2) / lim.dt**2
+        assert np.abs(jerk).max() <= np.abs(traj.j).max() * (1 + 1e-3) + 1e-3
