@@ -4,7 +4,7 @@ VENV   ?= .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed-stamp
 
-.PHONY: venv run compare test test-fast bench convergence zoo browser clean
+.PHONY: venv run compare test test-fast bench convergence zoo random-cells browser clean
 
 venv: $(STAMP)
 
@@ -42,7 +42,11 @@ convergence: $(STAMP)
 zoo: $(STAMP)
 	$(PY) benchmarks/zoo.py
 
+# seeded random clutter: CELLS=8 SEED=1 by default
+random-cells: $(STAMP)
+	$(PY) benchmarks/random_cells.py $(or $(CELLS),8) $(or $(SEED),1)
+
 clean:
-	rm -rf $(VENV) results/paper_cell results/zoo
+	rm -rf $(VENV) results/paper_cell results/zoo results/random
 	find cobotplan -name '*.nbi' -o -name '*.nbc' | xargs rm -f
 	rm -rf $${XDG_CACHE_HOME:-$$HOME/.cache}/cobotplan

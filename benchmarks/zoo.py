@@ -40,7 +40,7 @@ def main() -> None:
     cells = sorted(ZOO.glob("*.yaml"))
     print(f"the zoo: {len(cells)} cells, `compare --rrt` each (2-core machine; wall = the whole command)")
     head = (f"  {'cell':12} {'optimal':>8} {'rrt*+sc':>8} {'manual':>8} {'bound':>8} {'estimate':>9} "
-            f"{'gap bound':>10} {'gap est.':>9} {'worst move':>18} {'verified':>9} {'wall':>7}")
+            f"{'gap bound':>10} {'gap est.':>9} {'worst move':>18} {'its bends':>10} {'verified':>9} {'wall':>7}")
     print(head)
     worst_all = 0.0
     for cell in cells:
@@ -56,7 +56,10 @@ def main() -> None:
               f"{cycle['manual']:8.3f} {bound:8.3f} {estimate:9.3f} {100 * (cycle['optimal'] / bound - 1):9.2f}% "
               f"{100 * (cycle['optimal'] / estimate - 1):8.2f}% "
               f"{worst['move'] + ' ' + format(float(worst['gap_to_estimate_pct']), '.2f') + '%':>18} "
+              f"{float(worst['bend_cost_pct']):9.2f}% "
               f"{str(summary['verification']['passed']):>9} {wall:6.1f}s")
+    print("  its bends: the worst move's time over a straight move as long as its path (the rest of its gap is "
+          "its extra length over the route)")
     print(f"  worst move above its estimate: {worst_all:.2f} % (target <= 3 %); cell targets: gap est. <= 2 %, "
           "optimal <= rrt*+sc, wall <= 60 s")
 

@@ -29,6 +29,7 @@ from cobotplan.output.report import (
     trajectory_file,
     verification_summary,
     with_arm,
+    with_bend_cost,
     with_bounds,
     write_joints,
 )
@@ -94,9 +95,10 @@ def _compare(cell: Cell, out: Path, runner, options: CompareOptions, view) -> Co
     moves = {m.name: m for m in cell.moves}
     rows, trajectories, joints = [], {}, {}
     for p in run.plans:
-        rows.append(with_arm(with_bounds(_row(p.move, "optimal", p.trajectory, p.verification,
-                                              evaluations=p.evaluations, wall_s=wall(p.wall_s), feasible=p.feasible,
-                                              outcome=p.outcome_text), p), p.arm_report))
+        rows.append(with_arm(with_bend_cost(with_bounds(_row(p.move, "optimal", p.trajectory, p.verification,
+                                                             evaluations=p.evaluations, wall_s=wall(p.wall_s),
+                                                             feasible=p.feasible, outcome=p.outcome_text), p), p),
+                             p.arm_report))
         rows[-1].control_points = p.n_control_points
         trajectories[("optimal", p.move)] = p.trajectory
         manual_ok = bool(p.manual_verification and p.manual_verification.ok)

@@ -9,7 +9,8 @@ from cobotplan.output.summary import CompareSummary, ReportRow
 
 COMPARE_COLUMNS = ("move", "method", "time_s", "length_m", "smoothness_deg", "min_clearance_m", "evaluations",
                    "wall_s", "feasible", "waypoint_length_m", "waypoint_smoothness_deg", "control_points",
-                   "lower_bound_s", "route_estimate_s", "gap_to_bound_pct", "gap_to_estimate_pct", "outcome")
+                   "lower_bound_s", "route_estimate_s", "gap_to_bound_pct", "gap_to_estimate_pct", "bend_cost_pct",
+                   "outcome")
 
 
 def compare_columns(cell: Cell) -> tuple[str, ...]:

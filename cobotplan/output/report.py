@@ -16,7 +16,8 @@ from cobotplan.planning.plan import MovePlan
 from cobotplan.profile.setpoints import COLUMNS
 
 REPORT_COLUMNS = ("move", "method", "time_s", "length_m", "smoothness_deg", "min_clearance_m", "evaluations", "wall_s",
-                  "control_points", "lower_bound_s", "route_estimate_s", "gap_to_bound_pct", "gap_to_estimate_pct")
+                  "control_points", "lower_bound_s", "route_estimate_s", "gap_to_bound_pct", "gap_to_estimate_pct",
+                  "bend_cost_pct")
 # with an arm: its figures along each trajectory (peaks as % of the joint limits)
 ARM_COLUMNS = ("peak_joint_speed_pct", "peak_joint_acc_pct", "min_manipulability", "min_link_clearance_m")
 # the report names the moves whose optimum is more than this above the route estimate
@@ -60,6 +61,13 @@ def with_bounds(row: ReportRow, plan: MovePlan) -> ReportRow:
     return row
 
 
+def with_bend_cost(row: ReportRow, plan: MovePlan) -> ReportRow:
+    """The optimum's row with what its bends cost: its time over a straight move as long as its path.
+    With its extra length over the route, it makes up the gap to the route estimate (a straight move)."""
+    row.bend_cost_pct = gap_pct(row.time_s, plan.straight_of_path_s)
+    return row
+
+
 def with_arm(row: ReportRow, report) -> ReportRow:
     """The row with the arm's figures along its trajectory (unchanged without an arm)."""
     if report is not None:
@@ -84,7 +92,7 @@ def rows_for(plan: MovePlan, timing: bool = True) -> list[ReportRow]:
     optimal = method_row(plan.move, "optimal", plan.trajectory, plan.verification, evaluations=plan.evaluations,
                          wall_s=plan.wall_s if timing else None, outcome=plan.outcome_text)
     optimal.control_points = plan.n_control_points
-    rows = [with_arm(with_bounds(optimal, plan), plan.arm_report)]
+    rows = [with_arm(with_bend_cost(with_bounds(optimal, plan), plan), plan.arm_report)]
     if plan.manual is not None:
         manual = method_row(plan.move, "manual", plan.manual, plan.manual_verification, evaluations=0,
                             wall_s=0.0 if timing else None, outcome=manual_outcome(plan))
@@ -218,6 +226,7 @@ def write_reports(out: Path, cell: Cell, plans: list[MovePlan], settings: RunSet
                                    route_estimate_s=p.route_estimate_s, route_length_m=p.route_length_m,
                                    gap_to_bound_pct=gap_pct(p.time_s, p.lower_bound_s),
                                    gap_to_estimate_pct=gap_pct(p.time_s, p.route_estimate_s),
+                                   bend_cost_pct=gap_pct(p.time_s, p.straight_of_path_s),
                                    arm=arm_figures(p.arm_report)) for p in plans},
         sequences=totals.get("optimal", {}),
         cycle_time_s=cycle.get("optimal", float("nan")),
@@ -260,8 +269,10 @@ def _markdown(cell: Cell, rows: list[ReportRow], totals, summary: CellSummary, f
                   "(offline; the tool moves along the cycle, paths coloured by speed)."]
     above = [r for r in rows if r.method == "optimal" and r.gap_to_estimate_pct > ESTIMATE_FLAG_PCT]
     lines += ["", f"Moves more than {ESTIMATE_FLAG_PCT:g} % above their route estimate (the shortest collision-free "
-                  "route found, timed as a straight move; an estimate, not a bound): "
-              + (", ".join(f"{r.move} ({r.gap_to_estimate_pct:.2f} %)" for r in above) if above else "none") + "."]
+                  "route found, timed as a straight move; an estimate, not a bound), with what the bends of "
+                  "each path cost (its time over a straight move as long as it; the rest is its extra length): "
+              + (", ".join(f"{r.move} ({r.gap_to_estimate_pct:.2f} %; bends {r.bend_cost_pct:.2f} %)" for r in above)
+                 if above else "none") + "."]
     lines += ["", "| method | " + " | ".join(sorted({s for t in totals.values() for s in t})) + " | cycle |", "|---|---|---|---|"]
     for method, t in totals.items():
         lines.append(f"| {method} | " + " | ".join(f"{t[s]:.3f}" for s in sorted(t)) + f" | {sum(t.values()):.3f} |")

@@ -64,6 +64,7 @@ class MoveSummary(_Json):
     route_length_m: float
     gap_to_bound_pct: float
     gap_to_estimate_pct: float
+    bend_cost_pct: float       # the time over a straight move as long as the path: what its bends cost
     arm: dict | None = None    # the arm's figures along the trajectory: peaks as % of limits, manipulability
     _OMIT_NONE = ("arm",)
 
@@ -154,6 +155,7 @@ class ReportRow:
     route_estimate_s: float = float("nan")
     gap_to_bound_pct: float = float("nan")
     gap_to_estimate_pct: float = float("nan")
+    bend_cost_pct: float = float("nan")
     peak_joint_speed_pct: float = float("nan")
     peak_joint_acc_pct: float = float("nan")
     min_manipulability: float = float("nan")

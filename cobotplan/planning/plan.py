@@ -106,6 +106,7 @@ class MovePlan:
     lower_bound_s: float = float("nan")     # the straight line's time: no path is faster
     route_estimate_s: float = float("nan")  # the shortest known collision-free route, timed as a straight move
     route_length_m: float = float("nan")
+    straight_of_path_s: float = float("nan")  # a straight move as long as the reported path: its time without bends
     joints: np.ndarray | None = None        # the arm's joints at every setpoint of trajectory (None: no arm)
     arm_report: "ArmReport | None" = None
     manual_joints: np.ndarray | None = None
@@ -152,6 +153,7 @@ def plan_move(move: Move, bounds: np.ndarray, settings: PlanSettings, seed: np.r
     route_length, estimate = _route_estimate(searched.problem, route, candidates)
     arm = _follow_fastest(move, searched, candidates)
     best, outcome, level = arm.best, arm.outcome, arm.level
+    unbent = searched.problem.straight_time_of_length(float(best.trajectory.s[-1])) if best else float("nan")
     manual_arm = follow_move(move, manual) if move.arm is not None else None
     return MovePlan(move=move.name, feasible=best is not None, outcome=outcome, failure=arm.failure,
                     joints=arm.joints, arm_report=arm.report,
@@ -162,7 +164,8 @@ def plan_move(move: Move, bounds: np.ndarray, settings: PlanSettings, seed: np.r
                     verification=best.report if best else None, evaluations=searched.nfev, iterations=searched.nit,
                     wall_s=time.perf_counter() - start_time, seed=seed_words(seed), manual=manual,
                     manual_verification=manual_report, history=searched.history, n_control_points=level,
-                    lower_bound_s=lower_bound, route_estimate_s=estimate, route_length_m=route_length)
+                    lower_bound_s=lower_bound, route_estimate_s=estimate, route_length_m=route_length,
+                    straight_of_path_s=unbent)
 
 
 @dataclass(frozen=True)

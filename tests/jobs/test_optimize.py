@@ -46,7 +46,7 @@ def test_report_columns(batch_runs):
     lines = (batch_runs["1"] / "report.csv").read_text().splitlines()
     # the paper cell has an arm: its four columns follow
     assert lines[0] == ("move,method,time_s,length_m,smoothness_deg,min_clearance_m,evaluations,wall_s,"
-                        "control_points,lower_bound_s,route_estimate_s,gap_to_bound_pct,gap_to_estimate_pct,"
+                        "control_points,lower_bound_s,route_estimate_s,gap_to_bound_pct,gap_to_estimate_pct,bend_cost_pct,"
                         "peak_joint_speed_pct,peak_joint_acc_pct,min_manipulability,min_link_clearance_m")
     rows = [ln.split(",") for ln in lines[1:]]
     assert {(r[0], r[1]) for r in rows} == {(m, k) for m in BATCH_MOVES.split(",") for k in ("optimal", "manual")}
@@ -54,6 +54,12 @@ def test_report_columns(batch_runs):
     for r in rows:  # no move beats its lower bound; the estimate is at or above the bound
         assert float(r[2]) >= float(r[9]) * (1 - 1e-9) and float(r[10]) >= float(r[9]) * (1 - 1e-9)
         assert float(r[11]) >= -1e-7
+    for r in rows:  # the optimum's bends cost no less than nothing and no more than its whole gap to the bound
+        bends = float(r[13])
+        if r[1] == "optimal":
+            assert -1e-7 <= bends <= float(r[11]) + 1e-7
+        else:
+            assert np.isnan(bends)  # only the optimum's path is measured against its straight length
 
 
 def test_unknown_move_is_bad_input():

@@ -30,3 +30,11 @@ def test_an_escalated_plan_is_verified_and_no_slower_than_any_known_route():
     assert np.isfinite(plan.route_estimate_s) and plan.route_estimate_s >= plan.lower_bound_s * (1 - 1e-9)
     if plan.n_control_points > AUTO_CONTROL_POINTS[0]:  # it escalated: the first level was not good enough
         assert plan.knots is not None and plan.control_points.shape[0] == plan.n_control_points
+    # what the bends cost: against a straight move as long as the path, profiled on its own
+    from cobotplan.path.bspline import BSpline
+    from cobotplan.profile.profiler import profile_path
+
+    length = float(plan.trajectory.s[-1])
+    unbent = profile_path(BSpline(np.linspace([0.0, 0.0, 0.0], [length, 0.0, 0.0], 8)), move.limits).duration
+    assert plan.straight_of_path_s == pytest.approx(unbent, rel=1e-6)
+    assert plan.straight_of_path_s < plan.time_s  # the wall's window bends the path
