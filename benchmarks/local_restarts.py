@@ -19,18 +19,17 @@ def main(results: Path, move_name: str, cell_file: Path, evaluations: int) -> No
     from cobotplan.batch.tasks import plan_settings
     from cobotplan.model.cell import load_cell
     from cobotplan.optimize.local_es import LocalESSettings, local_es
-    from cobotplan.output.files import read_table
+    from cobotplan.output.report import reported_path
     from cobotplan.planning.problem import MoveProblem
     from cobotplan.planning.stages import LOCAL_CHECK_PAD_M, timed
 
     cell = load_cell(cell_file)
     move = next(m for m in cell.moves if m.name == move_name)
-    ctrl_file = results / "control_points" / f"{move_name}.csv"
-    t = read_table(ctrl_file, ("x", "y", "z"))
-    ctrl = np.column_stack([t["x"], t["y"], t["z"]])
-    knots = read_table(ctrl_file.with_suffix(".knots.csv"), ("u",))["u"]
     settings = plan_settings(cell)
-    base = MoveProblem(move, ctrl.shape[0], settings.order, np.asarray(cell.bounds, dtype=float), settings.check_points, knots=knots)
+    path = reported_path(results, move_name, settings.order)
+    ctrl = path.ctrl
+    base = MoveProblem(move, ctrl.shape[0], settings.order, np.asarray(cell.bounds, dtype=float), settings.check_points,
+                       knots=path.knots)
     dense = base.padded(settings.dense_check_points, LOCAL_CHECK_PAD_M)
     reported = timed(base, ctrl[1:-1].ravel()).trajectory.duration
     print(f"{move_name}: reported {reported:.3f} s ({ctrl.shape[0]} control points); restarts of "

@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from zoo import _compare, _rows
+from zoo import compare_cell, report_rows
 
 OUT = Path("results/random")
 BLOCKED = 0.7          # probability that a move's line gets a blocker
@@ -87,8 +87,8 @@ def main(cells: int, seed: int) -> None:
         cell_file = OUT / f"{cell['name']}.yaml"
         cell_file.write_text(yaml.safe_dump(cell, sort_keys=False))
         out = OUT / cell["name"]
-        summary, wall = _compare(cell_file, out)
-        rows = _rows(out)
+        summary, wall = compare_cell(cell_file, out)
+        rows = report_rows(out)
         optimal = {r["move"]: r for r in rows if r["method"] == "optimal"}
         shortcut = {r["move"]: float(r["time_s"]) for r in rows if r["method"] == "rrtstar+shortcut"}
         lost = [m for m, r in optimal.items() if float(r["time_s"]) > shortcut.get(m, np.inf) + 1e-9]

@@ -17,17 +17,12 @@ from support import topp_time  # noqa: E402 - the tests' independent TOPP refere
 
 def main(results: Path, move_name: str, cell_file: Path) -> None:
     from cobotplan.model.cell import load_cell
-    from cobotplan.output.files import read_table
+    from cobotplan.output.report import reported_path
     from cobotplan.path.bspline import BSpline
 
     cell = load_cell(cell_file)
     move = next(m for m in cell.moves if m.name == move_name)
-    ctrl_file = results / "control_points" / f"{move_name}.csv"
-    t = read_table(ctrl_file, ("x", "y", "z"))
-    ctrl = np.column_stack([t["x"], t["y"], t["z"]])
-    knots_file = ctrl_file.with_suffix(".knots.csv")
-    knots = read_table(knots_file, ("u",))["u"] if knots_file.exists() else None
-    path = BSpline(ctrl, cell.config.spline.order, knots)
+    path = reported_path(results, move_name, cell.config.spline.order)
     line = BSpline(np.linspace([0.0, 0.0, 0.0], [path.length, 0.0, 0.0], 8))
     on_path, on_line = topp_time(path, move.limits), topp_time(line, move.limits)
     print(f"{move_name}: path {path.length:.4f} m; acceleration-limited time-optimal (no jerk limit): "

@@ -15,7 +15,7 @@ from pathlib import Path
 ZOO = Path("configs/zoo")
 
 
-def _compare(cell: Path, out: Path) -> tuple[dict, float]:
+def compare_cell(cell: Path, out: Path) -> tuple[dict, float]:
     import shutil
 
     shutil.rmtree(out / ".cache", ignore_errors=True)  # time the whole computation, not a cache hit
@@ -29,7 +29,7 @@ def _compare(cell: Path, out: Path) -> tuple[dict, float]:
     return json.loads(res.stdout), wall
 
 
-def _rows(out: Path) -> list[dict]:
+def report_rows(out: Path) -> list[dict]:
     import csv
 
     with open(out / "compare" / "report.csv") as fh:
@@ -45,8 +45,8 @@ def main() -> None:
     worst_all = 0.0
     for cell in cells:
         out = Path("results/zoo") / cell.stem
-        summary, wall = _compare(cell, out)
-        rows = [r for r in _rows(out) if r["method"] == "optimal"]
+        summary, wall = compare_cell(cell, out)
+        rows = [r for r in report_rows(out) if r["method"] == "optimal"]
         bound = sum(float(r["lower_bound_s"]) for r in rows)
         estimate = sum(float(r["route_estimate_s"]) for r in rows)
         cycle = summary["cycle_time_s"]

@@ -199,6 +199,18 @@ def write_move_files(out: Path, plans: list[MovePlan], joint_names: tuple[str, .
     return written
 
 
+def reported_path(out: Path, move: str, order: int):
+    """The B-spline write_move_files wrote for a move (control_points/<move>.csv and its .knots.csv; no
+    knots file: the uniform clamped knots)."""
+    from cobotplan.path.bspline import BSpline
+
+    ctrl_file = Path(out) / "control_points" / f"{move}.csv"
+    t = read_table(ctrl_file, ("x", "y", "z"))
+    knots_file = ctrl_file.with_suffix(".knots.csv")
+    knots = read_table(knots_file, ("u",))["u"] if knots_file.exists() else None
+    return BSpline(np.column_stack([t["x"], t["y"], t["z"]]), order, knots)
+
+
 def verification_summary(results: list, expected=lambda checked: False) -> VerificationSummary:
     """Failures by label; an `expected` failure (a colliding manual route) is listed but does not fail the run."""
     failed = [r for r in results if not r.ok]
