@@ -75,7 +75,8 @@ def random_cell(rng: np.random.Generator, name: str, limits: dict) -> dict:
 
 
 def main(cells: int, seed: int) -> None:
-    OUT.mkdir(parents=True, exist_ok=True)
+    from cobotplan.output.files import write_atomic
+
     rngs = [np.random.default_rng(s) for s in np.random.SeedSequence(seed).spawn(cells)]
     print(f"{cells} random cells (seed {seed}), `compare --rrt` each (2-core machine; wall = the whole command)")
     print(f"  {'cell':9} {'limits':6} {'obst.':>5} {'optimal':>8} {'rrt*+sc':>8} {'estimate':>9} {'gap est.':>9} "
@@ -85,7 +86,7 @@ def main(cells: int, seed: int) -> None:
         fast = k % 2 == 1
         cell = random_cell(rng, f"random{k}", FAST if fast else SLOW)
         cell_file = OUT / f"{cell['name']}.yaml"
-        cell_file.write_text(yaml.safe_dump(cell, sort_keys=False))
+        write_atomic(cell_file, yaml.safe_dump(cell, sort_keys=False))
         out = OUT / cell["name"]
         summary, wall = compare_cell(cell_file, out)
         rows = report_rows(out)
