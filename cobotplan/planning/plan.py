@@ -26,7 +26,7 @@ from cobotplan.planning.stages import (
     timed,
     verify_move,
 )
-from cobotplan.planning.roadmap import shortest_route
+from cobotplan.planning.roadmap import Route, distinct_routes
 from cobotplan.profile.setpoints import Trajectory
 from cobotplan.verification.checks import VerifyReport
 
@@ -140,17 +140,18 @@ def plan_move(move: Move, bounds: np.ndarray, settings: PlanSettings, seed: np.r
     manual_report = verify_move(move, manual)
     problem = MoveProblem(move, settings.control_points[0], settings.order, bounds, settings.check_points)
     lower_bound = problem.straight_time()
-    # the straight line itself when it is clear, else the roadmap's route, or None
-    route = shortest_route(move.start, move.end, bounds, move.keepouts, np.random.default_rng(_stream(seed, ROUTE_STREAM)))
+    # the straight line itself when it is clear, else the roadmap's distinct routes, shortest taut first, or ()
+    routes = distinct_routes(move.start, move.end, bounds, move.keepouts,
+                             np.random.default_rng(_stream(seed, ROUTE_STREAM)))
 
     def reporter(stage: Stage, total: int):
         return (lambda nit, best, ok: progress(move.name, stage.value, nit, total, best, ok)) if progress else None
 
     local_rng = np.random.default_rng(_stream(seed, LOCAL_STREAM))
-    searched = _polish(_escalate(problem, settings, rng, local_rng, route, known_routes, lower_bound, reporter),
+    searched = _polish(_escalate(problem, settings, rng, local_rng, routes, known_routes, lower_bound, reporter),
                        settings, local_rng, lower_bound)
-    candidates = candidate_routes(searched.problem, manual, manual_report, route, known_routes)
-    route_length, estimate = _route_estimate(searched.problem, route, candidates)
+    candidates = candidate_routes(searched.problem, manual, manual_report, routes, known_routes)
+    route_length, estimate = _route_estimate(searched.problem, routes, candidates)
     arm = _follow_fastest(move, searched, candidates)
     best, outcome, level = arm.best, arm.outcome, arm.level
     unbent = searched.problem.straight_time_of_length(float(best.trajectory.s[-1])) if best else float("nan")
@@ -224,19 +225,18 @@ class Escalation:
 
 
 def _escalate(problem: MoveProblem, settings: PlanSettings, rng: np.random.Generator, local_rng: np.random.Generator,
-              route, known_routes, lower_bound: float, reporter) -> Escalation:
+              routes: tuple[Route, ...], known_routes, lower_bound: float, reporter) -> Escalation:
     """Search at each level while the best is infeasible, more than ESCALATE_ABOVE_ESTIMATE above the
-    roadmap's route (pulled tight, timed as a straight move), and the last level gained ESCALATE_MIN_GAIN."""
+    roadmap's shortest route (pulled tight, timed as a straight move), and the last level gained ESCALATE_MIN_GAIN."""
     termination = Termination(settings.iterations, lower_bound * (1.0 + LOWER_BOUND_SLACK),
                               stall_iterations=settings.stall_iterations)
-    target = problem.straight_time_of_length(route.taut_length_m) if route is not None else float("nan")
+    target = problem.straight_time_of_length(routes[0].taut_length_m) if routes else float("nan")
     best, outcome, level, nfev, nit, history = None, Outcome.INFEASIBLE, 0, 0, 0, []
     warm: np.ndarray | None = None
     for k, n_ctrl in enumerate(settings.control_points):
         if k:
             problem, warm = problem.refined(n_ctrl, warm)
-        seeds = _seeds(problem, route, rng) + [problem.route_seed(r) for r in known_routes] + \
-            ([warm] if warm is not None else [])
+        seeds = _seeds(problem, routes, known_routes, warm, rng)
         # a finer level starts from the coarser one's result: the finer levels share half the budget
         iterations = settings.iterations if k == 0 else max(settings.iterations // (2 * (len(settings.control_points) - 1)), 1)
         found, found_outcome, result = _search_level(problem, settings, replace(termination, max_iterations=iterations),
@@ -280,12 +280,11 @@ def _polish(searched: Escalation, settings: PlanSettings, rng: np.random.Generat
     return replace(searched, nfev=nfev)
 
 
-def _route_estimate(problem: MoveProblem, route, candidates) -> tuple[float, float]:
+def _route_estimate(problem: MoveProblem, routes: tuple[Route, ...], candidates) -> tuple[float, float]:
     """The shortest collision-free route known besides the optimum (the roadmap's pulled tight, or a
     verified candidate's: the optimum's own length would make the estimate its own echo), and its time
     as a straight move."""
-    lengths = ([route.taut_length_m] if route is not None else []) + \
-        [float(c.found.trajectory.s[-1]) for c in candidates]
+    lengths = [r.taut_length_m for r in routes] + [float(c.found.trajectory.s[-1]) for c in candidates]
     if not lengths:
         return float("nan"), float("nan")
     return min(lengths), problem.straight_time_of_length(min(lengths))
@@ -299,18 +298,21 @@ def _inner(found: Verified) -> np.ndarray:
     return found.control_points[1:-1].ravel()
 
 
-def _seeds(problem: MoveProblem, route, rng: np.random.Generator) -> list[np.ndarray]:
-    """The straight line, the manual route, and the roadmap route with perturbations of it."""
+def _seeds(problem: MoveProblem, routes: tuple[Route, ...], known_routes, warm: np.ndarray | None,
+           rng: np.random.Generator) -> list[np.ndarray]:
+    """The coarser level's result, the straight line, the manual route, every route found (the roadmap's
+    each way round, pulled snug, and known_routes), the roadmap's routes as found, then perturbations
+    of the snug shortest: the colony takes as many as it has food sources, so the expendable come last."""
     move = problem.move
-    seeds = [problem.straight_seed()]
+    seeds = ([warm] if warm is not None else []) + [problem.straight_seed()]
     if move.waypoints.size:
         seeds.append(problem.route_seed(move.route))
-    if route is not None and route.points.shape[0] > 2:
-        fitted = problem.route_seed(route.points)
-        seeds.append(fitted)
-        for _ in range(ROUTE_PERTURBATIONS):
-            seeds.append(np.clip(fitted + rng.normal(0.0, ROUTE_PERTURBATION_M, fitted.shape), problem.lower,
-                                 problem.upper))
+    detours = [r for r in routes if r.points.shape[0] > 2]
+    snug = [problem.route_seed(r.snug if r.snug is not None else r.points) for r in detours]
+    seeds += snug + [problem.route_seed(r) for r in known_routes] + [problem.route_seed(r.points) for r in detours]
+    if snug:
+        seeds += [np.clip(snug[0] + rng.normal(0.0, ROUTE_PERTURBATION_M, snug[0].shape), problem.lower,
+                          problem.upper) for _ in range(ROUTE_PERTURBATIONS)]
     return seeds
 
 

@@ -19,14 +19,19 @@ class RoadmapSettings:
     step_m: float = 2.5e-3      # samples along an edge (the test between them is exact, see _segment_clear)
     inflation_m: float = 0.01   # extra clearance of the route over the margins [m]
     attempts: int = 3           # roadmaps drawn (twice the samples each time) before giving up
+    routes: int = 3             # distinct routes kept: the shortest taut one need not be the first found
+    detours: int = 5            # searches for another route, each with the edges near earlier ones dearer
+    detour_penalty: float = 2.0  # an edge's length grows by this factor for each earlier route near it
+    same_route_m: float = 0.03  # two taut routes closer than this everywhere take the same way round
 
 
 @dataclass(frozen=True)
 class Route:
     points: np.ndarray          # (k, 3) polyline from start to end, clear by the margins plus the inflation
     length_m: float
-    taut: np.ndarray            # the same route pulled tight (clear by the margins only): near the shortest
+    taut: np.ndarray            # the same way round pulled tight (clear by the margins only): near the shortest
     taut_length_m: float
+    snug: np.ndarray | None = None  # pulled tight, kept the inflation off the obstacles: where a search starts
 
 
 def _segment_clear(keepouts: KeepOuts, a: np.ndarray, b: np.ndarray, step: float, extra: float) -> np.ndarray:
@@ -109,13 +114,129 @@ def _pull(points: np.ndarray, keepouts: KeepOuts, settings: RoadmapSettings) -> 
     return _shortcut(pts, keepouts, RoadmapSettings(step_m=settings.step_m, inflation_m=0.0))
 
 
+BAND_SPACING_M = 0.015      # the band's finest points are about this far apart
+BAND_COARSEST, BAND_ROUNDS, BAND_PROJECTIONS = 12, 300, 4  # points of its first level, rounds per level
+BAND_SAMPLE_M = 5e-3        # each segment's clearance is taken at samples this far apart
+BAND_STEP_M = 5e-3          # no point moves further in a round: no segment jumps an obstacle
+BAND_CHECK_EVERY, BAND_SETTLED_M = 10, 1e-5  # a level ends when so many rounds shorten it less than this [m]
+BAND_PULL = 0.8             # of the way to the neighbours' midpoint, a round (1: Jacobi, slow on the finest wiggles)
+TAUT_CLEARANCE_M = 3e-3     # the taut band's clearance: its chords sag less than this round the obstacles
+TAUT_CHECK_STEP_M = 1e-3    # ... and the exact test of its segments needs half this clearance
+_GRADIENT_STEP = np.eye(3) * 1e-6
+
+
+def _resample(points: np.ndarray, n: int) -> np.ndarray:
+    """n points evenly spaced along the polyline (its ends kept)."""
+    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(points, axis=0), axis=1))])
+    t = np.linspace(0.0, s[-1], n)
+    return np.column_stack([np.interp(t, s, points[:, k]) for k in range(3)])
+
+
+def _push_out(pts: np.ndarray, keepouts: KeepOuts, clear_m: float) -> bool:
+    """Each segment closer than clear_m at its nearest sample is pushed out there along the signed
+    distance's gradient, its two ends sharing the move by where the sample lies (the ends of the band
+    stay). Returns whether any segment was too close."""
+    a, b = pts[:-1], pts[1:]
+    m = max(int(np.ceil(float(np.linalg.norm(b - a, axis=1).max()) / BAND_SAMPLE_M)), 1)
+    t = np.linspace(0.0, 1.0, m + 1)
+    samples = a[:, None, :] + t[None, :, None] * (b - a)[:, None, :]
+    gap = keepouts.clearance(samples.reshape(-1, 3)).reshape(a.shape[0], m + 1) - clear_m
+    worst = np.argmin(gap, axis=1)
+    seg = np.flatnonzero(gap[np.arange(a.shape[0]), worst] < 0.0)
+    if seg.size == 0:
+        return False
+    tw, g = t[worst[seg]], gap[seg, worst[seg]]
+    q = samples[seg, worst[seg]][:, None, :]
+    grad = (keepouts.clearance((q + _GRADIENT_STEP).reshape(-1, 3)) -
+            keepouts.clearance((q - _GRADIENT_STEP).reshape(-1, 3))).reshape(-1, 3) / 2e-6
+    move = -g[:, None] * grad / np.maximum((grad * grad).sum(axis=1), 1e-12)[:, None]
+    share = 1.0 / ((1.0 - tw) ** 2 + tw ** 2)  # moves the sample itself by `move`
+    push = np.zeros_like(pts)
+    np.add.at(push, seg, ((1.0 - tw) * share)[:, None] * move)
+    np.add.at(push, seg + 1, (tw * share)[:, None] * move)
+    pts[1:-1] += push[1:-1]
+    return True
+
+
+def _band(points: np.ndarray, keepouts: KeepOuts, bounds: np.ndarray, clear_m: float,
+          coarse_first: bool = True) -> np.ndarray:
+    """An elastic band: points along the route pulled toward their neighbours' midpoint (which shortens
+    it), each segment pushed back out along the signed distance's gradient where it comes closer than
+    clear_m, round after round. It settles on the shortest way round the same obstacles, which string
+    pulling corner by corner (_taut) only approaches, by how much depending on the roadmap's samples.
+    A band settles in rounds growing with the square of its points, so it starts coarse and doubles
+    them; since segments, not points, keep clear, and no point moves more than BAND_STEP_M a round,
+    a coarse band cannot cut through an obstacle."""
+    finest = max(int(_length(points) / BAND_SPACING_M), BAND_COARSEST)
+    n = min(BAND_COARSEST, finest) if coarse_first else finest
+    pts = _resample(points, n)
+    while True:
+        length = _length(pts)
+        for k in range(BAND_ROUNDS):
+            pull = BAND_PULL * (0.5 * (pts[:-2] + pts[2:]) - pts[1:-1])
+            pts[1:-1] += np.clip(pull, -BAND_STEP_M, BAND_STEP_M)
+            for _ in range(BAND_PROJECTIONS):
+                if not _push_out(pts, keepouts, clear_m):
+                    break
+            pts[1:-1] = np.clip(pts[1:-1], bounds[:, 0], bounds[:, 1])
+            if k % BAND_CHECK_EVERY == BAND_CHECK_EVERY - 1:
+                pts = _resample(pts, n)
+                shorter, length = length - _length(pts), _length(pts)
+                if shorter < BAND_SETTLED_M:
+                    break
+        if n >= finest:
+            return pts
+        n = min(2 * n - 1, finest)
+        pts = _resample(pts, n)
+
+
+def _tightest(points: np.ndarray, keepouts: KeepOuts, bounds: np.ndarray, settings: RoadmapSettings) -> np.ndarray:
+    """The route pulled tight: the elastic band where all of it is clear by the margins, else string pulling."""
+    band = _band(points, keepouts, bounds, TAUT_CLEARANCE_M)
+    if _segment_clear(keepouts, band[:-1], band[1:], TAUT_CHECK_STEP_M, 0.0).all():
+        return band
+    return _taut(points, keepouts, settings)
+
+
 def _length(points: np.ndarray) -> float:
     return float(np.sum(np.linalg.norm(np.diff(points, axis=0), axis=1)))
 
 
+def _polyline_distance(points: np.ndarray, line: np.ndarray) -> np.ndarray:
+    """Each point's distance to the polyline."""
+    a, b = line[:-1], line[1:]
+    ab = b - a
+    t = np.clip(np.einsum("nsk,sk->ns", points[:, None, :] - a[None], ab) / np.maximum((ab * ab).sum(1), 1e-300),
+                0.0, 1.0)
+    nearest = a[None] + t[..., None] * ab[None]
+    return np.linalg.norm(points[:, None, :] - nearest, axis=2).min(axis=1)
+
+
+def _same_way(a: np.ndarray, b: np.ndarray, tolerance: float) -> bool:
+    """Two routes within tolerance of each other everywhere (both directions of the Hausdorff distance,
+    on points 5 mm apart)."""
+    def dense(line):
+        return np.vstack([np.linspace(p, q, max(int(np.linalg.norm(q - p) / 5e-3), 1), endpoint=False)
+                          for p, q in zip(line[:-1], line[1:])] + [line[-1:]])
+    return bool(_polyline_distance(dense(a), b).max() < tolerance and _polyline_distance(dense(b), a).max() < tolerance)
+
+
 def shortest_route(start: np.ndarray, end: np.ndarray, bounds: np.ndarray, keepouts: KeepOuts,
                    rng: np.random.Generator, settings: RoadmapSettings = RoadmapSettings()) -> Route | None:
-    """The shortest collision-free polyline the roadmap finds from start to end, shortcut; None if none."""
+    """The shortest collision-free route the roadmap finds (see distinct_routes); None if none."""
+    found = distinct_routes(start, end, bounds, keepouts, rng, settings)
+    return found[0] if found else None
+
+
+def distinct_routes(start: np.ndarray, end: np.ndarray, bounds: np.ndarray, keepouts: KeepOuts,
+                    rng: np.random.Generator, settings: RoadmapSettings = RoadmapSettings()) -> tuple[Route, ...]:
+    """Up to settings.routes collision-free routes from start to end that go different ways round the
+    obstacles, shortcut and pulled tight, shortest taut first; () if none.
+
+    The roadmap's shortest path is not always the shortest way once pulled tight (its samples are some
+    10 cm apart), so after each path the edges near it are made dearer and the graph searched again:
+    dearer, not removed, so that a way through one narrow opening can still go round the next obstacle
+    another way."""
     from scipy.sparse import coo_matrix
     from scipy.sparse.csgraph import dijkstra
     from scipy.spatial import cKDTree
@@ -123,7 +244,7 @@ def shortest_route(start: np.ndarray, end: np.ndarray, bounds: np.ndarray, keepo
     start, end = np.asarray(start, dtype=float), np.asarray(end, dtype=float)
     if segment_clear(keepouts, start, end, settings.step_m):
         line = np.vstack([start, end])
-        return Route(line, float(np.linalg.norm(end - start)), line, float(np.linalg.norm(end - start)))
+        return (Route(line, float(np.linalg.norm(end - start)), line, float(np.linalg.norm(end - start))),)
     samples = settings.samples
     for _ in range(settings.attempts):
         drawn = bounds[:, 0] + rng.random((samples, 3)) * (bounds[:, 1] - bounds[:, 0])
@@ -142,16 +263,32 @@ def shortest_route(start: np.ndarray, end: np.ndarray, bounds: np.ndarray, keepo
                 ok[sel] = _segment_clear(keepouts, nodes[pairs[sel, 0]], nodes[pairs[sel, 1]], settings.step_m, e)
         a, b = pairs[ok, 0], pairs[ok, 1]
         w = np.linalg.norm(nodes[a] - nodes[b], axis=1)
-        graph = coo_matrix((np.concatenate([w, w]), (np.concatenate([a, b]), np.concatenate([b, a]))),
-                           shape=(nodes.shape[0],) * 2).tocsr()
-        dist, pred = dijkstra(graph, indices=0, return_predecessors=True)
-        if np.isfinite(dist[1]):
+        # nodes within one mean sample spacing of a path found are near it
+        spacing = float(np.cbrt(np.prod(bounds[:, 1] - bounds[:, 0]) / samples))
+        near = np.zeros(nodes.shape[0])
+        found: list[Route] = []
+        for _ in range(settings.detours + 1):
+            cost = w * settings.detour_penalty ** np.maximum(near[a], near[b])
+            graph = coo_matrix((np.concatenate([cost, cost]), (np.concatenate([a, b]), np.concatenate([b, a]))),
+                               shape=(nodes.shape[0],) * 2).tocsr()
+            dist, pred = dijkstra(graph, indices=0, return_predecessors=True)
+            if not np.isfinite(dist[1]):
+                break
             chain, node = [], 1
             while node >= 0:
                 chain.append(node)
                 node = pred[node]
-            points = _shortcut(nodes[chain[::-1]], keepouts, settings)
-            taut = _taut(points, keepouts, settings)
-            return Route(points, _length(points), taut, _length(taut))
+            path = nodes[chain[::-1]]
+            near += _polyline_distance(nodes, path) < spacing
+            points = _shortcut(path, keepouts, settings)
+            taut = _tightest(points, keepouts, bounds, settings)
+            if not any(_same_way(taut, r.taut, settings.same_route_m) for r in found):
+                # from the taut band, already the right shape: only its finest level is left to settle
+                snug = _band(taut, keepouts, bounds, settings.inflation_m, coarse_first=False)
+                found.append(Route(points, _length(points), taut, _length(taut), snug))
+                if len(found) == settings.routes:
+                    break
+        if found:
+            return tuple(sorted(found, key=lambda r: r.taut_length_m))
         samples *= 2
-    return None
+    return ()

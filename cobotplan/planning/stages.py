@@ -181,9 +181,9 @@ class Candidate:
 
 
 def candidate_routes(problem: MoveProblem, manual: Trajectory, manual_report: VerifyReport,
-                     route=None, known_routes=()) -> list[Candidate]:
+                     routes=(), known_routes=()) -> list[Candidate]:
     """Every other route the tool knows for the move, each verified at every setpoint: the straight line,
-    the manual route and the roadmap's route (the interpolating cubic through it). The result is never
+    the manual route and the roadmap's routes (the interpolating cubic through each). The result is never
     slower than the fastest of them."""
     from cobotplan.baselines.fit import baseline_run
 
@@ -193,7 +193,7 @@ def candidate_routes(problem: MoveProblem, manual: Trajectory, manual_report: Ve
         out.append(Candidate(Outcome.FALLBACK_STRAIGHT, straight))
     if manual_report.ok:
         out.append(Candidate(Outcome.FALLBACK_MANUAL, Verified(manual, problem.move.route, manual_report)))
-    polylines = [(Outcome.FALLBACK_ROADMAP, route.points)] if route is not None and route.points.shape[0] > 2 else []
+    polylines = [(Outcome.FALLBACK_ROADMAP, r.points) for r in routes if r.points.shape[0] > 2]
     polylines += [(Outcome.FALLBACK_KNOWN, np.asarray(r, dtype=float)) for r in known_routes]
     for outcome, points in polylines:  # timed exactly as compare times its baselines
         run = baseline_run(outcome.value, problem.move, points, problem.bounds)
