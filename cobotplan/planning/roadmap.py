@@ -1,4 +1,5 @@
-"""A collision-free route for a blocked move: a seeded probabilistic roadmap, shortest path, shortcuts.
+"""Collision-free routes for a blocked move: a seeded probabilistic roadmap, its shortest paths that go
+different ways round the obstacles, shortcuts, and an elastic band that pulls each tight.
 
 Our own roadmap rather than OMPL here: it runs inside the worker with the move's own Generator (OMPL
 seeds one global RNG per process, which is why the RRT* baseline needs fresh processes), reuses the
@@ -122,7 +123,8 @@ BAND_CHECK_EVERY, BAND_SETTLED_M = 10, 1e-5  # a level ends when so many rounds 
 BAND_PULL = 0.8             # of the way to the neighbours' midpoint, a round (1: Jacobi, slow on the finest wiggles)
 TAUT_CLEARANCE_M = 3e-3     # the taut band's clearance: its chords sag less than this round the obstacles
 TAUT_CHECK_STEP_M = 1e-3    # ... and the exact test of its segments needs half this clearance
-_GRADIENT_STEP = np.eye(3) * 1e-6
+_GRADIENT_H = 1e-6         # central differences of the signed distance [m]
+_GRADIENT_STEP = np.eye(3) * _GRADIENT_H
 
 
 def _resample(points: np.ndarray, n: int) -> np.ndarray:
@@ -148,7 +150,7 @@ def _push_out(pts: np.ndarray, keepouts: KeepOuts, clear_m: float) -> bool:
     tw, g = t[worst[seg]], gap[seg, worst[seg]]
     q = samples[seg, worst[seg]][:, None, :]
     grad = (keepouts.clearance((q + _GRADIENT_STEP).reshape(-1, 3)) -
-            keepouts.clearance((q - _GRADIENT_STEP).reshape(-1, 3))).reshape(-1, 3) / 2e-6
+            keepouts.clearance((q - _GRADIENT_STEP).reshape(-1, 3))).reshape(-1, 3) / (2.0 * _GRADIENT_H)
     move = -g[:, None] * grad / np.maximum((grad * grad).sum(axis=1), 1e-12)[:, None]
     share = 1.0 / ((1.0 - tw) ** 2 + tw ** 2)  # moves the sample itself by `move`
     push = np.zeros_like(pts)
