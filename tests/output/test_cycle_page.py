@@ -10,6 +10,7 @@ from hardening.common import invoke, mini_cell
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 HEADLESS = ["--headless", "--no-sandbox", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
             "--window-size=1000,700"]
+STILL_SHOTS = 5
 
 
 @pytest.fixture(scope="module")
@@ -56,13 +57,17 @@ def test_the_page_renders_webgl_without_errors_and_plays(results, tmp_path):
     url = (results / "cycle.html").as_uri()
     dom = _browser(["--dump-dom", url], 4000).stdout
     assert '<span id="status">ready: webgl</span>' in dom, dom[-500:]
-    still = [tmp_path / "still0.png", tmp_path / "still1.png"]
-    # paused: the same frame whenever it is taken, once the page has rendered (it takes about 1 s here;
-    # the first shot waits 6 s so a loaded machine still has the whole frame)
-    for k, shot in enumerate(still):
-        _browser([f"--screenshot={shot}", url], 6000 + 3000 * k)
+    # paused: the same frame whenever it is taken, once the page has rendered (about 1 s on an idle
+    # machine, several on a loaded one): shots 3 s apart until two in a row are the same
+    shots = []
+    for k in range(STILL_SHOTS):
+        shots.append(tmp_path / f"still{k}.png")
+        _browser([f"--screenshot={shots[-1]}", url], 6000 + 3000 * k)
+        if k and shots[-1].read_bytes() == shots[-2].read_bytes():
+            break
+    else:
+        pytest.fail(f"the paused page changed between every two of {STILL_SHOTS} shots 3 s apart")
     played = tmp_path / "played.png"
-    _browser([f"--screenshot={played}", url + "#play"], 9000)  # the page presses play on load
-    assert all(p.stat().st_size > 10_000 for p in still + [played])
-    assert still[0].read_bytes() == still[1].read_bytes()
-    assert played.read_bytes() != still[0].read_bytes()
+    _browser([f"--screenshot={played}", url + "#play"], 6000 + 3000 * k)  # the page presses play on load
+    assert all(p.stat().st_size > 10_000 for p in shots + [played])
+    assert played.read_bytes() != shots[-1].read_bytes()
