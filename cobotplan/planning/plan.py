@@ -308,7 +308,7 @@ def _seeds(problem: MoveProblem, routes: tuple[Route, ...], known_routes, warm: 
     if move.waypoints.size:
         seeds.append(problem.route_seed(move.route))
     detours = [r for r in routes if r.points.shape[0] > 2]
-    snug = [problem.route_seed(r.snug if r.snug is not None else r.points) for r in detours]
+    snug = [problem.route_seed(r.snug) for r in detours]
     seeds += snug + [problem.route_seed(r) for r in known_routes] + [problem.route_seed(r.points) for r in detours]
     if snug:
         seeds += [np.clip(snug[0] + rng.normal(0.0, ROUTE_PERTURBATION_M, snug[0].shape), problem.lower,

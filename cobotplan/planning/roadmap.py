@@ -32,7 +32,7 @@ class Route:
     length_m: float
     taut: np.ndarray            # the same way round pulled tight (clear by the margins only): near the shortest
     taut_length_m: float
-    snug: np.ndarray | None = None  # pulled tight, kept the inflation off the obstacles: where a search starts
+    snug: np.ndarray            # pulled tight, kept the inflation off the obstacles: where a search starts
 
 
 def _segment_clear(keepouts: KeepOuts, a: np.ndarray, b: np.ndarray, step: float, extra: float) -> np.ndarray:
@@ -183,8 +183,8 @@ def _band(points: np.ndarray, keepouts: KeepOuts, bounds: np.ndarray, clear_m: f
             pts[1:-1] = np.clip(pts[1:-1], bounds[:, 0], bounds[:, 1])
             if k % BAND_CHECK_EVERY == BAND_CHECK_EVERY - 1:
                 pts = _resample(pts, n)
-                shorter, length = length - _length(pts), _length(pts)
-                if shorter < BAND_SETTLED_M:
+                before, length = length, _length(pts)
+                if before - length < BAND_SETTLED_M:
                     break
         if n >= finest:
             return pts
@@ -223,13 +223,6 @@ def _same_way(a: np.ndarray, b: np.ndarray, tolerance: float) -> bool:
     return bool(_polyline_distance(dense(a), b).max() < tolerance and _polyline_distance(dense(b), a).max() < tolerance)
 
 
-def shortest_route(start: np.ndarray, end: np.ndarray, bounds: np.ndarray, keepouts: KeepOuts,
-                   rng: np.random.Generator, settings: RoadmapSettings = RoadmapSettings()) -> Route | None:
-    """The shortest collision-free route the roadmap finds (see distinct_routes); None if none."""
-    found = distinct_routes(start, end, bounds, keepouts, rng, settings)
-    return found[0] if found else None
-
-
 def distinct_routes(start: np.ndarray, end: np.ndarray, bounds: np.ndarray, keepouts: KeepOuts,
                     rng: np.random.Generator, settings: RoadmapSettings = RoadmapSettings()) -> tuple[Route, ...]:
     """Up to settings.routes collision-free routes from start to end that go different ways round the
@@ -246,7 +239,7 @@ def distinct_routes(start: np.ndarray, end: np.ndarray, bounds: np.ndarray, keep
     start, end = np.asarray(start, dtype=float), np.asarray(end, dtype=float)
     if segment_clear(keepouts, start, end, settings.step_m):
         line = np.vstack([start, end])
-        return (Route(line, float(np.linalg.norm(end - start)), line, float(np.linalg.norm(end - start))),)
+        return (Route(line, float(np.linalg.norm(end - start)), line, float(np.linalg.norm(end - start)), line),)
     samples = settings.samples
     for _ in range(settings.attempts):
         drawn = bounds[:, 0] + rng.random((samples, 3)) * (bounds[:, 1] - bounds[:, 0])

@@ -3,7 +3,7 @@ import numpy as np
 
 from cobotplan.model.cell import load_cell
 from cobotplan.geometry.shapes import KeepOuts, Role, Shape, ShapeKind
-from cobotplan.planning.roadmap import distinct_routes, segment_clear, shortest_route
+from cobotplan.planning.roadmap import distinct_routes, segment_clear
 
 WALL = load_cell("configs/zoo/window_wall.yaml")
 
@@ -14,7 +14,7 @@ def _clear(route, keepouts):
 
 def test_a_route_through_the_window_is_clear_and_tight():
     move = WALL.moves[0]
-    route = shortest_route(move.start, move.end, WALL.bounds, move.keepouts, np.random.default_rng(5))
+    route = distinct_routes(move.start, move.end, WALL.bounds, move.keepouts, np.random.default_rng(5))[0]
     assert route is not None and route.points.shape[0] > 2
     assert _clear(route.points, move.keepouts) and _clear(route.taut, move.keepouts)
     straight = float(np.linalg.norm(move.end - move.start))
@@ -26,15 +26,15 @@ def test_a_route_through_the_window_is_clear_and_tight():
 
 def test_the_same_seed_gives_the_same_route():
     move = WALL.moves[0]
-    a = shortest_route(move.start, move.end, WALL.bounds, move.keepouts, np.random.default_rng(9))
-    b = shortest_route(move.start, move.end, WALL.bounds, move.keepouts, np.random.default_rng(9))
+    a = distinct_routes(move.start, move.end, WALL.bounds, move.keepouts, np.random.default_rng(9))[0]
+    b = distinct_routes(move.start, move.end, WALL.bounds, move.keepouts, np.random.default_rng(9))[0]
     np.testing.assert_array_equal(a.points, b.points)
     np.testing.assert_array_equal(a.taut, b.taut)
 
 
 def test_a_free_move_is_its_straight_line():
     move = WALL.moves[1]
-    route = shortest_route(move.start, move.end, WALL.bounds, move.keepouts, np.random.default_rng(1))
+    route = distinct_routes(move.start, move.end, WALL.bounds, move.keepouts, np.random.default_rng(1))[0]
     assert route.points.shape[0] == 2 and route.length_m == float(np.linalg.norm(move.end - move.start))
 
 
@@ -44,8 +44,8 @@ def test_an_enclosed_goal_has_no_route():
     shapes = tuple(Shape(f"w{k}", ShapeKind.BOX, (x0, y0, -0.1, x1, y1, 1.1), 0.01, Role.OBSTACLE)
                    for k, (x0, y0, x1, y1) in enumerate(walls))
     bounds = np.array([[-1.0, 1.0], [-1.0, 1.0], [0.0, 1.0]])
-    assert shortest_route(np.array([-0.5, 0.0, 0.5]), np.array([0.6, 0.0, 0.5]), bounds, KeepOuts(shapes),
-                          np.random.default_rng(1)) is None
+    assert distinct_routes(np.array([-0.5, 0.0, 0.5]), np.array([0.6, 0.0, 0.5]), bounds, KeepOuts(shapes),
+                           np.random.default_rng(1)) == ()
 
 
 # Two posts whose margins overlap across the line (random_cells.py's random6, R1-2): the way round the
