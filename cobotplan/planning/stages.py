@@ -47,7 +47,8 @@ class SearchSettings:
 class StageResult:
     """One stage: its best ABC run and the Nelder-Mead refinement of it (None at the lower bound).
 
-    nfev and nit count this stage and the stages before it (prior_nfev, prior_nit)."""
+    nfev and nit count this stage and the stages before it (prior_nfev, prior_nit: those stages and this
+    stage's restarts that were not kept)."""
 
     stage: Stage
     problem: MoveProblem              # the problem this stage solved (densify changes it)
@@ -91,10 +92,12 @@ class StageResult:
 def search(problem: MoveProblem, settings: SearchSettings, termination: Termination, rng: np.random.Generator,
            seeds, progress: IterationCallback | None = None, *, stage: Stage = Stage.SEARCH,
            prior: StageResult | None = None) -> StageResult:
-    """ABC `restarts` times (the Deb-best kept), then Nelder-Mead unless the lower bound was reached."""
-    best = None
+    """ABC `restarts` times (the Deb-best kept), then Nelder-Mead unless the lower bound was reached.
+    The runs not kept still count in nfev and nit: they were spent."""
+    best, spent_nfev, spent_nit = None, 0, 0
     for _ in range(settings.restarts):
         res = abc_minimize(problem, settings.abc, termination, rng, seeds, progress)
+        spent_nfev, spent_nit = spent_nfev + res.nfev, spent_nit + res.nit
         if best is None or deb_better(res.fun, res.violation, best.fun, best.violation):
             best = res
         if best.status is Status.LOWER_BOUND:
@@ -102,7 +105,8 @@ def search(problem: MoveProblem, settings: SearchSettings, termination: Terminat
     refinement = None if best.status is Status.LOWER_BOUND else refine(problem, best.x,
                                                                         settings.nelder_mead_evaluations)
     return StageResult(stage=stage, problem=problem, search=best, refinement=refinement,
-                       prior_nfev=prior.nfev if prior else 0, prior_nit=prior.nit if prior else 0)
+                       prior_nfev=(prior.nfev if prior else 0) + spent_nfev - best.nfev,
+                       prior_nit=(prior.nit if prior else 0) + spent_nit - best.nit)
 
 
 def densify(previous: StageResult, settings: SearchSettings, termination: Termination,

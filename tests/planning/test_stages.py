@@ -131,3 +131,27 @@ def test_the_polish_only_ever_speeds_a_result_up_and_keeps_a_fixed_count(levels)
         assert polished.n_control_points in (0, 8)
     elif polished.time_s < plain.time_s:
         assert polished.n_control_points == 2 * plain.n_control_points - 3  # a knot in each of its n - 3 spans
+
+
+class _Counted(MoveProblem):
+    """A MoveProblem that counts the paths it evaluates."""
+
+    rows = 0
+
+    def evaluate(self, X):
+        self.rows += np.atleast_2d(X).shape[0]
+        return super().evaluate(X)
+
+
+@pytest.mark.parametrize("restarts", [1, 3])
+def test_a_search_counts_the_evaluations_and_cycles_of_every_restart(restarts):
+    from cobotplan.optimize.termination import Termination
+    from cobotplan.planning.stages import SearchSettings, search
+
+    block = {"shape": "box", "name": "block", "min": [0.45, 0.2, 0.0], "max": [0.55, 0.4, 0.45], "margin": 0.01}
+    cell = _cell([block])
+    problem = _Counted(cell.moves[0], 8, 4, cell.bounds, 50)
+    settings = SearchSettings(restarts=restarts, abc=ABCSettings(food_sources=8), nelder_mead_evaluations=50)
+    result = search(problem, settings, Termination(30), np.random.default_rng(4), [problem.straight_seed()])
+    assert result.nfev == problem.rows  # the runs not kept were spent too
+    assert result.nit == 30 * restarts
