@@ -198,7 +198,7 @@ def _motion_checks(chords: np.ndarray, sag: np.ndarray, m: Motion, limits: Limit
         local = np.maximum(np.concatenate([sag[:1], sag]), np.concatenate([sag, sag[-1:]]))
         bent = 2 * 8 * local**2 / (3 * np.maximum(chords, 1e-300))
     allowed = (tol.arc_rel + noise.factor * EPS) * np.abs(s) + np.concatenate([[0.0], np.cumsum(np.minimum(bent, chords))]) \
-        + noise.position_m * np.arange(s.size)
+        + noise.factor * noise.position_m * np.arange(s.size)  # every chord carries its ends' rounding
     excess = (np.abs(s - s[0] - arc) - allowed).clip(min=0.0)
     out.append(Check("s column: arc length of the positions", _peak(excess), 0.0, _peak(excess) <= 0.0, "m"))
     v_err = np.abs(v[1:-1] - (s[2:] - s[:-2]) / (2 * dt)) if s.size > 2 else np.zeros(0)

@@ -38,3 +38,20 @@ def test_endpoints_and_clearance_are_checked():
     hit = verify_setpoints(tr.t, tr.xyz, LIM, ball)
     assert [c.name for c in hit.checks if not c.ok] == ["clearance deficit"]
     assert hit.clearances[0]["min_distance_m"] < 0.02
+
+
+def test_the_s_column_check_takes_float_noise_of_the_positions_and_still_sees_a_real_error():
+    from cobotplan.verification.checks import Motion, motion_of
+
+    path = BSpline.line([0.75, 0.4, 0.35], [0.2, 0.2, 0.45])  # coordinates near 1: an ulp is ~1e-16 m
+    tr = interpolate(path, profile_path(path, LIM))
+    away = np.sign(tr.xyz[1] - tr.xyz[0])
+    noisy = tr.xyz.copy()
+    noisy[1] = np.nextafter(np.nextafter(noisy[1], noisy[1] + away), noisy[1] + 2 * away)  # 2 ulps further
+    # the first chord is 1e-11 m: only the noise allowance covers 2 ulps there, not the relative one
+    judged = verify_setpoints(tr.t, noisy, LIM, motion=motion_of(tr))
+    arc = next(c for c in judged.checks if c.name == "s column: arc length of the positions")
+    assert arc.ok, judged.failures()
+    wrong = Motion(tr.s + np.where(tr.s > 0, 1e-9, 0.0), tr.v, tr.a, tr.j)  # a real error, far above the noise
+    broken = verify_setpoints(tr.t, tr.xyz, LIM, motion=wrong)
+    assert "s column: arc length of the positions" in {c.name for c in broken.checks if not c.ok}
