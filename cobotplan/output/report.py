@@ -76,12 +76,13 @@ def with_arm(row: ReportRow, report) -> ReportRow:
     return row
 
 
-def arm_figures(report) -> dict | None:
+def arm_figures(report, time_stretch: float = 1.0) -> dict | None:
+    """The arm's figures; time_stretch: how much the route was slowed so that the arm follows it."""
     if report is None:
         return None
     return {"peak_joint_speed_pct": report.peak_speed_pct, "peak_joint_acc_pct": report.peak_acceleration_pct,
             "min_manipulability": report.min_manipulability, "min_link_clearance_m": report.min_link_clearance_m,
-            "ok": report.ok, "failures": report.failures()}
+            "ok": report.ok, "failures": report.failures(), "time_stretch": time_stretch}
 
 
 def report_columns(cell: Cell) -> tuple[str, ...]:
@@ -239,7 +240,7 @@ def write_reports(out: Path, cell: Cell, plans: list[MovePlan], settings: RunSet
                                    gap_to_bound_pct=gap_pct(p.time_s, p.lower_bound_s),
                                    gap_to_estimate_pct=gap_pct(p.time_s, p.route_estimate_s),
                                    bend_cost_pct=gap_pct(p.time_s, p.straight_of_path_s),
-                                   arm=arm_figures(p.arm_report)) for p in plans},
+                                   arm=arm_figures(p.arm_report, p.arm_stretch)) for p in plans},
         sequences=totals.get("optimal", {}),
         cycle_time_s=cycle.get("optimal", float("nan")),
         manual_cycle_time_s=cycle.get("manual", float("nan")),

@@ -26,6 +26,7 @@ from cobotplan.planning.stages import (
     timed,
     verify_move,
 )
+from cobotplan.planning.retime import slow_for_arm
 from cobotplan.planning.roadmap import Route, distinct_routes
 from cobotplan.profile.setpoints import Trajectory
 from cobotplan.verification.checks import VerifyReport
@@ -111,6 +112,7 @@ class MovePlan:
     arm_report: "ArmReport | None" = None
     manual_joints: np.ndarray | None = None
     manual_arm_report: "ArmReport | None" = None
+    arm_stretch: float = 1.0                # the time stretch that let the arm follow (1: none; see retime)
 
     @property
     def time_s(self) -> float:
@@ -127,7 +129,11 @@ class MovePlan:
     @property
     def outcome_text(self) -> str:
         failed = self.outcome in (Outcome.FAILED, Outcome.ARM_INFEASIBLE) and self.failure
-        return f"{self.outcome.value}: {self.failure}" if failed else self.outcome.value
+        if failed:
+            return f"{self.outcome.value}: {self.failure}"
+        if self.arm_stretch > 1.0:
+            return f"{self.outcome.value}, slowed x{self.arm_stretch:.4f} for the arm's joint limits"
+        return self.outcome.value
 
 
 def plan_move(move: Move, bounds: np.ndarray, settings: PlanSettings, seed: np.random.SeedSequence,
@@ -152,12 +158,12 @@ def plan_move(move: Move, bounds: np.ndarray, settings: PlanSettings, seed: np.r
                        settings, local_rng, lower_bound)
     candidates = candidate_routes(searched.problem, manual, manual_report, routes, known_routes)
     route_length, estimate = _route_estimate(searched.problem, routes, candidates)
-    arm = _follow_fastest(move, searched, candidates)
+    arm = _follow_fastest(move, searched, candidates, bounds)
     best, outcome, level = arm.best, arm.outcome, arm.level
     unbent = searched.problem.straight_time_of_length(float(best.trajectory.s[-1])) if best else float("nan")
     manual_arm = follow_move(move, manual) if move.arm is not None else None
     return MovePlan(move=move.name, feasible=best is not None, outcome=outcome, failure=arm.failure,
-                    joints=arm.joints, arm_report=arm.report,
+                    joints=arm.joints, arm_report=arm.report, arm_stretch=arm.stretch,
                     manual_joints=manual_arm.joints if manual_arm else None,
                     manual_arm_report=manual_arm.report if manual_arm else None,
                     trajectory=best.trajectory if best else None,
@@ -179,6 +185,7 @@ class ArmChoice:
     joints: np.ndarray | None = None
     report: "ArmReport | None" = None
     failure: str | None = None      # why the arm follows none (the fastest's first failure)
+    stretch: float = 1.0            # best was slowed by this time stretch so that the arm can follow it
 
 
 def follow_move(move: Move, traj: Trajectory):
@@ -188,8 +195,9 @@ def follow_move(move: Move, traj: Trajectory):
     return follow(move.arm, traj.t, traj.xyz, move.keepouts.shapes)
 
 
-def _follow_fastest(move: Move, searched: "Escalation", candidates) -> ArmChoice:
-    """The search's best and every candidate route, fastest first; with an arm, the first it can follow.
+def _follow_fastest(move: Move, searched: "Escalation", candidates, bounds: np.ndarray) -> ArmChoice:
+    """The search's best and every candidate route, fastest first; with an arm, the fastest it can follow,
+    where a route the arm fails only on joint speed or acceleration counts slowed until it can (retime).
     A path the tool can take but the arm cannot never wins."""
     ranked = ([(searched.best, searched.outcome, searched.level)] if searched.best is not None else [])
     ranked += [(c.found, c.outcome, 0) for c in candidates]
@@ -202,12 +210,22 @@ def _follow_fastest(move: Move, searched: "Escalation", candidates) -> ArmChoice
 
     if move.arm is None:
         return named(*ranked[0]) if ranked else ArmChoice(None, searched.outcome, 0)
-    failure = None
+    failure, fastest_slowed = None, None
     for found, outcome, level in ranked:
+        if fastest_slowed is not None and found.trajectory.duration >= fastest_slowed[0].found.trajectory.duration:
+            break  # no route this slow can beat the fastest slowed one
         motion = follow_move(move, found.trajectory)
         if motion.report.ok:
             return replace(named(found, outcome, level), joints=motion.joints, report=motion.report)
         failure = failure or f"the arm cannot follow the fastest route ({outcome.value}): {motion.report.first_failure}"
+        slowed = slow_for_arm(move, found, outcome, bounds, motion, follow_move)
+        if slowed is not None and (fastest_slowed is None or
+                                   slowed.found.trajectory.duration < fastest_slowed[0].found.trajectory.duration):
+            fastest_slowed = (slowed, found, outcome, level)
+    if fastest_slowed is not None:
+        slowed, found, outcome, level = fastest_slowed
+        return replace(named(found, outcome, level), best=slowed.found, joints=slowed.motion.joints,
+                       report=slowed.motion.report, stretch=slowed.stretch)
     return ArmChoice(None, Outcome.ARM_INFEASIBLE if ranked else searched.outcome, 0, failure=failure)
 
 

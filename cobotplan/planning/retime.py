@@ -1,0 +1,91 @@
+"""A verified route the arm cannot follow only because a joint would move too fast, slowed until it can.
+
+The same path is profiled again under the tool's limits scaled as a uniform time stretch by k
+(v_max / k, a_max / k^2, j_max / k^3). A stretch scales every joint speed by 1 / k and every joint
+acceleration by 1 / k^2 along the same path, so k follows from the arm's peak ratios. A new profile is
+not exactly a stretch of the old one (chord error and the period do not scale), so the result is
+verified and followed again, and stretched further while a joint is still over its limit.
+A route is slowed whenever a joint speed or acceleration fails, whatever else does: the IK tracker's
+steps shrink with a slower motion and can stay on a branch that a fast one jumps off (a manipulability
+or tool-axis failure that goes away). Slowing stops once no joint is over its limit: reach, joint
+positions and link clearance along the path do not change with time, so the slowed route must pass
+every check.
+"""
+import math
+from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING, Callable
+
+import numpy as np
+
+from cobotplan.baselines.fit import baseline_run
+from cobotplan.baselines.manual import manual_trajectory
+from cobotplan.model.cell import Move
+from cobotplan.path.bspline import BSpline
+from cobotplan.planning.stages import Outcome, Verified, verify_move
+from cobotplan.profile.limits import Limits
+from cobotplan.profile.profiler import profile_path
+from cobotplan.profile.setpoints import Trajectory, interpolate
+
+if TYPE_CHECKING:
+    from cobotplan.arm.checks import ArmReport, JointMotion
+
+# the checks a time stretch can pass (cobotplan.arm.checks names them)
+TIME_BOUND_CHECKS = frozenset({"joint speed / limit", "joint acceleration / limit"})
+MAX_STRETCHES = 4        # re-profiles tried before the route is given up
+STRETCH_MARGIN = 1.01    # aim 1 % under the joint limits: a new profile is not an exact stretch
+
+
+@dataclass(frozen=True)
+class Slowed:
+    """A route slowed for the arm: verified at every setpoint, and the arm follows it."""
+
+    found: Verified
+    motion: "JointMotion"
+    stretch: float           # k: the tool's limits were v_max / k, a_max / k^2, j_max / k^3
+
+
+def stretched(limits: Limits, k: float) -> Limits:
+    return limits.replace(v_max=limits.v_max / k, a_max=limits.a_max / k**2, j_max=limits.j_max / k**3)
+
+
+def too_fast(report: "ArmReport") -> bool:
+    """A joint goes over its speed or acceleration limit: a slower motion along the same path may not."""
+    return any(not c.ok and c.name in TIME_BOUND_CHECKS for c in report.checks)
+
+
+def stretch_needed(report: "ArmReport") -> float:
+    """The stretch that brings the peak joint speed and acceleration to their limits, with the margin."""
+    return max(report.peak_speed_pct / 100.0, math.sqrt(report.peak_acceleration_pct / 100.0), 1.0) * STRETCH_MARGIN
+
+
+def slow_for_arm(move: Move, found: Verified, outcome: Outcome, bounds: np.ndarray, motion: "JointMotion",
+                 follow: Callable[[Move, Trajectory], "JointMotion"]) -> Slowed | None:
+    """found, which the arm followed as `motion` and could not, slowed until the arm can; None when no
+    joint is too fast and the arm still fails, or MAX_STRETCHES are not enough."""
+    k = 1.0
+    for _ in range(MAX_STRETCHES):
+        if not too_fast(motion.report):
+            return None
+        k *= stretch_needed(motion.report)
+        traj = _profiled(move, found, outcome, stretched(move.limits, k), bounds)
+        if traj is None:
+            return None
+        report = verify_move(move, traj)  # against the move's own limits: a slower motion must still pass
+        if not report.ok:
+            return None
+        motion = follow(move, traj)
+        if motion.report.ok:
+            return Slowed(Verified(traj, found.control_points, report, found.knots), motion, k)
+    return None
+
+
+def _profiled(move: Move, found: Verified, outcome: Outcome, limits: Limits, bounds: np.ndarray) -> Trajectory | None:
+    """found's path timed under limits, the way it was timed under the move's own."""
+    if outcome is Outcome.FALLBACK_MANUAL:  # a rest at every waypoint
+        return manual_trajectory(move.route, limits)
+    if found.knots is None:                 # a polyline route: the interpolating cubic through it
+        run = baseline_run(outcome.value, replace(move, limits=limits), found.control_points, bounds)
+        return run.trajectory if run.feasible else None
+    ctrl = np.asarray(found.control_points, dtype=float)
+    path = BSpline(ctrl, len(found.knots) - len(ctrl), found.knots)
+    return interpolate(path, profile_path(path, limits))

@@ -1,0 +1,67 @@
+"""A route the arm fails only by moving a joint too fast is slowed until the arm follows it."""
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from cobotplan.arm.checks import ArmReport
+from cobotplan.baselines.manual import manual_trajectory
+from cobotplan.config.cell_schema import CellConfig
+from cobotplan.model.cell import build_cell
+from cobotplan.optimize.abc import ABCSettings
+from cobotplan.planning.plan import Outcome, PlanSettings, follow_move, plan_move
+from cobotplan.planning.retime import slow_for_arm, stretched, too_fast
+from cobotplan.planning.stages import Verified, verify_move
+from cobotplan.verification.checks import Check
+from tests.arm.common import ARM_MINI
+
+FAST = {"v_max": 1.0, "a_max": 2.0, "j_max": 10.0}
+
+
+def _fast_cell():
+    return build_cell(CellConfig.model_validate({**ARM_MINI, "limits": FAST}))
+
+
+def test_a_straight_move_too_fast_for_the_joints_is_slowed_until_the_arm_follows_it():
+    cell = _fast_cell()
+    move = cell.moves[0]  # P to Q, a clear straight line round the base
+    fast = manual_trajectory(move.route, move.limits)
+    report = verify_move(move, fast)
+    motion = follow_move(move, fast)
+    assert report.ok and not motion.report.ok and too_fast(motion.report)
+    slowed = slow_for_arm(move, Verified(fast, move.route, report), Outcome.FALLBACK_MANUAL, cell.bounds, motion,
+                          follow_move)
+    assert slowed is not None and slowed.stretch > 1.0
+    assert slowed.motion.report.ok and slowed.found.report.ok
+    assert verify_move(move, slowed.found.trajectory).ok  # the tool's own limits still hold
+    # a slower profile of the same path: about k times longer, and not much slower than the joints need
+    assert slowed.found.trajectory.duration == pytest.approx(slowed.stretch * fast.duration, rel=0.1)
+    peak = max(slowed.motion.report.peak_speed_pct, slowed.motion.report.peak_acceleration_pct)
+    assert 80.0 < peak <= 101.0
+
+
+def test_a_route_whose_joints_are_within_their_limits_is_not_slowed():
+    checks = [Check("joint speed / limit", 0.9, 1.001, True, ""),
+              Check("link clearance shortfall", 0.04, 1e-9, False, "m")]
+    report = ArmReport(checks, 90.0, 50.0, 0.05, -0.04, "setpoint 3: link within a shape's margin")
+    assert not too_fast(report)  # time does not move a link out of a shape
+
+
+def test_stretched_limits_are_a_uniform_time_stretch():
+    limits = _fast_cell().moves[0].limits
+    slow = stretched(limits, 2.0)
+    assert (slow.v_max, slow.a_max, slow.j_max) == (0.5, 0.5, 1.25)
+    assert (slow.chord_error, slow.dt) == (limits.chord_error, limits.dt)
+
+
+def test_the_plan_reports_the_slowed_route_and_its_stretch_where_it_was_arm_infeasible():
+    cell = _fast_cell()
+    move = cell.moves[0]
+    settings = PlanSettings(control_points=(8,), order=4, check_points=50, iterations=20,
+                            abc=ABCSettings(food_sources=8), restarts=1, nelder_mead_evaluations=20)
+    plan = plan_move(move, cell.bounds, settings, np.random.SeedSequence(2))
+    assert plan.feasible and plan.arm_stretch > 1.0 and plan.arm_report.ok
+    assert verify_move(move, plan.trajectory).ok
+    assert "slowed" in plan.outcome_text
+    unslowed = plan_move(replace(move, arm=None), cell.bounds, settings, np.random.SeedSequence(2))
+    assert plan.time_s > unslowed.time_s  # the tool alone could go faster: the arm is what slows it
