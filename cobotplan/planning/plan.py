@@ -224,8 +224,10 @@ def _follow_fastest(move: Move, searched: "Escalation", candidates, bounds: np.n
             fastest_slowed = (slowed, found, outcome, level)
     if fastest_slowed is not None:
         slowed, found, outcome, level = fastest_slowed
-        return replace(named(found, outcome, level), best=slowed.found, joints=slowed.motion.joints,
-                       report=slowed.motion.report, stretch=slowed.stretch)
+        # a fallback route that won here beat every followable version of a verified search result
+        beat_search = searched.best is not None and found is not searched.best
+        return ArmChoice(slowed.found, outcome.faster if beat_search else outcome, level, joints=slowed.motion.joints,
+                         report=slowed.motion.report, stretch=slowed.stretch)
     return ArmChoice(None, Outcome.ARM_INFEASIBLE if ranked else searched.outcome, 0, failure=failure)
 
 
