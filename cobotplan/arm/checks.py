@@ -14,6 +14,10 @@ from cobotplan.geometry.shapes import Shape
 from cobotplan.verification.checks import Check
 
 
+# the checks a slower motion along the same path can pass (planning.retime slows for them)
+JOINT_SPEED_CHECK, JOINT_ACCELERATION_CHECK = "joint speed / limit", "joint acceleration / limit"
+
+
 @dataclass(frozen=True)
 class JointTolerances:
     tool_position_m: float = 1e-8     # forward kinematics of the joints onto the setpoint
@@ -105,11 +109,11 @@ def check_joints(arm: Arm, t: np.ndarray, joints: np.ndarray, xyz: np.ndarray, s
         add("joint step", step, arm.max_joint_step_rad, "rad", "step", offset=1)
         speed_ratio = step / dt / arm.speed_limit
         peak_speed = float(speed_ratio.max()) * 100
-        add("joint speed / limit", speed_ratio, 1 + tol.speed, "", "speed / limit", offset=1)
+        add(JOINT_SPEED_CHECK, speed_ratio, 1 + tol.speed, "", "speed / limit", offset=1)
     if n > 2:
         acc_ratio = np.abs(np.diff(joints, 2, axis=0)) / dt**2 / arm.acceleration_limit
         peak_acc = float(acc_ratio.max()) * 100
-        add("joint acceleration / limit", acc_ratio, 1 + tol.acceleration, "", "acceleration / limit",
+        add(JOINT_ACCELERATION_CHECK, acc_ratio, 1 + tol.acceleration, "", "acceleration / limit",
             offset=1)
     from cobotplan.arm import _kinematics
 

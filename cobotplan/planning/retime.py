@@ -1,4 +1,4 @@
-"""A verified route the arm cannot follow only because a joint would move too fast, slowed until it can.
+"""A verified route the arm cannot follow because a joint would move too fast, slowed until it can.
 
 The same path is profiled again under the tool's limits scaled as a uniform time stretch by k
 (v_max / k, a_max / k^2, j_max / k^3). A stretch scales every joint speed by 1 / k and every joint
@@ -29,8 +29,6 @@ from cobotplan.profile.setpoints import Trajectory, interpolate
 if TYPE_CHECKING:
     from cobotplan.arm.checks import ArmReport, JointMotion
 
-# the checks a time stretch can pass (cobotplan.arm.checks names them)
-TIME_BOUND_CHECKS = frozenset({"joint speed / limit", "joint acceleration / limit"})
 MAX_STRETCHES = 4        # re-profiles tried before the route is given up
 STRETCH_MARGIN = 1.01    # aim 1 % under the joint limits: a new profile is not an exact stretch
 
@@ -50,7 +48,9 @@ def stretched(limits: Limits, k: float) -> Limits:
 
 def too_fast(report: "ArmReport") -> bool:
     """A joint goes over its speed or acceleration limit: a slower motion along the same path may not."""
-    return any(not c.ok and c.name in TIME_BOUND_CHECKS for c in report.checks)
+    from cobotplan.arm.checks import JOINT_ACCELERATION_CHECK, JOINT_SPEED_CHECK
+
+    return any(not c.ok and c.name in (JOINT_SPEED_CHECK, JOINT_ACCELERATION_CHECK) for c in report.checks)
 
 
 def stretch_needed(report: "ArmReport") -> float:

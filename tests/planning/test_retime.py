@@ -4,7 +4,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from cobotplan.arm.checks import ArmReport
+from cobotplan.arm.checks import JOINT_SPEED_CHECK, ArmReport
 from cobotplan.baselines.manual import manual_trajectory
 from cobotplan.config.cell_schema import CellConfig
 from cobotplan.model.cell import build_cell
@@ -41,7 +41,7 @@ def test_a_straight_move_too_fast_for_the_joints_is_slowed_until_the_arm_follows
 
 
 def test_a_route_whose_joints_are_within_their_limits_is_not_slowed():
-    checks = [Check("joint speed / limit", 0.9, 1.001, True, ""),
+    checks = [Check(JOINT_SPEED_CHECK, 0.9, 1.001, True, ""),
               Check("link clearance shortfall", 0.04, 1e-9, False, "m")]
     report = ArmReport(checks, 90.0, 50.0, 0.05, -0.04, "setpoint 3: link within a shape's margin")
     assert not too_fast(report)  # time does not move a link out of a shape
