@@ -47,6 +47,6 @@ random-cells: $(STAMP)
 	$(PY) benchmarks/random_cells.py $(or $(CELLS),8) $(or $(SEED),1)
 
 clean:
-	rm -rf $(VENV) results/paper_cell results/zoo results/random
+	rm -rf $(VENV) results/paper_cell results/zoo results/random results/random_arm
 	find cobotplan -name '*.nbi' -o -name '*.nbc' | xargs rm -f
 	rm -rf $${XDG_CACHE_HOME:-$$HOME/.cache}/cobotplan
