@@ -197,7 +197,7 @@ def follow_move(move: Move, traj: Trajectory):
 
 def _follow_fastest(move: Move, searched: "Escalation", candidates, bounds: np.ndarray) -> ArmChoice:
     """The search's best and every candidate route, fastest first; with an arm, the fastest it can follow,
-    where a route the arm fails only on joint speed or acceleration counts slowed until it can (retime).
+    where a route on which a joint moves too fast counts slowed until the arm can follow it (retime).
     A path the tool can take but the arm cannot never wins."""
     ranked = ([(searched.best, searched.outcome, searched.level)] if searched.best is not None else [])
     ranked += [(c.found, c.outcome, 0) for c in candidates]

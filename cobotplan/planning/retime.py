@@ -80,7 +80,8 @@ def slow_for_arm(move: Move, found: Verified, outcome: Outcome, bounds: np.ndarr
 
 
 def _profiled(move: Move, found: Verified, outcome: Outcome, limits: Limits, bounds: np.ndarray) -> Trajectory | None:
-    """found's path timed under limits, the way it was timed under the move's own."""
+    """found's path timed under limits: a B-spline by the profiler, the manual route segment by segment,
+    a polyline as the baselines time it."""
     if outcome is Outcome.FALLBACK_MANUAL:  # a rest at every waypoint
         return manual_trajectory(move.route, limits)
     if found.knots is None:                 # a polyline route: the interpolating cubic through it
