@@ -124,11 +124,24 @@ def check_joints(arm: Arm, t: np.ndarray, joints: np.ndarray, xyz: np.ndarray, s
     ok = links.violations == 0 and links.min_clearance_m >= -tol.clearance_m
     checks.append(Check("link clearance shortfall", max(-links.min_clearance_m, 0.0), tol.clearance_m, ok, "m"))
     if not ok:
-        failures.append((links.setpoint, f"setpoint {links.setpoint} (t = {t[links.setpoint]:.3f} s): link "
-                                         f"{links.link} within {links.shape}'s margin by {-links.min_clearance_m:.4g} m"))
+        first = links.first_violation if links.first_violation >= 0 else links.setpoint
+        deepest = "" if first == links.setpoint else f" (deepest at setpoint {links.setpoint})"
+        failures.append((first, f"setpoint {first} (t = {t[first]:.3f} s): link {links.link} within {links.shape}'s "
+                                f"margin by up to {-links.min_clearance_m:.4g} m{deepest}"))
     first = min(failures)[1] if failures else None
     return ArmReport(checks, peak_speed, peak_acc, float(manip.min()) if n else math.nan, links.min_clearance_m,
                      first)
+
+
+def start_pose_blocked(arm: Arm, point: np.ndarray, shapes: tuple[Shape, ...]) -> str | None:
+    """Why no route from point can be followed: the pose `follow` starts every route in (IK from home,
+    tool down) has a link inside a shape's margin. None: that pose is clear."""
+    q, _ = arm.solve(point)
+    links = link_clearance(arm, q[None, :], shapes)
+    if links.min_clearance_m >= 0:
+        return None
+    return (f"at the start pose, link {links.link} is within {links.shape}'s margin by {-links.min_clearance_m:.4g} m, "
+            "whatever route follows")
 
 
 def ik_reach(arm: Arm, point: np.ndarray) -> float:

@@ -25,6 +25,7 @@ class LinkClearance:
     setpoint: int
     violations: int               # checked setpoints with a link inside a margin
     exact_checks: int
+    first_violation: int = -1     # the earliest of them (-1: none)
 
 
 def link_shapes(shapes: tuple[Shape, ...]) -> tuple[Shape, ...]:
@@ -142,4 +143,5 @@ def link_clearance(arm: Arm, joints: np.ndarray, shapes: tuple[Shape, ...]) -> L
             a = max(a + 1, int(np.searchsorted(motion[:, k], limit, side="right")))
     if best[3] < 0:   # nothing came near: the bounds are the figures
         best = loose
-    return LinkClearance(float(best[0]), best[1], best[2], int(best[3]), len(violations), exact)
+    return LinkClearance(float(best[0]), best[1], best[2], int(best[3]), len(violations), exact,
+                         min(violations) if violations else -1)

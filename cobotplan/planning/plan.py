@@ -159,6 +159,8 @@ def plan_move(move: Move, bounds: np.ndarray, settings: PlanSettings, seed: np.r
     candidates = candidate_routes(searched.problem, manual, manual_report, routes, known_routes)
     route_length, estimate = _route_estimate(searched.problem, routes, candidates)
     arm = _follow_fastest(move, searched, candidates, bounds)
+    if arm.best is None and arm.failure is not None:
+        arm = replace(arm, failure=_with_start_pose(move, arm.failure))
     best, outcome, level = arm.best, arm.outcome, arm.level
     unbent = searched.problem.straight_time_of_length(float(best.trajectory.s[-1])) if best else float("nan")
     manual_arm = follow_move(move, manual) if move.arm is not None else None
@@ -193,6 +195,14 @@ def follow_move(move: Move, traj: Trajectory):
     from cobotplan.arm.checks import follow
 
     return follow(move.arm, traj.t, traj.xyz, move.keepouts.shapes)
+
+
+def _with_start_pose(move: Move, failure: str) -> str:
+    """The arm's failure, and that no route can help where a link is already inside a margin at the start."""
+    from cobotplan.arm.checks import start_pose_blocked
+
+    blocked = start_pose_blocked(move.arm, move.start, move.keepouts.shapes)
+    return failure if blocked is None else f"{failure}; {blocked}"
 
 
 def _follow_fastest(move: Move, searched: "Escalation", candidates, bounds: np.ndarray) -> ArmChoice:

@@ -3,7 +3,8 @@ import numpy as np
 import pytest
 
 from arm.common import gen3
-from cobotplan.arm.checks import check_joints, follow
+from cobotplan.arm.checks import check_joints, follow, start_pose_blocked
+from cobotplan.arm.clearance import link_clearance
 from cobotplan.geometry.shapes import KeepOuts, Role, Shape, ShapeKind
 
 
@@ -81,3 +82,27 @@ def test_a_fixed_yaw_or_a_yaw_range_is_held_along_the_path(yaw):
     yaws = arm.tool_yaw(x_axes)
     lo, hi = (yaw, yaw) if isinstance(yaw, float) else yaw
     assert yaws.min() >= lo - 1e-8 and yaws.max() <= hi + 1e-8
+
+
+def test_a_link_failure_names_the_first_setpoint_inside_a_margin_and_the_deepest():
+    arm = gen3()
+    line = np.linspace([0.5, -0.2, 0.25], [0.5, 0.2, 0.25], 3000)
+    motion = follow(arm, _timed(line), line, ())
+    elbow = arm.frames(motion.joints)[2000, 3, :3, 3]
+    area = Shape("coworker", ShapeKind.SPHERE, (*elbow, 0.02), 0.03, Role.SAFETY_AREA)
+    report = check_joints(arm, _timed(line), motion.joints, line, (area,))
+    first = int(report.first_failure.split()[1])
+    inside = [link_clearance(arm, motion.joints[k:k + 1], (area,)).min_clearance_m < 0 for k in (first - 1, first)]
+    assert inside == [False, True]   # the setpoint before is clear: it is the first, not the deepest
+    assert "deepest at setpoint" in report.first_failure
+
+
+def test_a_start_pose_with_a_link_inside_a_margin_is_named_and_a_clear_one_is_not():
+    arm = gen3()
+    start = np.array([0.5, -0.2, 0.25])
+    elbow = arm.frames(arm.solve(start)[0][None, :])[0, 3, :3, 3]
+    pillar = Shape("pillar", ShapeKind.SPHERE, (*elbow, 0.03), 0.02, Role.OBSTACLE)
+    why = start_pose_blocked(arm, start, (pillar,))
+    assert why is not None and "start pose" in why and "pillar" in why
+    far = Shape("pillar", ShapeKind.SPHERE, (-0.5, -0.5, 0.2, 0.03), 0.02, Role.OBSTACLE)
+    assert start_pose_blocked(arm, start, (far,)) is None
