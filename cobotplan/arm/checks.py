@@ -16,6 +16,8 @@ from cobotplan.verification.checks import Check
 
 # the checks a slower motion along the same path can pass (planning.retime slows for them)
 JOINT_SPEED_CHECK, JOINT_ACCELERATION_CHECK = "joint speed / limit", "joint acceleration / limit"
+# the check another path can pass (planning.arm_repair searches for one)
+LINK_CLEARANCE_CHECK = "link clearance shortfall"
 
 
 @dataclass(frozen=True)
@@ -122,7 +124,7 @@ def check_joints(arm: Arm, t: np.ndarray, joints: np.ndarray, xyz: np.ndarray, s
         "manipulability below the threshold by")
     links = link_clearance(arm, joints, shapes)
     ok = links.violations == 0 and links.min_clearance_m >= -tol.clearance_m
-    checks.append(Check("link clearance shortfall", max(-links.min_clearance_m, 0.0), tol.clearance_m, ok, "m"))
+    checks.append(Check(LINK_CLEARANCE_CHECK, max(-links.min_clearance_m, 0.0), tol.clearance_m, ok, "m"))
     if not ok:
         first = links.first_violation if links.first_violation >= 0 else links.setpoint
         deepest = "" if first == links.setpoint else f" (deepest at setpoint {links.setpoint})"

@@ -13,7 +13,9 @@ from cobotplan.model.cell import Move
 from cobotplan.optimize.abc import ABCSettings
 from cobotplan.optimize.termination import Termination
 from cobotplan.planning.problem import MoveProblem
+from cobotplan.planning.arm_repair import ARM_REPAIR_EVALUATIONS, link_blocked, repair_for_arm
 from cobotplan.planning.stages import (
+    Candidate,
     Outcome,
     SearchSettings,
     Stage,
@@ -53,6 +55,7 @@ POLISH_STARTS = 3
 ROUTE_PERTURBATIONS, ROUTE_PERTURBATION_M = 6, 0.01  # seeds scattered around the roadmap route
 ROUTE_STREAM = 7  # the roadmap's Generator: its own child of the move's seed, apart from the search's
 LOCAL_STREAM = 8  # the repair's and the polish's: adding them leaves the colony's stream as it was
+ARM_STREAM = 9    # the search for a route a link does not block (arm_repair)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -70,6 +73,7 @@ class PlanSettings:
     repair_evaluations: int = 8000  # local search that pushes a colliding best clear (0: densify at once)
     polish_evaluations: int = 24000  # local searches from the best verified result, split finer (0: none)
     stall_iterations: int | None = None  # cycles without improvement that end a search (None: the full budget)
+    arm_repair_evaluations: int = ARM_REPAIR_EVALUATIONS  # per start, where a link blocks the arm (0: no repair)
 
     @property
     def dense_check_points(self) -> int:
@@ -159,6 +163,15 @@ def plan_move(move: Move, bounds: np.ndarray, settings: PlanSettings, seed: np.r
     candidates = candidate_routes(searched.problem, manual, manual_report, routes, known_routes)
     route_length, estimate = _route_estimate(searched.problem, routes, candidates)
     arm = _follow_fastest(move, searched, candidates, bounds)
+    nfev = searched.nfev
+    if arm.blocked and settings.arm_repair_evaluations > 0 and _start_pose_blocked(move) is None:
+        repair = repair_for_arm(move, list(arm.blocked), searched.problem, bounds,
+                                np.random.default_rng(_stream(seed, ARM_STREAM)), settings.dense_check_points,
+                                settings.arm_repair_evaluations)
+        nfev += repair.nfev
+        if repair.found:
+            candidates += [Candidate(Outcome.ARM_REPAIRED, found) for found in repair.found]
+            arm = _follow_fastest(move, searched, candidates, bounds)
     if arm.best is None and arm.failure is not None:
         arm = replace(arm, failure=_with_start_pose(move, arm.failure))
     best, outcome, level = arm.best, arm.outcome, arm.level
@@ -170,7 +183,7 @@ def plan_move(move: Move, bounds: np.ndarray, settings: PlanSettings, seed: np.r
                     manual_arm_report=manual_arm.report if manual_arm else None,
                     trajectory=best.trajectory if best else None,
                     control_points=best.control_points if best else None, knots=best.knots if best else None,
-                    verification=best.report if best else None, evaluations=searched.nfev, iterations=searched.nit,
+                    verification=best.report if best else None, evaluations=nfev, iterations=searched.nit,
                     wall_s=time.perf_counter() - start_time, seed=seed_words(seed), manual=manual,
                     manual_verification=manual_report, history=searched.history, n_control_points=level,
                     lower_bound_s=lower_bound, route_estimate_s=estimate, route_length_m=route_length,
@@ -188,6 +201,7 @@ class ArmChoice:
     report: "ArmReport | None" = None
     failure: str | None = None      # why the arm follows none (the fastest's first failure)
     stretch: float = 1.0            # best was slowed by this time stretch so that the arm can follow it
+    blocked: tuple = ()             # the routes faster than best on which a link blocks the arm, fastest first
 
 
 def follow_move(move: Move, traj: Trajectory):
@@ -197,11 +211,16 @@ def follow_move(move: Move, traj: Trajectory):
     return follow(move.arm, traj.t, traj.xyz, move.keepouts.shapes)
 
 
-def _with_start_pose(move: Move, failure: str) -> str:
-    """The arm's failure, and that no route can help where a link is already inside a margin at the start."""
+def _start_pose_blocked(move: Move) -> str | None:
+    """Why no route of the move can be followed from its start pose (see arm.checks); None: it is clear."""
     from cobotplan.arm.checks import start_pose_blocked
 
-    blocked = start_pose_blocked(move.arm, move.start, move.keepouts.shapes)
+    return start_pose_blocked(move.arm, move.start, move.keepouts.shapes)
+
+
+def _with_start_pose(move: Move, failure: str) -> str:
+    """The arm's failure, and that no route can help where a link is already inside a margin at the start."""
+    blocked = _start_pose_blocked(move)
     return failure if blocked is None else f"{failure}; {blocked}"
 
 
@@ -210,7 +229,7 @@ def _follow_fastest(move: Move, searched: "Escalation", candidates, bounds: np.n
     where a route on which a joint moves too fast counts slowed until the arm can follow it (retime).
     A path the tool can take but the arm cannot never wins."""
     ranked = ([(searched.best, searched.outcome, searched.level)] if searched.best is not None else [])
-    ranked += [(c.found, c.outcome, 0) for c in candidates]
+    ranked += [(c.found, c.outcome, c.level) for c in candidates]
     ranked.sort(key=lambda r: r[0].trajectory.duration)
 
     def named(found, outcome, level) -> ArmChoice:
@@ -220,14 +239,17 @@ def _follow_fastest(move: Move, searched: "Escalation", candidates, bounds: np.n
 
     if move.arm is None:
         return named(*ranked[0]) if ranked else ArmChoice(None, searched.outcome, 0)
-    failure, fastest_slowed = None, None
+    failure, fastest_slowed, blocked = None, None, []
     for found, outcome, level in ranked:
         if fastest_slowed is not None and found.trajectory.duration >= fastest_slowed[0].found.trajectory.duration:
             break  # no route this slow can beat the fastest slowed one
         motion = follow_move(move, found.trajectory)
         if motion.report.ok:
-            return replace(named(found, outcome, level), joints=motion.joints, report=motion.report)
+            return replace(named(found, outcome, level), joints=motion.joints, report=motion.report,
+                           blocked=tuple(blocked))
         failure = failure or f"the arm cannot follow the fastest route ({outcome.value}): {motion.report.first_failure}"
+        if link_blocked(motion.report) and outcome is not Outcome.ARM_REPAIRED:
+            blocked.append(found)
         slowed = slow_for_arm(move, found, outcome, bounds, motion, follow_move)
         if slowed is not None and (fastest_slowed is None or
                                    slowed.found.trajectory.duration < fastest_slowed[0].found.trajectory.duration):
@@ -237,8 +259,10 @@ def _follow_fastest(move: Move, searched: "Escalation", candidates, bounds: np.n
         # a fallback route that won here beat every followable version of a verified search result
         beat_search = searched.best is not None and found is not searched.best
         return ArmChoice(slowed.found, outcome.faster if beat_search else outcome, level, joints=slowed.motion.joints,
-                         report=slowed.motion.report, stretch=slowed.stretch)
-    return ArmChoice(None, Outcome.ARM_INFEASIBLE if ranked else searched.outcome, 0, failure=failure)
+                         report=slowed.motion.report, stretch=slowed.stretch,
+                         blocked=tuple(b for b in blocked if b.trajectory.duration < slowed.found.trajectory.duration))
+    return ArmChoice(None, Outcome.ARM_INFEASIBLE if ranked else searched.outcome, 0, failure=failure,
+                     blocked=tuple(blocked))
 
 
 @dataclass(frozen=True)

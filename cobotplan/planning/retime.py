@@ -7,9 +7,10 @@ not exactly a stretch of the old one (chord error and the period do not scale), 
 verified and followed again, and stretched further while a joint is still over its limit.
 A route is slowed whenever a joint speed or acceleration fails, whatever else does: the IK tracker's
 steps shrink with a slower motion and can stay on a branch that a fast one jumps off (a manipulability
-or tool-axis failure that goes away). Slowing stops once no joint is over its limit: reach, joint
-positions and link clearance along the path do not change with time, so the slowed route must pass
-every check.
+or tool-axis failure that goes away). Slowing stops once no joint is over its limit, whatever else
+fails. The slowed route must still pass every check: the joints along the same path change little
+with time, but they do change (the IK's pull toward home acts over time, so a slower motion moves
+the links a little), and a link that cleared a shape at speed can touch its margin when slowed.
 """
 import math
 from dataclasses import dataclass, replace
@@ -58,25 +59,40 @@ def stretch_needed(report: "ArmReport") -> float:
     return max(report.peak_speed_pct / 100.0, math.sqrt(report.peak_acceleration_pct / 100.0), 1.0) * STRETCH_MARGIN
 
 
+@dataclass(frozen=True)
+class Slowing:
+    """What slowing a route came to: the slowed route, or None and the last motion the arm failed."""
+
+    slowed: Slowed | None
+    last: "JointMotion"      # the arm along the last stretch tried (the unslowed route's when none was)
+    stretch: float           # of that last motion
+
+
 def slow_for_arm(move: Move, found: Verified, outcome: Outcome, bounds: np.ndarray, motion: "JointMotion",
                  follow: Callable[[Move, Trajectory], "JointMotion"]) -> Slowed | None:
     """found, which the arm followed as `motion` and could not, slowed until the arm can; None when no
     joint is too fast and the arm still fails, or MAX_STRETCHES are not enough."""
+    return try_slowing(move, found, outcome, bounds, motion, follow).slowed
+
+
+def try_slowing(move: Move, found: Verified, outcome: Outcome, bounds: np.ndarray, motion: "JointMotion",
+                follow: Callable[[Move, Trajectory], "JointMotion"]) -> Slowing:
+    """slow_for_arm, with the last motion tried when it fails."""
     k = 1.0
     for _ in range(MAX_STRETCHES):
         if not too_fast(motion.report):
-            return None
-        k *= stretch_needed(motion.report)
-        traj = _profiled(move, found, outcome, stretched(move.limits, k), bounds)
+            break
+        traj = _profiled(move, found, outcome, stretched(move.limits, k * stretch_needed(motion.report)), bounds)
         if traj is None:
-            return None
+            break
         report = verify_move(move, traj)  # against the move's own limits: a slower motion must still pass
         if not report.ok:
-            return None
+            break
+        k *= stretch_needed(motion.report)
         motion = follow(move, traj)
         if motion.report.ok:
-            return Slowed(Verified(traj, found.control_points, report, found.knots), motion, k)
-    return None
+            return Slowing(Slowed(Verified(traj, found.control_points, report, found.knots), motion, k), motion, k)
+    return Slowing(None, motion, k)
 
 
 def _profiled(move: Move, found: Verified, outcome: Outcome, limits: Limits, bounds: np.ndarray) -> Trajectory | None:

@@ -167,21 +167,28 @@ class Outcome(str, Enum):
     ROADMAP_FASTER = "roadmap-faster"         # the search verified, but the roadmap route was faster
     STRAIGHT_FASTER = "straight-faster"       # the search verified, but the straight line was faster
     KNOWN_FASTER = "known-route-faster"       # the search verified, but another planner's route was faster
+    ARM_REPAIRED = "arm-repaired"             # a link kept the arm off the faster routes; a search that sees the links won
     INFEASIBLE = "infeasible"                 # nothing verified: no trajectory
     ARM_INFEASIBLE = "arm-infeasible"         # the tool's routes verified, but the arm can follow none of them
     FAILED = "failed"                         # the computation never finished (see MovePlan.failure)
 
     @property
     def faster(self) -> "Outcome":
-        """The outcome of this fallback route when it beat a verified search result."""
+        """The outcome of this fallback route when it beat a verified search result (any other: itself)."""
         return {Outcome.FALLBACK_STRAIGHT: Outcome.STRAIGHT_FASTER, Outcome.FALLBACK_MANUAL: Outcome.MANUAL_FASTER,
-                Outcome.FALLBACK_ROADMAP: Outcome.ROADMAP_FASTER, Outcome.FALLBACK_KNOWN: Outcome.KNOWN_FASTER}[self]
+                Outcome.FALLBACK_ROADMAP: Outcome.ROADMAP_FASTER,
+                Outcome.FALLBACK_KNOWN: Outcome.KNOWN_FASTER}.get(self, self)
 
 
 @dataclass(frozen=True)
 class Candidate:
-    outcome: Outcome   # FALLBACK_STRAIGHT, FALLBACK_MANUAL or FALLBACK_ROADMAP
+    outcome: Outcome   # FALLBACK_STRAIGHT, FALLBACK_MANUAL, FALLBACK_ROADMAP, FALLBACK_KNOWN or ARM_REPAIRED
     found: Verified
+
+    @property
+    def level(self) -> int:
+        """The control-point count reported with it: a fallback route is not a search result (0)."""
+        return len(self.found.control_points) if self.outcome is Outcome.ARM_REPAIRED else 0
 
 
 def candidate_routes(problem: MoveProblem, manual: Trajectory, manual_report: VerifyReport,

@@ -1,0 +1,58 @@
+"""A route whose tool path is clear but where a link hits a shape is pushed clear by a search that sees
+the links, and only a route the arm follows is reported."""
+from dataclasses import replace
+
+import numpy as np
+
+from cobotplan.arm.sweep import ArmSweep
+from cobotplan.config.cell_schema import CellConfig
+from cobotplan.model.cell import build_cell
+from cobotplan.optimize.abc import ABCSettings
+from cobotplan.planning.arm_repair import ArmAwareProblem
+from cobotplan.planning.plan import Outcome, PlanSettings, follow_move, plan_move
+from cobotplan.planning.problem import MoveProblem
+from cobotplan.planning.stages import verify_move
+from tests.arm.common import ARM_MINI, gen3
+
+SETTINGS = PlanSettings(control_points=(8,), order=4, check_points=50, iterations=30, abc=ABCSettings(food_sources=8),
+                        restarts=1, nelder_mead_evaluations=30, arm_repair_evaluations=3000)
+
+
+def _elbow_lamp_cell():
+    """ARM_MINI with a lamp where the elbow passes halfway from P to Q: the tool's line is clear, the arm's is not."""
+    arm = gen3()
+    line = np.linspace(ARM_MINI["points"]["P"], ARM_MINI["points"]["Q"], 400)
+    joints, _, _ = arm.track(line, arm.solve(line[0])[0], 0.01)
+    elbow = arm.frames(joints[200:201])[0, 3, :3, 3]
+    lamp = {"shape": "sphere", "name": "lamp", "center": elbow.tolist(), "radius": 0.03, "margin": 0.02}
+    return build_cell(CellConfig.model_validate({**ARM_MINI, "obstacles": ARM_MINI["obstacles"] + [lamp]}))
+
+
+def test_the_arm_aware_problem_counts_a_link_in_a_margin_and_passes_a_clear_path():
+    cell = _elbow_lamp_cell()
+    move = cell.moves[0]
+    base = MoveProblem(move, 8, 4, cell.bounds, 50)
+    straight = base.straight_seed()
+    tool = base.evaluate(straight[None])
+    assert tool.violations[0] == 0.0 and np.isfinite(tool.times[0])   # the tool alone would take the line
+    aware = ArmAwareProblem(base, ArmSweep(move.arm, move.keepouts.shapes), float(tool.times[0]))
+    e = aware.evaluate(straight[None])
+    assert e.violations[0] > 0.0 and np.isinf(e.times[0])
+    clear = build_cell(CellConfig.model_validate(ARM_MINI)).moves[0]
+    plain = MoveProblem(clear, 8, 4, cell.bounds, 50)
+    e = ArmAwareProblem(plain, ArmSweep(clear.arm, clear.keepouts.shapes), 1.0).evaluate(straight[None])
+    assert e.violations[0] == 0.0 and e.times[0] == plain.evaluate(straight[None]).times[0]
+
+
+def test_a_move_whose_links_hit_a_lamp_gets_a_route_the_arm_follows_and_none_without_the_repair():
+    cell = _elbow_lamp_cell()
+    move = cell.moves[0]
+    plan = plan_move(move, cell.bounds, SETTINGS, np.random.SeedSequence(3))
+    assert plan.feasible and plan.outcome is Outcome.ARM_REPAIRED, plan.outcome_text
+    assert plan.arm_report.ok and plan.failure is None
+    assert verify_move(move, plan.trajectory).ok
+    assert follow_move(move, plan.trajectory).report.ok   # followed again, independently of the plan
+    assert plan.n_control_points == len(plan.control_points)
+    without = plan_move(move, cell.bounds, replace(SETTINGS, arm_repair_evaluations=0), np.random.SeedSequence(3))
+    assert not without.feasible and without.outcome is Outcome.ARM_INFEASIBLE and "lamp" in without.failure
+    assert plan.evaluations > without.evaluations   # the repair's evaluations are counted
