@@ -71,6 +71,30 @@ def evaluation_rates(problem: MoveProblem, iters: int, repeats: int) -> list[flo
     return rates
 
 
+def arm_sweep_line(arm, traj, shapes) -> str:
+    """The arm repair's constraint per candidate (IK at ARM_SAMPLES points, the links' hull surface
+    points against the shapes), beside coal's exact clearance of the links at the same poses."""
+    from cobotplan.arm.clearance import link_clearance
+    from cobotplan.arm.sweep import ArmSweep
+    from cobotplan.planning.arm_repair import ARM_SAMPLES
+
+    points = traj.xyz[np.linspace(0, len(traj.xyz) - 1, ARM_SAMPLES).astype(int)]
+    sweep = ArmSweep(arm, shapes)
+    joints, _ = sweep.joints(points, traj.duration)
+    sweep.sweep(points, traj.duration)   # compiled before timing
+    proxy, exact = [], []
+    for _ in range(7):
+        t = time.perf_counter()
+        sweep.sweep(points, traj.duration)
+        proxy.append(time.perf_counter() - t)
+        t = time.perf_counter()
+        link_clearance(arm, joints, shapes)
+        exact.append(time.perf_counter() - t)
+    return (f"  arm links' sweep per candidate (the arm repair's constraint): {statistics.median(proxy) * 1e3:6.2f} ms "
+            f"| coal's exact link clearance at the same {ARM_SAMPLES} poses, without IK: "
+            f"{statistics.median(exact) * 1e3:6.2f} ms")
+
+
 def main(quick: bool):
     path = BSpline(CTRL)
     grid = PathGrid.for_path(path)
@@ -129,6 +153,7 @@ def main(quick: bool):
         print(f"  arm: IK and every joint check at every setpoint: {statistics.median(walls) / len(manual.t) * 1e6:6.2f} "
               f"us per setpoint ({len(manual.t):,} setpoints of A2-3's manual route, "
               f"{'passed' if motion.report.ok else 'failed'})")
+        print(arm_sweep_line(cell.arm, manual, move.keepouts.shapes))
     if not quick:
         walls = []
         for r in range(3):
