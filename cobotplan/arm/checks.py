@@ -135,6 +135,22 @@ def check_joints(arm: Arm, t: np.ndarray, joints: np.ndarray, xyz: np.ndarray, s
                      first)
 
 
+@dataclass(frozen=True)
+class PoseJump:
+    """How far a joint must turn, the tool at rest, between one move's last setpoint and the next's first."""
+
+    rad: float
+    joint: str
+
+
+def pose_jump(arm: Arm, before: np.ndarray, after: np.ndarray) -> PoseJump:
+    """The largest joint change from the joints `before` to `after` (a continuous joint the shorter way round)."""
+    gap = np.asarray(after, float) - np.asarray(before, float)
+    gap = np.where(arm.limited, gap, np.angle(np.exp(1j * gap)))
+    k = int(np.argmax(np.abs(gap)))
+    return PoseJump(float(abs(gap[k])), arm.joint_names[k])
+
+
 def start_pose_blocked(arm: Arm, point: np.ndarray, shapes: tuple[Shape, ...]) -> str | None:
     """Why no route from point can be followed: the pose `follow` starts every route in (IK from home,
     tool down) has a link inside a shape's margin. None: that pose is clear."""

@@ -76,13 +76,32 @@ def with_arm(row: ReportRow, report) -> ReportRow:
     return row
 
 
-def arm_figures(report, time_stretch: float = 1.0) -> dict | None:
-    """The arm's figures; time_stretch: how much the route was slowed so that the arm follows it."""
+def arm_figures(report, time_stretch: float = 1.0, jump=None) -> dict | None:
+    """The arm's figures; time_stretch: how much the route was slowed so that the arm follows it; jump: the
+    pose change from the previous move's end (arm.checks.PoseJump; None: the first move or no joints)."""
     if report is None:
         return None
-    return {"peak_joint_speed_pct": report.peak_speed_pct, "peak_joint_acc_pct": report.peak_acceleration_pct,
-            "min_manipulability": report.min_manipulability, "min_link_clearance_m": report.min_link_clearance_m,
-            "ok": report.ok, "failures": report.failures(), "time_stretch": time_stretch}
+    figures = {"peak_joint_speed_pct": report.peak_speed_pct, "peak_joint_acc_pct": report.peak_acceleration_pct,
+               "min_manipulability": report.min_manipulability, "min_link_clearance_m": report.min_link_clearance_m,
+               "ok": report.ok, "failures": report.failures(), "time_stretch": time_stretch}
+    if jump is not None:
+        figures |= {"pose_jump_from_previous_rad": jump.rad, "pose_jump_joint": jump.joint}
+    return figures
+
+
+def pose_jumps(cell: Cell, plans: list[MovePlan]) -> dict:
+    """Per move with joints whose sequence's previous move has joints too: the arm's pose change between
+    them, at rest (each move's IK starts from the start point's own pose, not the previous move's end)."""
+    from cobotplan.arm.checks import pose_jump
+
+    by_name = {p.move: p for p in plans}
+    jumps, previous = {}, {}
+    for m in cell.moves:
+        plan, before = by_name.get(m.name), previous.get(m.sequence)
+        if plan is not None and plan.joints is not None and before is not None and before.joints is not None:
+            jumps[m.name] = pose_jump(cell.arm, before.joints[-1], plan.joints[0])
+        previous[m.sequence] = plan
+    return jumps
 
 
 def report_columns(cell: Cell) -> tuple[str, ...]:
@@ -227,6 +246,7 @@ def write_reports(out: Path, cell: Cell, plans: list[MovePlan], settings: RunSet
     write_atomic(out / "report.csv", rows_csv(report_columns(cell), rows))
     totals = sequence_totals(rows, cell)
     cycle = {m: sum(t.values()) for m, t in totals.items()}
+    jumps = pose_jumps(cell, plans) if cell.arm is not None else {}
     summary = CellSummary(
         cell=cell.name, cell_file=str(cell.file) if cell.file else None, cell_hash=cell.fingerprint(), settings=settings,
         moves={p.move: MoveSummary(time_s=p.time_s, feasible=p.feasible, outcome=p.outcome_text,
@@ -240,7 +260,7 @@ def write_reports(out: Path, cell: Cell, plans: list[MovePlan], settings: RunSet
                                    gap_to_bound_pct=gap_pct(p.time_s, p.lower_bound_s),
                                    gap_to_estimate_pct=gap_pct(p.time_s, p.route_estimate_s),
                                    bend_cost_pct=gap_pct(p.time_s, p.straight_of_path_s),
-                                   arm=arm_figures(p.arm_report, p.arm_stretch)) for p in plans},
+                                   arm=arm_figures(p.arm_report, p.arm_stretch, jumps.get(p.move))) for p in plans},
         sequences=totals.get("optimal", {}),
         cycle_time_s=cycle.get("optimal", float("nan")),
         manual_cycle_time_s=cycle.get("manual", float("nan")),
@@ -250,7 +270,7 @@ def write_reports(out: Path, cell: Cell, plans: list[MovePlan], settings: RunSet
         verification=verification_summary(verification), versions=_versions(),
         arm=cell.arm.summary() if cell.arm is not None else None)
     write_json(out / "summary.json", summary.to_json())
-    write_atomic(out / "report.md", _markdown(cell, rows, totals, summary, figures))
+    write_atomic(out / "report.md", _markdown(cell, rows, totals, summary, figures, jumps))
     if figures:
         from cobotplan.output.figures import plot_cell, plot_kinematics
 
@@ -264,7 +284,8 @@ def write_reports(out: Path, cell: Cell, plans: list[MovePlan], settings: RunSet
 
 
 
-def _markdown(cell: Cell, rows: list[ReportRow], totals, summary: CellSummary, figures: bool = True) -> str:
+def _markdown(cell: Cell, rows: list[ReportRow], totals, summary: CellSummary, figures: bool = True,
+              jumps: dict | None = None) -> str:
     v = summary.verification
     lines = [f"# {cell.name}: optimised cycle", "",
              f"Cycle time: **{summary.cycle_time_s:.3f} s** optimal, {summary.versus_manual()}."
@@ -286,6 +307,13 @@ def _markdown(cell: Cell, rows: list[ReportRow], totals, summary: CellSummary, f
                   "each path cost (its time over a straight move as long as it; the rest is its extra length): "
               + (", ".join(f"{r.move} ({r.gap_to_estimate_pct:.2f} %; bends {r.bend_cost_pct:.2f} %)" for r in above)
                  if above else "none") + "."]
+    if cell.arm is not None:
+        big = {m: j for m, j in (jumps or {}).items() if j.rad > cell.arm.max_joint_step_rad}
+        lines += ["", "Where the arm's pose at the start of a move differs from where the move before it left the arm "
+                      f"by more than one setpoint's step ({cell.arm.max_joint_step_rad:g} rad): each move is followed "
+                      "from its start point's own pose, so there the arm must reconfigure at rest, a motion no "
+                      "trajectory here covers or checks: "
+                  + (", ".join(f"{m} ({j.joint} {j.rad:.3f} rad)" for m, j in big.items()) if big else "none") + "."]
     lines += ["", "| method | " + " | ".join(sorted({s for t in totals.values() for s in t})) + " | cycle |", "|---|---|---|---|"]
     for method, t in totals.items():
         lines.append(f"| {method} | " + " | ".join(f"{t[s]:.3f}" for s in sorted(t)) + f" | {sum(t.values()):.3f} |")

@@ -192,3 +192,23 @@ def test_the_cycle_page_carries_the_arm_skeleton(optimised, tmp_path):
     page = tmp_path / "page.html"
     assert invoke("animate", optimised, "-o", page).exit_code == 0
     assert "arm_x" in page.read_text()
+
+
+def test_the_pose_change_between_consecutive_moves_is_reported_from_the_joints_files(optimised):
+    from cobotplan.arm.checks import pose_jump
+
+    arm = gen3()
+    summary = json.loads((optimised / "summary.json").read_text())
+    assert "pose_jump_from_previous_rad" not in summary["moves"]["S1-2"]["arm"]   # the first move of S
+    ends = []
+    for move in ("S1-2", "S2-3"):
+        joints = read_table(optimised / "joints" / f"{move}.csv", ("t",) + arm.joint_names)
+        ends.append(np.column_stack([joints[n] for n in arm.joint_names]))
+    gap = ends[1][0] - ends[0][-1]
+    gap[~arm.limited] = (gap[~arm.limited] + np.pi) % (2 * np.pi) - np.pi
+    second = summary["moves"]["S2-3"]["arm"]
+    assert second["pose_jump_from_previous_rad"] == pytest.approx(np.abs(gap).max(), abs=1e-9)
+    assert second["pose_jump_joint"] == arm.joint_names[int(np.argmax(np.abs(gap)))]
+    assert "reconfigure at rest" in (optimised / "report.md").read_text()
+    jump = pose_jump(arm, np.zeros(arm.dof), np.where(arm.limited, 0.0, 2 * np.pi - 0.1))
+    assert jump.rad == pytest.approx(0.1)   # a continuous joint turns the shorter way round
