@@ -53,10 +53,12 @@ class JointMotion:
     report: ArmReport
 
 
-def follow(arm: Arm, t: np.ndarray, xyz: np.ndarray, shapes: tuple[Shape, ...]) -> JointMotion:
-    """IK at every setpoint (the first from home, every other warm-started from the one before)."""
+def follow(arm: Arm, t: np.ndarray, xyz: np.ndarray, shapes: tuple[Shape, ...],
+           q_start: np.ndarray | None = None) -> JointMotion:
+    """IK at every setpoint, each warm-started from the one before; the first from q_start (where the
+    move before left the arm, at the same point) or else from home."""
     dt = float(t[1] - t[0]) if len(t) > 1 else 1e-3
-    q0, _ = arm.solve(xyz[0])
+    q0 = arm.solve(xyz[0])[0] if q_start is None else np.asarray(q_start, float)
     joints, _, _ = arm.track(xyz, q0, dt)
     return JointMotion(joints, check_joints(arm, t, joints, xyz, shapes))
 

@@ -16,6 +16,7 @@ from cobotplan.config.loading import cell_files
 from cobotplan.errors import InputError
 from cobotplan.model.cell import Cell, load_cell
 from cobotplan.output.results_dir import results_lock, results_session
+from cobotplan.planning.chain import chain_sequences
 from cobotplan.planning.plan import MovePlan, failed_plan
 from cobotplan.output.report import write_move_files, write_reports
 from cobotplan.output.summary import CellSummary, RunSettings
@@ -127,7 +128,7 @@ def _optimise(cells, runner, options: BatchOptions, view) -> list[CellRun]:
     for cell, out, seed, cell_tasks in per_cell.values():
         if not cell_tasks:  # --moves selected none of this cell's moves
             continue
-        cell_plans = [plans[t.key] for t in cell_tasks]
+        cell_plans = chain_sequences(cell.moves, [plans[t.key] for t in cell_tasks], cell.bounds)
         with results_session(out, exclude=(COMPARE_DIR, CACHE_DIR)) as session:
             joint_names = cell.arm.joint_names if cell.arm is not None else ()
             verification = verify_files(write_move_files(out, cell_plans, joint_names), cell)

@@ -31,6 +31,7 @@ if TYPE_CHECKING:
     from cobotplan.arm.checks import ArmReport, JointMotion
 
 MAX_STRETCHES = 4        # re-profiles tried before the route is given up
+MAX_STRETCH = 20.0       # a route slower than this many times its profile is given up too (a jump, not a speed)
 STRETCH_MARGIN = 1.01    # aim 1 % under the joint limits: a new profile is not an exact stretch
 
 
@@ -76,11 +77,13 @@ def slow_for_arm(move: Move, found: Verified, outcome: Outcome, bounds: np.ndarr
 
 
 def try_slowing(move: Move, found: Verified, outcome: Outcome, bounds: np.ndarray, motion: "JointMotion",
-                follow: Callable[[Move, Trajectory], "JointMotion"]) -> Slowing:
-    """slow_for_arm, with the last motion tried when it fails."""
-    k = 1.0
+                follow: Callable[[Move, Trajectory], "JointMotion"], start_stretch: float = 1.0) -> Slowing:
+    """slow_for_arm, with the last motion tried when it fails; start_stretch: found is already slowed by it."""
+    k = start_stretch
     for _ in range(MAX_STRETCHES):
         if not too_fast(motion.report):
+            break
+        if k * stretch_needed(motion.report) > MAX_STRETCH:
             break
         traj = _profiled(move, found, outcome, stretched(move.limits, k * stretch_needed(motion.report)), bounds)
         if traj is None:
@@ -98,7 +101,7 @@ def try_slowing(move: Move, found: Verified, outcome: Outcome, bounds: np.ndarra
 def _profiled(move: Move, found: Verified, outcome: Outcome, limits: Limits, bounds: np.ndarray) -> Trajectory | None:
     """found's path timed under limits: a B-spline by the profiler, the manual route segment by segment,
     a polyline as the baselines time it."""
-    if outcome is Outcome.FALLBACK_MANUAL:  # a rest at every waypoint
+    if outcome in (Outcome.FALLBACK_MANUAL, Outcome.MANUAL_FASTER):  # a rest at every waypoint
         return manual_trajectory(move.route, limits)
     if found.knots is None:                 # a polyline route: the interpolating cubic through it
         run = baseline_run(outcome.value, replace(move, limits=limits), found.control_points, bounds)

@@ -65,3 +65,21 @@ def test_the_plan_reports_the_slowed_route_and_its_stretch_where_it_was_arm_infe
     assert "slowed" in plan.outcome_text
     unslowed = plan_move(replace(move, arm=None), cell.bounds, settings, np.random.SeedSequence(2))
     assert plan.time_s > unslowed.time_s  # the tool alone could go faster: the arm is what slows it
+
+
+def test_a_joint_jump_is_not_slowed_into_an_endless_motion():
+    """A jump between two setpoints looks like a huge speed; slowing it 50x would ask for hours of setpoints."""
+    cell = _fast_cell()
+    move = cell.moves[0]
+    fast = manual_trajectory(move.route, move.limits)
+    motion = follow_move(move, fast)
+    jump = ArmReport([Check(JOINT_SPEED_CHECK, 50.0, 1.001, False, "")], 5000.0, 100.0, 0.05, 0.01, "setpoint 1: jump")
+    calls = []
+
+    def follow(m, traj):
+        calls.append(traj.duration)
+        return follow_move(m, traj)
+
+    slowed = slow_for_arm(move, Verified(fast, move.route, verify_move(move, fast)), Outcome.FALLBACK_MANUAL,
+                          cell.bounds, replace(motion, report=jump), follow)
+    assert slowed is None and calls == []

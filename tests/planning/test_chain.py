@@ -1,0 +1,64 @@
+"""The moves of a sequence chained in joint space: each followed from where the move before left the arm."""
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from cobotplan.arm.checks import check_joints
+from cobotplan.config.cell_schema import CellConfig
+from cobotplan.model.cell import build_cell
+from cobotplan.optimize.abc import ABCSettings
+from cobotplan.planning.chain import chain_sequences
+from cobotplan.planning.plan import PlanSettings, plan_move
+from tests.arm.common import ARM_MINI
+
+SETTINGS = PlanSettings(control_points=(8,), order=4, check_points=50, iterations=20, abc=ABCSettings(food_sources=8),
+                        restarts=1, nelder_mead_evaluations=20)
+
+
+@pytest.fixture(scope="module")
+def planned():
+    cell = build_cell(CellConfig.model_validate(ARM_MINI))
+    plans = [plan_move(m, cell.bounds, SETTINGS, s) for m, s in zip(cell.moves, np.random.SeedSequence(4).spawn(2))]
+    assert all(p.feasible for p in plans)
+    return cell, plans
+
+
+def _other_pose_at_the_end(cell, plan):
+    """plan, ending in another pose at the same point: the elbow turned through the null space."""
+    arm = cell.arm
+    q = plan.joints[-1].copy()
+    for _ in range(200):   # walk the null space, keeping the tool where it is
+        q, _ = arm.solve(plan.trajectory.xyz[-1], q0=q + np.array([0.0, 0.0, 0.01, 0.0, 0.0, 0.0, 0.0]))
+    assert np.abs(q - plan.joints[-1]).max() > 0.1   # more than two setpoints' steps
+    return replace(plan, joints=np.vstack([plan.joints[:-1], q])), q
+
+
+def test_the_next_move_starts_where_the_move_before_left_the_arm(planned):
+    cell, plans = planned
+    moved, q_end = _other_pose_at_the_end(cell, plans[0])
+    chained = chain_sequences(cell.moves, [moved, plans[1]], cell.bounds)
+    assert chained[0] is moved   # the first move of a sequence keeps its own
+    second = chained[1]
+    assert np.abs(second.joints[0] - q_end).max() < 0.01
+    assert np.abs(plans[1].joints[0] - q_end).max() > 0.1   # its own start pose was elsewhere
+    move = cell.moves[1]
+    report = check_joints(cell.arm, second.trajectory.t, second.joints, second.trajectory.xyz, move.keepouts.shapes)
+    assert report.ok and second.arm_report.ok
+
+
+def test_a_move_the_arm_cannot_follow_from_the_previous_end_keeps_its_own_pose(planned):
+    cell, plans = planned
+    wrong = plans[0].joints.copy()
+    wrong[-1] = cell.arm.home + 1.0   # a pose nowhere near the point: every row after it misses the setpoints
+    broken = replace(plans[0], joints=wrong)
+    chained = chain_sequences(cell.moves, [broken, plans[1]], cell.bounds)
+    assert chained[1] is plans[1]
+
+
+def test_a_move_that_does_not_start_where_the_last_one_ended_is_not_chained(planned):
+    cell, plans = planned
+    assert chain_sequences(cell.moves, [plans[1]], cell.bounds)[0] is plans[1]
+    elsewhere = replace(plans[0], joints=plans[0].joints[::-1].copy(), trajectory=replace(
+        plans[0].trajectory, xyz=plans[0].trajectory.xyz + 0.01))
+    assert chain_sequences(cell.moves, [elsewhere, plans[1]], cell.bounds)[1] is plans[1]
