@@ -32,4 +32,14 @@ def check_cell(cell: Cell) -> dict:
             "manual_length_m": float(np.linalg.norm(np.diff(route, axis=0), axis=1).sum()),
             "manual_blocked_by": _blocking(m, _polyline(route)),
         })
+        if m.arm is not None:
+            moves[-1]["arm_start_pose_blocked"] = _start_pose(m)
     return {"cell": cell.name, "cell_hash": cell.fingerprint(), "moves": moves}
+
+
+def _start_pose(move) -> str | None:
+    """Where the pose a move starts in (IK from home, tool down; the first move of a sequence always does)
+    has a link inside a shape's margin, why; None: it is clear."""
+    from cobotplan.arm.checks import start_pose_blocked
+
+    return start_pose_blocked(move.arm, move.start, move.keepouts.shapes)

@@ -159,13 +159,18 @@ def verify_table(run) -> None:
 
 def check_table(found: dict) -> None:
     t = Table(title=f"{found['cell']}: moves")
-    for col in ("move", "straight [m]", "straight line", "manual [m]", "manual route"):
+    arm = any("arm_start_pose_blocked" in m for m in found["moves"])
+    for col in ("move", "straight [m]", "straight line", "manual [m]", "manual route") + (("arm's start pose",) if arm else ()):
         t.add_column(col)
     for m in found["moves"]:
-        t.add_row(m["move"], f"{m['straight_length_m']:.4f}",
-                  "blocked by " + ", ".join(m["straight_blocked_by"]) if m["straight_blocked_by"] else "free",
-                  f"{m['manual_length_m']:.4f}",
-                  "[red]blocked by " + ", ".join(m["manual_blocked_by"]) + "[/red]" if m["manual_blocked_by"] else "clear")
+        row = [m["move"], f"{m['straight_length_m']:.4f}",
+               "blocked by " + ", ".join(m["straight_blocked_by"]) if m["straight_blocked_by"] else "free",
+               f"{m['manual_length_m']:.4f}",
+               "[red]blocked by " + ", ".join(m["manual_blocked_by"]) + "[/red]" if m["manual_blocked_by"] else "clear"]
+        if arm:
+            blocked = m.get("arm_start_pose_blocked")
+            row.append(f"[red]{escape(blocked)}[/red]" if blocked else "clear")
+        t.add_row(*row)
     console.print(t)
 
 

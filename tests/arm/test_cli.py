@@ -213,3 +213,21 @@ def test_the_pose_change_between_consecutive_moves_is_reported_from_the_joints_f
     assert second["pose_jump_from_previous_rad"] < arm.max_joint_step_rad   # chained: the next move starts where S1-2 ended
     jump = pose_jump(arm, np.zeros(arm.dof), np.where(arm.limited, 0.0, 2 * np.pi - 0.1))
     assert jump.rad == pytest.approx(0.1)   # a continuous joint turns the shorter way round
+
+
+def test_check_names_a_start_pose_with_a_link_inside_a_margin(tmp_path):
+    arm = gen3()
+    cell = copy.deepcopy(ARM_MINI)
+    start = np.array(cell["points"]["Q"], float)   # S2-3 starts at Q
+    elbow = arm.frames(arm.solve(start)[0][None, :])[0, 3, :3, 3]
+    cell["obstacles"].append({"shape": "sphere", "name": "lamp", "center": elbow.tolist(), "radius": 0.03,
+                              "margin": 0.02})
+    path = tmp_path / "cell.yaml"
+    path.write_text(yaml.safe_dump(cell))
+    res = invoke("check", path, "--json")
+    assert res.exit_code == 0, res.output
+    moves = {m["move"]: m for m in json.loads(res.output)["moves"]}
+    assert moves["S1-2"]["arm_start_pose_blocked"] is None
+    assert "lamp" in moves["S2-3"]["arm_start_pose_blocked"] and "start pose" in moves["S2-3"]["arm_start_pose_blocked"]
+    table = invoke("check", path)
+    assert table.exit_code == 0 and "start pose" in table.output
