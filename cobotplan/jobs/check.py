@@ -20,6 +20,8 @@ def _blocking(move, points: np.ndarray) -> list[str]:
 
 
 def check_cell(cell: Cell) -> dict:
+    from cobotplan.planning.stages import start_pose_blocked
+
     moves = []
     for m in cell.moves:
         straight = np.vstack([m.start, m.end])
@@ -33,13 +35,6 @@ def check_cell(cell: Cell) -> dict:
             "manual_blocked_by": _blocking(m, _polyline(route)),
         })
         if m.arm is not None:
-            moves[-1]["arm_start_pose_blocked"] = _start_pose(m)
+            # the first move of a sequence always starts in its start point's own pose
+            moves[-1]["arm_start_pose_blocked"] = start_pose_blocked(m)
     return {"cell": cell.name, "cell_hash": cell.fingerprint(), "moves": moves}
-
-
-def _start_pose(move) -> str | None:
-    """Where the pose a move starts in (IK from home, tool down; the first move of a sequence always does)
-    has a link inside a shape's margin, why; None: it is clear."""
-    from cobotplan.arm.checks import start_pose_blocked
-
-    return start_pose_blocked(move.arm, move.start, move.keepouts.shapes)

@@ -94,12 +94,13 @@ def pose_jumps(cell: Cell, plans: list[MovePlan]) -> dict:
     them, at rest (planning.chain follows a move from the previous move's end where the arm can follow
     it from there; elsewhere it keeps the start point's own pose)."""
     from cobotplan.arm.checks import pose_jump
+    from cobotplan.planning.chain import continues
 
     by_name = {p.move: p for p in plans}
     jumps, previous = {}, {}
     for m in cell.moves:
         plan, before = by_name.get(m.name), previous.get(m.sequence)
-        if plan is not None and plan.joints is not None and before is not None and before.joints is not None:
+        if plan is not None and continues(before, plan):
             jumps[m.name] = pose_jump(cell.arm, before.joints[-1], plan.joints[0])
         previous[m.sequence] = plan
     return jumps

@@ -18,7 +18,7 @@ from cobotplan.optimize.local_es import LocalESSettings, local_es
 from cobotplan.optimize.problem import Evaluation
 from cobotplan.path._kernels import eval_grid, grid_basis
 from cobotplan.planning.problem import MoveProblem
-from cobotplan.planning.stages import LOCAL_CHECK_PAD_M, Outcome, Verified, timed
+from cobotplan.planning.stages import LOCAL_CHECK_PAD_M, Outcome, Verified, follow_move, timed
 
 if TYPE_CHECKING:
     from cobotplan.arm.checks import ArmReport
@@ -85,12 +85,8 @@ def repair_for_arm(move: Move, starts: list[Verified], problem: MoveProblem, bou
     slowed where a joint is too fast, as the plan will; where the arm still fails, the search runs again
     from it: timed as slowed (the IK's pull toward home acts over time, so a slower motion moves the
     links a little) and with the margins padded further by what the proxy missed."""
-    from cobotplan.arm.checks import follow
     from cobotplan.arm.sweep import SWEEP_PAD_M, ArmSweep
     from cobotplan.planning.retime import try_slowing
-
-    def exact(m: Move, traj):
-        return follow(m.arm, traj.t, traj.xyz, m.keepouts.shapes)
 
     found, nfev = [], 0
     for route in starts[:ARM_REPAIR_STARTS]:
@@ -105,10 +101,10 @@ def repair_for_arm(move: Move, starts: list[Verified], problem: MoveProblem, bou
             if candidate is None or not candidate.report.ok:
                 break
             found.append(candidate)
-            motion = exact(move, candidate.trajectory)
+            motion = follow_move(move, candidate.trajectory)
             if motion.report.ok:
                 break
-            slowing = try_slowing(move, candidate, Outcome.ARM_REPAIRED, bounds, motion, exact)
+            slowing = try_slowing(move, candidate, Outcome.ARM_REPAIRED, bounds, motion, follow_move)
             if slowing.slowed is not None or not link_blocked(slowing.last.report):
                 break
             scale, x, budget = slowing.stretch, result.x, evaluations // 2

@@ -15,7 +15,7 @@ import numpy as np
 from cobotplan.model.cell import Move
 from cobotplan.planning.plan import MovePlan
 from cobotplan.planning.retime import try_slowing
-from cobotplan.planning.stages import Verified
+from cobotplan.planning.stages import Verified, follow_move
 
 SAME_POINT_M = 1e-9   # a move continues the previous one where it starts within this of its end
 
@@ -29,14 +29,15 @@ def chain_sequences(moves: tuple[Move, ...], plans: list[MovePlan], bounds: np.n
     for plan in plans:
         move = by_name[plan.move]
         before = last.get(move.sequence)
-        if _continues(before, plan) and move.arm is not None:
+        if continues(before, plan) and move.arm is not None:
             plan = _follow_from(move, plan, before.joints[-1], bounds)
         out.append(plan)
         last[move.sequence] = plan
     return out
 
 
-def _continues(before: MovePlan | None, plan: MovePlan) -> bool:
+def continues(before: MovePlan | None, plan: MovePlan) -> bool:
+    """plan starts, with joints, where before ended, with joints (a transition the arm makes at rest)."""
     return (before is not None and before.joints is not None and plan.joints is not None
             and plan.trajectory is not None and before.trajectory is not None
             and float(np.linalg.norm(before.trajectory.xyz[-1] - plan.trajectory.xyz[0])) <= SAME_POINT_M)
@@ -44,10 +45,8 @@ def _continues(before: MovePlan | None, plan: MovePlan) -> bool:
 
 def _follow_from(move: Move, plan: MovePlan, q_start: np.ndarray, bounds: np.ndarray) -> MovePlan:
     """plan followed from q_start (slowed if need be), or plan as it was where the arm cannot follow it so."""
-    from cobotplan.arm.checks import follow
-
     def from_start(m: Move, traj):
-        return follow(m.arm, traj.t, traj.xyz, m.keepouts.shapes, q_start)
+        return follow_move(m, traj, q_start)
 
     motion = from_start(move, plan.trajectory)
     if motion.report.ok:

@@ -23,8 +23,10 @@ from cobotplan.planning.stages import (
     Verified,
     candidate_routes,
     densify,
+    follow_move,
     refine_locally,
     search,
+    start_pose_blocked,
     timed,
     verify_move,
 )
@@ -164,7 +166,9 @@ def plan_move(move: Move, bounds: np.ndarray, settings: PlanSettings, seed: np.r
     route_length, estimate = _route_estimate(searched.problem, routes, candidates)
     arm = _follow_fastest(move, searched, candidates, bounds)
     nfev = searched.nfev
-    if arm.blocked and settings.arm_repair_evaluations > 0 and _start_pose_blocked(move) is None:
+    # a link already inside a margin at the start pose: no route helps, and the failure says so
+    blocked_at_start = start_pose_blocked(move) if move.arm is not None and (arm.blocked or arm.best is None) else None
+    if arm.blocked and settings.arm_repair_evaluations > 0 and blocked_at_start is None:
         repair = repair_for_arm(move, list(arm.blocked), searched.problem, bounds,
                                 np.random.default_rng(_stream(seed, ARM_STREAM)), settings.dense_check_points,
                                 settings.arm_repair_evaluations)
@@ -172,8 +176,8 @@ def plan_move(move: Move, bounds: np.ndarray, settings: PlanSettings, seed: np.r
         if repair.found:
             candidates += [Candidate(Outcome.ARM_REPAIRED, found) for found in repair.found]
             arm = _follow_fastest(move, searched, candidates, bounds)
-    if arm.best is None and arm.failure is not None:
-        arm = replace(arm, failure=_with_start_pose(move, arm.failure))
+    if arm.best is None and arm.failure is not None and blocked_at_start is not None:
+        arm = replace(arm, failure=f"{arm.failure}; {blocked_at_start}")
     best, outcome, level = arm.best, arm.outcome, arm.level
     unbent = searched.problem.straight_time_of_length(float(best.trajectory.s[-1])) if best else float("nan")
     manual_arm = follow_move(move, manual) if move.arm is not None else None
@@ -202,26 +206,6 @@ class ArmChoice:
     failure: str | None = None      # why the arm follows none (the fastest's first failure)
     stretch: float = 1.0            # best was slowed by this time stretch so that the arm can follow it
     blocked: tuple = ()             # the routes faster than best on which a link blocks the arm, fastest first
-
-
-def follow_move(move: Move, traj: Trajectory):
-    """The arm's joints along a trajectory, checked at every setpoint (see arm.checks)."""
-    from cobotplan.arm.checks import follow
-
-    return follow(move.arm, traj.t, traj.xyz, move.keepouts.shapes)
-
-
-def _start_pose_blocked(move: Move) -> str | None:
-    """Why no route of the move can be followed from its start pose (see arm.checks); None: it is clear."""
-    from cobotplan.arm.checks import start_pose_blocked
-
-    return start_pose_blocked(move.arm, move.start, move.keepouts.shapes)
-
-
-def _with_start_pose(move: Move, failure: str) -> str:
-    """The arm's failure, and that no route can help where a link is already inside a margin at the start."""
-    blocked = _start_pose_blocked(move)
-    return failure if blocked is None else f"{failure}; {blocked}"
 
 
 def _follow_fastest(move: Move, searched: "Escalation", candidates, bounds: np.ndarray) -> ArmChoice:

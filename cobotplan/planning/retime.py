@@ -81,17 +81,16 @@ def try_slowing(move: Move, found: Verified, outcome: Outcome, bounds: np.ndarra
     """slow_for_arm, with the last motion tried when it fails; start_stretch: found is already slowed by it."""
     k = start_stretch
     for _ in range(MAX_STRETCHES):
-        if not too_fast(motion.report):
+        following = k * stretch_needed(motion.report)
+        if not too_fast(motion.report) or following > MAX_STRETCH:
             break
-        if k * stretch_needed(motion.report) > MAX_STRETCH:
-            break
-        traj = _profiled(move, found, outcome, stretched(move.limits, k * stretch_needed(motion.report)), bounds)
+        traj = _profiled(move, found, outcome, stretched(move.limits, following), bounds)
         if traj is None:
             break
         report = verify_move(move, traj)  # against the move's own limits: a slower motion must still pass
         if not report.ok:
             break
-        k *= stretch_needed(motion.report)
+        k = following
         motion = follow(move, traj)
         if motion.report.ok:
             return Slowing(Slowed(Verified(traj, found.control_points, report, found.knots), motion, k), motion, k)

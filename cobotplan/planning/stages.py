@@ -146,6 +146,21 @@ def verify_move(move: Move, traj: Trajectory) -> VerifyReport:
     return verify_trajectory(traj, move.limits, move.keepouts, move.start, move.end)
 
 
+def follow_move(move: Move, traj: Trajectory, q_start: np.ndarray | None = None):
+    """The arm's joints along a trajectory, checked at every setpoint (see arm.checks); the first from
+    q_start (where the move before left the arm) or else from the start point's own pose."""
+    from cobotplan.arm.checks import follow
+
+    return follow(move.arm, traj.t, traj.xyz, move.keepouts.shapes, q_start)
+
+
+def start_pose_blocked(move: Move) -> str | None:
+    """Why no route of the move can be followed from its start point's own pose (see arm.checks); None: clear."""
+    from cobotplan.arm.checks import start_pose_blocked as blocked
+
+    return blocked(move.arm, move.start, move.keepouts.shapes)
+
+
 def timed(problem: MoveProblem, x: np.ndarray) -> Verified:
     """The setpoints of the path x, checked at every one."""
     path = problem.path(x)
