@@ -4,7 +4,7 @@
 (forward kinematics, differences, link clearance), so `verify` runs the same checks on a joints file.
 """
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -54,12 +54,19 @@ class JointMotion:
 
 
 def follow(arm: Arm, t: np.ndarray, xyz: np.ndarray, shapes: tuple[Shape, ...],
-           q_start: np.ndarray | None = None) -> JointMotion:
+           q_start: np.ndarray | None = None, q_end: np.ndarray | None = None) -> JointMotion:
     """IK at every setpoint, each warm-started from the one before; the first from q_start (where the
-    move before left the arm, at the same point) or else from home."""
+    move before left the arm, at the same point) or else from the start point's pose (start_pose). With
+    q_end, IK runs backward from the last setpoint instead, so the joints end exactly in q_end (where
+    the next move starts); the checks judge them forward, as always."""
     dt = float(t[1] - t[0]) if len(t) > 1 else 1e-3
-    q0 = arm.solve(xyz[0])[0] if q_start is None else np.asarray(q_start, float)
-    joints, _, _ = arm.track(xyz, q0, dt)
+    if q_end is not None:
+        joints = np.ascontiguousarray(arm.track(xyz[::-1], np.asarray(q_end, float), dt)[0][::-1])
+    elif q_start is not None:
+        joints, _, _ = arm.track(xyz, np.asarray(q_start, float), dt)
+    else:
+        pose = start_pose(arm, xyz[0], shapes)
+        joints, _, _ = arm.track(xyz, pose.joints, dt, rest=pose.rest)
     return JointMotion(joints, check_joints(arm, t, joints, xyz, shapes))
 
 
@@ -153,15 +160,88 @@ def pose_jump(arm: Arm, before: np.ndarray, after: np.ndarray) -> PoseJump:
     return PoseJump(float(abs(gap[k])), arm.joint_names[k])
 
 
-def start_pose_blocked(arm: Arm, point: np.ndarray, shapes: tuple[Shape, ...]) -> str | None:
-    """Why no route from point can be followed: the pose `follow` starts every route in (IK from home,
-    tool down) has a link inside a shape's margin. None: that pose is clear."""
+START_POSE_TRIES = 48      # IK solutions from scattered joints, where home's pose has a link in a margin
+START_POSE_SCATTER_RAD = 1.0
+START_POSE_SEED = 20261217  # the scatter's own Generator: the same poses in every process and run
+# clearer than this counts alike, and the pose nearest home's wins: a margin is kept, and a pose far
+# from every other move's is a long way round
+START_POSE_ENOUGH_M = 0.03
+
+
+@dataclass(frozen=True)
+class StartPose:
+    """The arm's pose at a move's start point: IK from home, tool down, where its links are clear;
+    else, of the IK solutions from START_POSE_TRIES scattered starts, the one whose links keep farthest
+    out of the margins (up to START_POSE_ENOUGH_M; then the nearest to home's pose). The IK's null space
+    then pulls toward rest along the move: home, or a scattered pose itself (pulled toward home, the
+    elbow would swing back to where home's pose put it)."""
+
+    joints: np.ndarray
+    clearance_m: float     # the links' least distance to a shape, less its margin (inf: no shapes)
+    link: str | None       # the nearest link and shape
+    shape: str | None
+    from_home: bool        # the IK from home's pose (False: a scattered start's)
+    tried: int             # the scattered starts solved (0: home's pose was clear)
+
+    @property
+    def rest(self) -> np.ndarray | None:
+        """What the IK pulls toward along a move from here (None: home)."""
+        return None if self.from_home else self.joints
+
+
+_START_POSES: dict[tuple, StartPose] = {}
+
+
+def start_pose(arm: Arm, point: np.ndarray, shapes: tuple[Shape, ...]) -> StartPose:
+    from cobotplan.arm.clearance import link_shapes
+
+    point = np.asarray(point, float)
+    keep = link_shapes(shapes)
+    key = (arm.urdf_sha256, arm.tool_frame, arm.home.tobytes(), arm.base_xyz, arm.base_rpy, point.tobytes(), keep)
+    if key in _START_POSES:
+        return _START_POSES[key]
     q, _ = arm.solve(point)
-    links = link_clearance(arm, q[None, :], shapes)
-    if links.min_clearance_m >= 0:
+    links = link_clearance(arm, q[None, :], keep)
+    found = StartPose(q, links.min_clearance_m, links.link, links.shape, True, 0)
+    if links.min_clearance_m < 0:
+        rng = np.random.default_rng(START_POSE_SEED)
+        best_rank = (min(links.min_clearance_m, START_POSE_ENOUGH_M), 0.0)
+        for _ in range(START_POSE_TRIES):
+            scattered = arm.home + rng.normal(0.0, START_POSE_SCATTER_RAD, arm.dof)
+            scattered[arm.limited] = np.clip(scattered[arm.limited], arm.lower[arm.limited], arm.upper[arm.limited])
+            qk, residual = arm.solve(point, q0=scattered)
+            if residual > 1e3 * IK_TOLERANCE or not _manipulable(arm, qk):
+                continue
+            clear = link_clearance(arm, qk[None, :], keep)
+            rank = (min(clear.min_clearance_m, START_POSE_ENOUGH_M), -_joint_distance(arm, q, qk))
+            if rank > best_rank:
+                best_rank = rank
+                found = StartPose(qk, clear.min_clearance_m, clear.link, clear.shape, False, START_POSE_TRIES)
+        found = replace(found, tried=START_POSE_TRIES)
+    _START_POSES[key] = found
+    return found
+
+
+def _joint_distance(arm: Arm, a: np.ndarray, b: np.ndarray) -> float:
+    gap = b - a
+    return float(np.linalg.norm(np.where(arm.limited, gap, np.angle(np.exp(1j * gap)))))
+
+
+def _manipulable(arm: Arm, q: np.ndarray) -> bool:
+    from cobotplan.arm import _kinematics
+
+    m = _kinematics.manipulabilities(q[None, :], arm.placements, arm.axes, arm.tool, arm.fixed_yaw)[0]
+    return bool(m >= arm.min_manipulability)
+
+
+def start_pose_blocked(arm: Arm, point: np.ndarray, shapes: tuple[Shape, ...]) -> str | None:
+    """Why no route from point can be followed: every pose `follow` can start a route in (start_pose)
+    has a link inside a shape's margin. None: a pose is clear."""
+    pose = start_pose(arm, point, shapes)
+    if pose.clearance_m >= 0:
         return None
-    return (f"at the start pose, link {links.link} is within {links.shape}'s margin by {-links.min_clearance_m:.4g} m, "
-            "whatever route follows")
+    return (f"at the start pose, link {pose.link} is within {pose.shape}'s margin by {-pose.clearance_m:.4g} m "
+            f"(the clearest of home's IK pose and {pose.tried} others), whatever route follows")
 
 
 def ik_reach(arm: Arm, point: np.ndarray) -> float:

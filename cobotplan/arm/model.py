@@ -139,14 +139,16 @@ class Arm:
                 break
         return best
 
-    def track(self, targets: np.ndarray, q_start: np.ndarray, dt: float, tolerance: float = IK_TOLERANCE):
-        """IK at every target from q_start, warm-started: (joints, residuals, manipulability)."""
+    def track(self, targets: np.ndarray, q_start: np.ndarray, dt: float, tolerance: float = IK_TOLERANCE,
+              rest: np.ndarray | None = None):
+        """IK at every target from q_start, warm-started: (joints, residuals, manipulability). The null space
+        pulls toward rest (None: home)."""
         targets = np.ascontiguousarray(targets, float)
         yaws = np.full(len(targets), self._yaw(None))
         max_pull = float(np.min(self.speed_limit)) * HOME_PULL_SPEED_SHARE * dt
         return self._kernels.track(np.asarray(q_start, float), targets, yaws, self.fixed_yaw, self.placements,
-                                   self.axes, self.tool, self.home, self.lower, self.upper, self.limited,
-                                   HOME_PULL_RATE * dt, max_pull, tolerance, IK_ITERATIONS_TRACK, self.yaw_half)
+                                   self.axes, self.tool, self.home if rest is None else np.asarray(rest, float),
+                                   self.lower, self.upper, self.limited, HOME_PULL_RATE * dt, max_pull, tolerance, IK_ITERATIONS_TRACK, self.yaw_half)
 
     def _yaw(self, yaw: float | None) -> float:
         if yaw is not None:

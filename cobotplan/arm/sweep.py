@@ -9,58 +9,23 @@ it is reported; a pad on every margin (SWEEP_PAD_M) makes that rare. (Vertices a
 middle of a long face by centimetres; a capsule round a link was measured 18 mm fatter than its hull.)
 """
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from cobotplan._jit import njit
 from cobotplan.arm.clearance import link_shapes
 from cobotplan.arm.model import Arm
+from cobotplan.arm.surface import link_clouds
 from cobotplan.geometry._sdf import signed_distance
 from cobotplan.geometry.shapes import KeepOuts, Shape
+
+if TYPE_CHECKING:
+    from cobotplan.arm.checks import StartPose
 
 SWEEP_PAD_M = 0.003        # added to every margin: room for what the samples miss
 SWEEP_IK_TOLERANCE = 1e-7  # [m, rad] a proxy needs no more (follow solves to 1e-10)
 REACH_TOLERANCE = 1e-5     # an IK residual above this counts: the tool point is out of reach
-SURFACE_SPACING_M = 0.012  # one point of a link's hull surface per voxel this wide
-
-
-def surface_points(vertices: np.ndarray, spacing_m: float) -> np.ndarray:
-    """Points on the convex hull's surface: its vertices and its faces sampled, one per voxel of spacing_m."""
-    from scipy.spatial import ConvexHull
-
-    tris = vertices[ConvexHull(vertices).simplices]          # (faces, 3, 3)
-    # each face on a barycentric grid fine enough for its longest edge (faces of one grid size at once)
-    per_face = np.ceil(np.linalg.norm(tris - np.roll(tris, 1, axis=1), axis=2).max(axis=1) / (0.5 * spacing_m))
-    dense = [vertices]
-    for n in np.unique(per_face).astype(int):
-        i, j = np.meshgrid(np.arange(n + 1), np.arange(n + 1), indexing="ij")
-        keep = i + j <= n
-        w = np.column_stack([i[keep], j[keep]]) / n
-        group = tris[per_face == n]
-        dense.append((group[:, :1] + w[None, :, :1] * (group[:, 1:2] - group[:, :1])
-                      + w[None, :, 1:] * (group[:, 2:] - group[:, :1])).reshape(-1, 3))
-    dense = np.vstack(dense)
-    _, first = np.unique(np.floor(dense / spacing_m).astype(np.int64), axis=0, return_index=True)
-    return dense[np.sort(first)]
-
-
-_CLOUDS: dict[tuple[str, str], tuple] = {}
-
-
-def _clouds(arm: Arm) -> tuple:
-    """Per link: its joint, its hull's surface points (in the joint's frame, stacked, with each link's start
-    index) and a sphere round them (centre, radius). Built once per arm and process (about a second)."""
-    key = (arm.urdf_sha256, arm.tool_frame)
-    if key not in _CLOUDS:
-        links = arm.links
-        clouds = [surface_points(link.vertices @ link.placement[:3, :3].T + link.placement[:3, 3], SURFACE_SPACING_M)
-                  for link in links]
-        start = np.concatenate([[0], np.cumsum([len(p) for p in clouds])]).astype(np.int64)
-        points = np.ascontiguousarray(np.vstack(clouds)) if links else np.zeros((0, 3))
-        centre = np.array([0.5 * (p.min(axis=0) + p.max(axis=0)) for p in clouds]).reshape(-1, 3)
-        radius = np.array([np.linalg.norm(p - c, axis=1).max() for p, c in zip(clouds, centre)])
-        _CLOUDS[key] = (np.array([link.joint for link in links], dtype=np.int64), points, start, centre, radius)
-    return _CLOUDS[key]
 
 
 @dataclass(frozen=True)
@@ -78,23 +43,22 @@ class ArmSweep:
     """The arm and the shapes its links keep clear of, each margin padded by pad_m."""
 
     def __init__(self, arm: Arm, shapes: tuple[Shape, ...], pad_m: float = SWEEP_PAD_M):
-        self.arm = arm
+        self.arm, self.shapes = arm, shapes
         keep = KeepOuts(link_shapes(shapes))
         self.kinds, self.params, self.margins = keep.kinds, keep.params, keep.margins + pad_m
-        self.link_joint, self.points, self.point_start, self.centre, self.bound = _clouds(arm)
-        self._q0: dict[bytes, np.ndarray] = {}
+        self.clouds = link_clouds(arm)
 
-    def start_pose(self, point: np.ndarray) -> np.ndarray:
-        """The joints at the path's first point (every candidate of a move starts there: solved once)."""
-        key = np.asarray(point, float).tobytes()
-        if key not in self._q0:
-            self._q0[key] = self.arm.solve(point)[0]
-        return self._q0[key]
+    def start_pose(self, point: np.ndarray) -> "StartPose":
+        """The pose at the path's first point, as follow starts it (every candidate of a move starts there)."""
+        from cobotplan.arm.checks import start_pose
+
+        return start_pose(self.arm, point, self.shapes)
 
     def joints(self, points: np.ndarray, duration_s: float) -> tuple[np.ndarray, np.ndarray]:
         """IK along points (in order, one continuous branch, timed as duration_s): joints and residuals."""
         dt = duration_s / max(len(points) - 1, 1)
-        joints, residuals, _ = self.arm.track(points, self.start_pose(points[0]), dt, tolerance=SWEEP_IK_TOLERANCE)
+        pose = self.start_pose(points[0])
+        joints, residuals, _ = self.arm.track(points, pose.joints, dt, tolerance=SWEEP_IK_TOLERANCE, rest=pose.rest)
         return joints, residuals
 
     def sweep(self, points: np.ndarray, duration_s: float) -> SweepResult:
@@ -107,8 +71,9 @@ class ArmSweep:
 
     def depth(self, joints: np.ndarray, residuals: np.ndarray | None = None) -> SweepResult:
         frames = self.arm.frames(joints)
-        total, worst = _links_depth(frames, self.link_joint, self.centre, self.bound, self.points, self.point_start,
-                                        self.kinds, self.params, self.margins)
+        c = self.clouds
+        total, worst = _links_depth(frames, c.joint, c.centre, c.radius, c.points, c.start, self.kinds, self.params,
+                                    self.margins)
         reach = 0.0 if residuals is None else float(np.sum(np.maximum(residuals - REACH_TOLERANCE, 0.0)))
         return SweepResult(float(total), float(worst), reach)
 

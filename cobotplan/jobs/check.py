@@ -35,6 +35,6 @@ def check_cell(cell: Cell) -> dict:
             "manual_blocked_by": _blocking(m, _polyline(route)),
         })
         if m.arm is not None:
-            # the first move of a sequence always starts in its start point's own pose
+            # the first move of a sequence always starts in its start point's pose (arm.checks.start_pose)
             moves[-1]["arm_start_pose_blocked"] = start_pose_blocked(m)
     return {"cell": cell.name, "cell_hash": cell.fingerprint(), "moves": moves}

@@ -91,8 +91,8 @@ def arm_figures(report, time_stretch: float = 1.0, jump=None) -> dict | None:
 
 def pose_jumps(cell: Cell, plans: list[MovePlan]) -> dict:
     """Per move with joints whose sequence's previous move has joints too: the arm's pose change between
-    them, at rest (planning.chain follows a move from the previous move's end where the arm can follow
-    it from there; elsewhere it keeps the start point's own pose)."""
+    them, at rest (planning.chain follows a move from the previous move's end, or the moves before it
+    backward to its own start pose; where the arm can do neither, the move keeps its own pose)."""
     from cobotplan.arm.checks import pose_jump
     from cobotplan.planning.chain import continues
 
@@ -311,8 +311,9 @@ def _markdown(cell: Cell, rows: list[ReportRow], totals, summary: CellSummary, f
                  if above else "none") + "."]
     if cell.arm is not None:
         big = {m: j for m, j in (jumps or {}).items() if j.rad > cell.arm.max_joint_step_rad}
-        lines += ["", "Every move is followed from where the move before it left the arm. Where the arm cannot "
-                      "follow it from there, it is followed from its start point's own pose, and the two differ by "
+        lines += ["", "Every move is followed from where the move before it left the arm, or, where the arm cannot "
+                      "follow it from there, the moves before it are followed backward so that they end in its own "
+                      "start pose. Where neither works, the two poses differ by "
                       f"more than one setpoint's step ({cell.arm.max_joint_step_rad:g} rad): the arm must reconfigure "
                       "at rest there, a motion no trajectory here covers or checks: "
                   + (", ".join(f"{m} ({j.joint} {j.rad:.3f} rad)" for m, j in big.items()) if big else "none") + "."]

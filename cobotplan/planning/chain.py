@@ -1,12 +1,17 @@
-"""The moves of a sequence chained in joint space: each followed from where the move before left the arm.
+"""The moves of a sequence chained in joint space, so that the arm never has to jump between poses.
 
 A move is planned on its own (in parallel with the others), its arm followed from the start point's
-own pose (IK from home). A 7-joint arm reaches a point in many poses, and the move before may leave
-it in another: the real arm cannot jump between them. So once every move is planned, each sequence
-is followed again in order, every move from the previous move's last joints (same point, tool at
-rest). A route the arm then follows too fast is slowed (retime), further than it was where needed.
-Where the arm still cannot follow it from there, the move keeps its own-pose joints, and the report
-names the pose change the arm would have to make at rest (output.report.pose_jumps).
+own pose (arm.checks.start_pose). A 7-joint arm reaches a point in many poses, and the move before may
+leave it in another: the real arm cannot jump between them. So once every move is planned, each
+sequence is followed again in order, every move from the previous move's last joints (same point,
+tool at rest). A route the arm then follows too fast is slowed (retime), further than it was where
+needed.
+
+Where the arm cannot follow a move from there, the moves before it are followed backward instead,
+the last of them from this move's own start pose: IK from the end of each path to its start, so that
+each move ends exactly in the pose the next one starts in. That is kept only if every one of them
+passes. Else the move keeps its own-pose joints, and the report names the pose change the arm would
+have to make at rest (output.report.pose_jumps).
 """
 from dataclasses import replace
 
@@ -22,17 +27,25 @@ SAME_POINT_M = 1e-9   # a move continues the previous one where it starts within
 
 def chain_sequences(moves: tuple[Move, ...], plans: list[MovePlan], bounds: np.ndarray) -> list[MovePlan]:
     """plans (in the order of moves, or a subset of them), each sequence's followed in order from the joints
-    the move before left; a move with no move before it at its start point keeps its own."""
+    the move before left (or those before followed backward to it); a move with no move before it at its
+    start point keeps its own."""
     by_name = {m.name: m for m in moves}
-    last: dict[str, MovePlan] = {}
-    out = []
-    for plan in plans:
-        move = by_name[plan.move]
-        before = last.get(move.sequence)
-        if continues(before, plan) and move.arm is not None:
-            plan = _follow_from(move, plan, before.joints[-1], bounds)
-        out.append(plan)
-        last[move.sequence] = plan
+    out = list(plans)
+    chains: dict[str, list[int]] = {}
+    for i, plan in enumerate(out):
+        chains.setdefault(by_name[plan.move].sequence, []).append(i)
+    for order in chains.values():
+        for pos in range(1, len(order)):
+            before, plan = out[order[pos - 1]], out[order[pos]]
+            move = by_name[plan.move]
+            if move.arm is None or not continues(before, plan):
+                continue
+            chained = _followed(move, plan, q_start=before.joints[-1], bounds=bounds)
+            if chained is not None:
+                out[order[pos]] = chained
+                continue
+            for i, back in _backward(by_name, out, order[:pos], plan.joints[0], bounds).items():
+                out[i] = back
     return out
 
 
@@ -43,18 +56,49 @@ def continues(before: MovePlan | None, plan: MovePlan) -> bool:
             and float(np.linalg.norm(before.trajectory.xyz[-1] - plan.trajectory.xyz[0])) <= SAME_POINT_M)
 
 
-def _follow_from(move: Move, plan: MovePlan, q_start: np.ndarray, bounds: np.ndarray) -> MovePlan:
-    """plan followed from q_start (slowed if need be), or plan as it was where the arm cannot follow it so."""
-    def from_start(m: Move, traj):
-        return follow_move(m, traj, q_start)
+def _backward(by_name: dict[str, Move], plans: list[MovePlan], earlier: list[int], q_end: np.ndarray,
+              bounds: np.ndarray) -> dict[int, MovePlan]:
+    """The moves at the indices `earlier`, last first, each followed backward to end where the next starts
+    (the last: in q_end), back to the first or to a move the one before does not continue; {} where the arm
+    cannot follow one of them so."""
+    found: dict[int, MovePlan] = {}
+    for k in range(len(earlier) - 1, -1, -1):
+        plan = plans[earlier[k]]
+        back = _followed(by_name[plan.move], plan, q_end=q_end, bounds=bounds)
+        if back is None:
+            return {}
+        found[earlier[k]] = back
+        q_end = back.joints[0]
+        if k == 0 or not continues(plans[earlier[k - 1]], plan):
+            break
+    return found
 
-    motion = from_start(move, plan.trajectory)
+
+def _followed(move: Move, plan: MovePlan, bounds: np.ndarray, q_start: np.ndarray | None = None,
+              q_end: np.ndarray | None = None) -> MovePlan | None:
+    """plan followed from q_start or backward to q_end (slowed if need be); None where the arm cannot follow it so."""
+    def following(m: Move, traj):
+        return follow_move(m, traj, q_start=q_start, q_end=q_end)
+
+    motion = following(move, plan.trajectory)
     if motion.report.ok:
-        return replace(plan, joints=motion.joints, arm_report=motion.report)
+        return _joined(move, replace(plan, joints=motion.joints, arm_report=motion.report), q_start, q_end)
     found = Verified(plan.trajectory, plan.control_points, plan.verification, plan.knots)
-    slowing = try_slowing(move, found, plan.outcome, bounds, motion, from_start, start_stretch=plan.arm_stretch)
+    slowing = try_slowing(move, found, plan.outcome, bounds, motion, following, start_stretch=plan.arm_stretch)
     if slowing.slowed is None:
-        return plan
+        return None
     slowed = slowing.slowed
-    return replace(plan, trajectory=slowed.found.trajectory, verification=slowed.found.report,
-                   joints=slowed.motion.joints, arm_report=slowed.motion.report, arm_stretch=slowed.stretch)
+    return _joined(move, replace(plan, trajectory=slowed.found.trajectory, verification=slowed.found.report,
+                                 joints=slowed.motion.joints, arm_report=slowed.motion.report,
+                                 arm_stretch=slowed.stretch), q_start, q_end)
+
+
+def _joined(move: Move, plan: MovePlan, q_start: np.ndarray | None, q_end: np.ndarray | None) -> MovePlan | None:
+    """plan where its joints meet q_start or q_end within one setpoint's step (the IK's first solution can
+    land in another pose than the one it started from); else None."""
+    from cobotplan.arm.checks import pose_jump
+
+    ends = [(q_start, plan.joints[0])] if q_start is not None else [(q_end, plan.joints[-1])]
+    if any(pose_jump(move.arm, a, b).rad > move.arm.max_joint_step_rad for a, b in ends):
+        return None
+    return plan

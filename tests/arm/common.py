@@ -50,3 +50,13 @@ def pinocchio_tool_pose(q: np.ndarray) -> np.ndarray:
     offset = np.eye(4)
     offset[:3, 3] = arm.tool_offset_m
     return data.oMf[model.getFrameId(arm.tool_frame)].homogeneous @ offset
+
+
+def over_wrist_lamp(point) -> dict:
+    """A lamp over a tool point, just above the gripper's envelope: tool down, the wrist is there whatever
+    the elbow does, so every pose at the point has a link in its margin (the tool itself stays clear)."""
+    from cobotplan.arm.reach import tool_envelope
+
+    height = tool_envelope(gen3()).above_m + 0.07   # radius 0.03, margin 0.02, 2 cm to spare
+    return {"shape": "sphere", "name": "lamp", "center": (np.asarray(point, float) + [0.0, 0.0, height]).tolist(),
+            "radius": 0.03, "margin": 0.02}

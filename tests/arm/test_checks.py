@@ -2,8 +2,8 @@
 import numpy as np
 import pytest
 
-from arm.common import gen3
-from cobotplan.arm.checks import check_joints, follow, start_pose_blocked
+from arm.common import gen3, over_wrist_lamp
+from cobotplan.arm.checks import START_POSE_TRIES, _START_POSES, check_joints, follow, start_pose, start_pose_blocked
 from cobotplan.arm.clearance import link_clearance
 from cobotplan.geometry.shapes import KeepOuts, Role, Shape, ShapeKind
 
@@ -97,12 +97,48 @@ def test_a_link_failure_names_the_first_setpoint_inside_a_margin_and_the_deepest
     assert "deepest at setpoint" in report.first_failure
 
 
-def test_a_start_pose_with_a_link_inside_a_margin_is_named_and_a_clear_one_is_not():
+def _elbow_sphere(arm, start):
+    elbow = arm.frames(arm.solve(start)[0][None, :])[0, 3, :3, 3]
+    return Shape("pillar", ShapeKind.SPHERE, (*elbow, 0.03), 0.02, Role.OBSTACLE)
+
+
+def test_a_start_pose_with_the_elbow_in_a_margin_is_swung_clear_with_the_tool_where_it_was():
     arm = gen3()
     start = np.array([0.5, -0.2, 0.25])
-    elbow = arm.frames(arm.solve(start)[0][None, :])[0, 3, :3, 3]
-    pillar = Shape("pillar", ShapeKind.SPHERE, (*elbow, 0.03), 0.02, Role.OBSTACLE)
-    why = start_pose_blocked(arm, start, (pillar,))
-    assert why is not None and "start pose" in why and "pillar" in why
+    pillar = _elbow_sphere(arm, start)
+    home_pose = arm.solve(start)[0]
+    assert link_clearance(arm, home_pose[None, :], (pillar,)).min_clearance_m < 0
+    pose = start_pose(arm, start, (pillar,))
+    assert not pose.from_home and pose.tried == START_POSE_TRIES
+    assert np.abs(pose.joints - home_pose).max() > 0.1
+    assert link_clearance(arm, pose.joints[None, :], (pillar,)).min_clearance_m >= 0   # coal's exact hulls
+    tool = arm.tool_pose(pose.joints)
+    assert np.linalg.norm(tool[:3, 3] - start) < 1e-8 and tool[2, 2] < -1 + 1e-12   # same point, tool down
+    assert start_pose_blocked(arm, start, (pillar,)) is None
+    _START_POSES.clear()   # a fresh process chooses the same pose
+    assert np.array_equal(start_pose(arm, start, (pillar,)).joints, pose.joints)
     far = Shape("pillar", ShapeKind.SPHERE, (-0.5, -0.5, 0.2, 0.03), 0.02, Role.OBSTACLE)
-    assert start_pose_blocked(arm, start, (far,)) is None
+    clear = start_pose(arm, start, (far,))
+    assert clear.from_home and clear.tried == 0 and np.array_equal(clear.joints, home_pose)
+
+
+def test_a_start_pose_every_pose_of_which_has_a_link_in_a_margin_is_named():
+    arm = gen3()
+    start = np.array([0.5, -0.2, 0.25])
+    lamp = over_wrist_lamp(start)
+    over_wrist = Shape("lamp", ShapeKind.SPHERE, (*lamp["center"], lamp["radius"]), lamp["margin"], Role.OBSTACLE)
+    why = start_pose_blocked(arm, start, (over_wrist,))
+    assert why is not None and "start pose" in why and "lamp" in why and f"{START_POSE_TRIES} others" in why
+
+
+def test_a_path_followed_backward_ends_in_the_pose_given_and_passes_forward():
+    arm = gen3()
+    line = np.linspace([0.5, -0.2, 0.25], [0.2, 0.45, 0.3], 6000)
+    q_end = arm.solve(line[-1], q0=arm.home + np.array([0.0, 0.0, 0.6, 0.0, 0.0, 0.0, 0.0]))[0]
+    forward = follow(arm, _timed(line), line, ())
+    assert np.abs(forward.joints[-1] - q_end).max() > 0.1   # forward, the arm would end elsewhere
+    backward = follow(arm, _timed(line), line, (), q_end=q_end)
+    assert np.abs(backward.joints[-1] - q_end).max() < 1e-3   # the IK from q_end: one pull step at most
+    assert backward.report.ok, backward.report.failures()
+    again = check_joints(arm, _timed(line), backward.joints, line, ())
+    assert again.ok and np.linalg.norm(arm.tool_points(backward.joints)[0] - line, axis=1).max() < 1e-8

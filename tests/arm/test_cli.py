@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import yaml
 
-from arm.common import ARM_MINI, gen3, pinocchio_tool_pose
+from arm.common import ARM_MINI, gen3, over_wrist_lamp, pinocchio_tool_pose
 from hardening.common import invoke, refused
 from cobotplan.output.files import read_table
 
@@ -216,12 +216,8 @@ def test_the_pose_change_between_consecutive_moves_is_reported_from_the_joints_f
 
 
 def test_check_names_a_start_pose_with_a_link_inside_a_margin(tmp_path):
-    arm = gen3()
     cell = copy.deepcopy(ARM_MINI)
-    start = np.array(cell["points"]["Q"], float)   # S2-3 starts at Q
-    elbow = arm.frames(arm.solve(start)[0][None, :])[0, 3, :3, 3]
-    cell["obstacles"].append({"shape": "sphere", "name": "lamp", "center": elbow.tolist(), "radius": 0.03,
-                              "margin": 0.02})
+    cell["obstacles"].append(over_wrist_lamp(cell["points"]["Q"]))   # S2-3 starts at Q
     path = tmp_path / "cell.yaml"
     path.write_text(yaml.safe_dump(cell))
     res = invoke("check", path, "--json")

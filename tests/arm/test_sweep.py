@@ -5,7 +5,8 @@ from scipy.spatial import ConvexHull
 from arm.common import gen3
 from cobotplan.arm.checks import follow
 from cobotplan.arm.clearance import link_clearance
-from cobotplan.arm.sweep import SURFACE_SPACING_M, ArmSweep, surface_points
+from cobotplan.arm.surface import SURFACE_SPACING_M, surface_points
+from cobotplan.arm.sweep import ArmSweep
 from cobotplan.geometry.shapes import Role, Shape, ShapeKind
 
 LINE = np.linspace([0.5, -0.2, 0.25], [0.5, 0.2, 0.25], 1500)

@@ -5,18 +5,15 @@ from cobotplan.config.cell_schema import CellConfig
 from cobotplan.model.cell import build_cell
 from cobotplan.optimize.abc import ABCSettings
 from cobotplan.planning.plan import Outcome, PlanSettings, plan_move
-from tests.arm.common import ARM_MINI, gen3
+from tests.arm.common import ARM_MINI, over_wrist_lamp
 
 SETTINGS = PlanSettings(control_points=(8,), order=4, check_points=50, iterations=20, abc=ABCSettings(food_sources=8),
                         restarts=1, nelder_mead_evaluations=20)
 
 
 def test_a_start_pose_with_a_link_in_an_obstacle_is_named_as_why_no_route_helps():
-    arm = gen3()
-    start = np.array(ARM_MINI["points"]["P"], float)
-    elbow = arm.frames(arm.solve(start)[0][None, :])[0, 3, :3, 3]   # joint_4's frame, high above the tool
-    pillar = {"shape": "sphere", "name": "lamp", "center": elbow.tolist(), "radius": 0.03, "margin": 0.02}
-    cell = build_cell(CellConfig.model_validate({**ARM_MINI, "obstacles": ARM_MINI["obstacles"] + [pillar]}))
+    lamp = over_wrist_lamp(ARM_MINI["points"]["P"])
+    cell = build_cell(CellConfig.model_validate({**ARM_MINI, "obstacles": ARM_MINI["obstacles"] + [lamp]}))
     plan = plan_move(cell.moves[0], cell.bounds, SETTINGS, np.random.SeedSequence(2))
     assert plan.outcome is Outcome.ARM_INFEASIBLE and not plan.feasible
     assert "setpoint 0 " in plan.failure and "at the start pose" in plan.failure and "lamp" in plan.failure

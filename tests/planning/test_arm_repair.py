@@ -56,3 +56,17 @@ def test_a_move_whose_links_hit_a_lamp_gets_a_route_the_arm_follows_and_none_wit
     without = plan_move(move, cell.bounds, replace(SETTINGS, arm_repair_evaluations=0), np.random.SeedSequence(3))
     assert not without.feasible and without.outcome is Outcome.ARM_INFEASIBLE and "lamp" in without.failure
     assert plan.evaluations > without.evaluations   # the repair's evaluations are counted
+
+
+def test_a_move_whose_start_pose_from_home_has_the_elbow_in_a_lamp_starts_in_another_pose():
+    arm = gen3()
+    start = np.asarray(ARM_MINI["points"]["P"], float)
+    home_pose = arm.solve(start)[0]
+    elbow = arm.frames(home_pose[None, :])[0, 3, :3, 3]
+    lamp = {"shape": "sphere", "name": "lamp", "center": elbow.tolist(), "radius": 0.03, "margin": 0.02}
+    cell = build_cell(CellConfig.model_validate({**ARM_MINI, "obstacles": ARM_MINI["obstacles"] + [lamp]}))
+    move = cell.moves[0]
+    plan = plan_move(move, cell.bounds, SETTINGS, np.random.SeedSequence(3))
+    assert plan.feasible and plan.arm_report.ok, plan.failure
+    assert np.abs(plan.joints[0] - home_pose).max() > 0.1   # not home's pose, which the lamp blocks
+    assert follow_move(move, plan.trajectory).report.ok

@@ -47,13 +47,30 @@ def test_the_next_move_starts_where_the_move_before_left_the_arm(planned):
     assert report.ok and second.arm_report.ok
 
 
-def test_a_move_the_arm_cannot_follow_from_the_previous_end_keeps_its_own_pose(planned):
+def test_where_the_arm_cannot_go_on_from_the_previous_end_the_move_before_is_followed_backward(planned):
     cell, plans = planned
     wrong = plans[0].joints.copy()
     wrong[-1] = cell.arm.home + 1.0   # a pose nowhere near the point: every row after it misses the setpoints
     broken = replace(plans[0], joints=wrong)
     chained = chain_sequences(cell.moves, [broken, plans[1]], cell.bounds)
-    assert chained[1] is plans[1]
+    assert chained[1] is plans[1]   # it keeps its own start pose ...
+    first = chained[0]              # ... and the move before now ends in it
+    assert np.abs(first.joints[-1] - plans[1].joints[0]).max() < 1e-3
+    report = check_joints(cell.arm, first.trajectory.t, first.joints, first.trajectory.xyz,
+                          cell.moves[0].keepouts.shapes)
+    assert report.ok and first.arm_report.ok
+
+
+def test_where_the_arm_can_go_neither_way_each_move_keeps_its_own_pose(planned):
+    cell, plans = planned
+    wrong = plans[0].joints.copy()
+    wrong[-1] = cell.arm.home + 1.0
+    broken = replace(plans[0], joints=wrong)
+    nowhere = plans[1].joints.copy()
+    nowhere[0] = cell.arm.home - 1.0   # neither way can the arm start there: the tool misses the point
+    second = replace(plans[1], joints=nowhere)
+    chained = chain_sequences(cell.moves, [broken, second], cell.bounds)
+    assert chained[0] is broken and chained[1] is second
 
 
 def test_a_move_that_does_not_start_where_the_last_one_ended_is_not_chained(planned):
