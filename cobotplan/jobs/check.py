@@ -20,6 +20,7 @@ def _blocking(move, points: np.ndarray) -> list[str]:
 
 
 def check_cell(cell: Cell) -> dict:
+    from cobotplan.arm.checks import start_pose
     from cobotplan.planning.stages import start_pose_blocked
 
     moves = []
@@ -37,4 +38,5 @@ def check_cell(cell: Cell) -> dict:
         if m.arm is not None:
             # the first move of a sequence always starts in its start point's pose (arm.checks.start_pose)
             moves[-1]["arm_start_pose_blocked"] = start_pose_blocked(m)
+            moves[-1]["arm_start_pose_from_home"] = start_pose(m.arm, m.start, m.keepouts.shapes).from_home
     return {"cell": cell.name, "cell_hash": cell.fingerprint(), "moves": moves}

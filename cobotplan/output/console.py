@@ -169,7 +169,8 @@ def check_table(found: dict) -> None:
                "[red]blocked by " + ", ".join(m["manual_blocked_by"]) + "[/red]" if m["manual_blocked_by"] else "clear"]
         if arm:
             blocked = m.get("arm_start_pose_blocked")
-            row.append(f"[red]{escape(blocked)}[/red]" if blocked else "clear")
+            row.append(f"[red]{escape(blocked)}[/red]" if blocked else "clear" if m.get("arm_start_pose_from_home", True)
+                       else "clear, in another pose than IK from home's (a link of that one is in a margin)")
         t.add_row(*row)
     console.print(t)
 

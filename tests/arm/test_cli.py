@@ -223,7 +223,25 @@ def test_check_names_a_start_pose_with_a_link_inside_a_margin(tmp_path):
     res = invoke("check", path, "--json")
     assert res.exit_code == 0, res.output
     moves = {m["move"]: m for m in json.loads(res.output)["moves"]}
-    assert moves["S1-2"]["arm_start_pose_blocked"] is None
+    assert moves["S1-2"]["arm_start_pose_blocked"] is None and moves["S1-2"]["arm_start_pose_from_home"]
     assert "lamp" in moves["S2-3"]["arm_start_pose_blocked"] and "start pose" in moves["S2-3"]["arm_start_pose_blocked"]
     table = invoke("check", path)
     assert table.exit_code == 0 and "start pose" in table.output
+
+
+def test_check_says_where_the_arm_starts_in_another_pose_than_home_s(tmp_path):
+    arm = gen3()
+    cell = copy.deepcopy(ARM_MINI)
+    start = np.array(cell["points"]["Q"], float)   # S2-3 starts at Q
+    elbow = arm.frames(arm.solve(start)[0][None, :])[0, 3, :3, 3]
+    cell["obstacles"].append({"shape": "sphere", "name": "lamp", "center": elbow.tolist(), "radius": 0.03,
+                              "margin": 0.02})
+    path = tmp_path / "cell.yaml"
+    path.write_text(yaml.safe_dump(cell))
+    res = invoke("check", path, "--json")
+    assert res.exit_code == 0, res.output
+    moves = {m["move"]: m for m in json.loads(res.output)["moves"]}
+    assert moves["S2-3"]["arm_start_pose_blocked"] is None and not moves["S2-3"]["arm_start_pose_from_home"]
+    assert moves["S1-2"]["arm_start_pose_from_home"]
+    table = invoke("check", path)
+    assert table.exit_code == 0 and "another pose" in table.output
