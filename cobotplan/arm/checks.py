@@ -54,16 +54,18 @@ class JointMotion:
 
 
 def follow(arm: Arm, t: np.ndarray, xyz: np.ndarray, shapes: tuple[Shape, ...],
-           q_start: np.ndarray | None = None, q_end: np.ndarray | None = None) -> JointMotion:
+           q_start: np.ndarray | None = None, q_end: np.ndarray | None = None,
+           rest: np.ndarray | None = None) -> JointMotion:
     """IK at every setpoint, each warm-started from the one before; the first from q_start (where the
     move before left the arm, at the same point) or else from the start point's pose (start_pose). With
     q_end, IK runs backward from the last setpoint instead, so the joints end exactly in q_end (where
-    the next move starts); the checks judge them forward, as always."""
+    the next move starts); the checks judge them forward, as always. From q_start or q_end the null
+    space pulls toward rest (None: home); from the start point's pose, toward that pose's rest."""
     dt = float(t[1] - t[0]) if len(t) > 1 else 1e-3
     if q_end is not None:
-        joints = np.ascontiguousarray(arm.track(xyz[::-1], np.asarray(q_end, float), dt)[0][::-1])
+        joints = np.ascontiguousarray(arm.track(xyz[::-1], np.asarray(q_end, float), dt, rest=rest)[0][::-1])
     elif q_start is not None:
-        joints, _, _ = arm.track(xyz, np.asarray(q_start, float), dt)
+        joints, _, _ = arm.track(xyz, np.asarray(q_start, float), dt, rest=rest)
     else:
         pose = start_pose(arm, xyz[0], shapes)
         joints, _, _ = arm.track(xyz, pose.joints, dt, rest=pose.rest)

@@ -40,7 +40,7 @@ def chain_sequences(moves: tuple[Move, ...], plans: list[MovePlan], bounds: np.n
             move = by_name[plan.move]
             if move.arm is None or not continues(before, plan):
                 continue
-            chained = _followed(move, plan, q_start=before.joints[-1], bounds=bounds)
+            chained = _either_pull(move, plan, bounds, q_start=before.joints[-1])
             if chained is not None:
                 out[order[pos]] = chained
                 continue
@@ -64,7 +64,7 @@ def _backward(by_name: dict[str, Move], plans: list[MovePlan], earlier: list[int
     found: dict[int, MovePlan] = {}
     for k in range(len(earlier) - 1, -1, -1):
         plan = plans[earlier[k]]
-        back = _followed(by_name[plan.move], plan, q_end=q_end, bounds=bounds)
+        back = _either_pull(by_name[plan.move], plan, bounds, q_end=q_end)
         if back is None:
             return {}
         found[earlier[k]] = back
@@ -74,11 +74,23 @@ def _backward(by_name: dict[str, Move], plans: list[MovePlan], earlier: list[int
     return found
 
 
-def _followed(move: Move, plan: MovePlan, bounds: np.ndarray, q_start: np.ndarray | None = None,
-              q_end: np.ndarray | None = None) -> MovePlan | None:
+def _either_pull(move: Move, plan: MovePlan, bounds: np.ndarray, q_start: np.ndarray | None = None,
+                 q_end: np.ndarray | None = None) -> MovePlan | None:
+    """plan followed from q_start or backward to q_end, the IK pulled toward home, or else toward that pose
+    itself (where home's pull swings the elbow back into a shape that pose kept it clear of)."""
+    given = q_start if q_start is not None else q_end
+    for rest in (None, given):
+        followed = _followed(move, plan, bounds, q_start, q_end, rest)
+        if followed is not None:
+            return followed
+    return None
+
+
+def _followed(move: Move, plan: MovePlan, bounds: np.ndarray, q_start: np.ndarray | None,
+              q_end: np.ndarray | None, rest: np.ndarray | None) -> MovePlan | None:
     """plan followed from q_start or backward to q_end (slowed if need be); None where the arm cannot follow it so."""
     def following(m: Move, traj):
-        return follow_move(m, traj, q_start=q_start, q_end=q_end)
+        return follow_move(m, traj, q_start=q_start, q_end=q_end, rest=rest)
 
     motion = following(move, plan.trajectory)
     if motion.report.ok:

@@ -146,13 +146,14 @@ def verify_move(move: Move, traj: Trajectory) -> VerifyReport:
     return verify_trajectory(traj, move.limits, move.keepouts, move.start, move.end)
 
 
-def follow_move(move: Move, traj: Trajectory, q_start: np.ndarray | None = None, q_end: np.ndarray | None = None):
+def follow_move(move: Move, traj: Trajectory, q_start: np.ndarray | None = None, q_end: np.ndarray | None = None,
+                rest: np.ndarray | None = None):
     """The arm's joints along a trajectory, checked at every setpoint (see arm.checks); the first from
     q_start (where the move before left the arm) or else from the start point's own pose; with q_end,
-    followed backward so that the last are q_end (where the next move starts)."""
+    followed backward so that the last are q_end (where the next move starts); pulled toward rest."""
     from cobotplan.arm.checks import follow
 
-    return follow(move.arm, traj.t, traj.xyz, move.keepouts.shapes, q_start, q_end)
+    return follow(move.arm, traj.t, traj.xyz, move.keepouts.shapes, q_start, q_end, rest)
 
 
 def start_pose_blocked(move: Move) -> str | None:

@@ -10,6 +10,7 @@ from cobotplan.model.cell import build_cell
 from cobotplan.optimize.abc import ABCSettings
 from cobotplan.planning.chain import chain_sequences
 from cobotplan.planning.plan import PlanSettings, plan_move
+from cobotplan.planning.stages import follow_move
 from tests.arm.common import ARM_MINI
 
 SETTINGS = PlanSettings(control_points=(8,), order=4, check_points=50, iterations=20, abc=ABCSettings(food_sources=8),
@@ -79,3 +80,30 @@ def test_a_move_that_does_not_start_where_the_last_one_ended_is_not_chained(plan
     elsewhere = replace(plans[0], joints=plans[0].joints[::-1].copy(), trajectory=replace(
         plans[0].trajectory, xyz=plans[0].trajectory.xyz + 0.01))
     assert chain_sequences(cell.moves, [elsewhere, plans[1]], cell.bounds)[1] is plans[1]
+
+
+def test_where_home_s_pull_swings_the_elbow_into_a_shape_the_arm_keeps_the_pose_it_arrived_in(planned):
+    cell, plans = planned
+    second = plans[1]
+    # the move before leaves the arm at Q in a pose far from home's: joint_3 turned well round
+    q_end, residual = cell.arm.solve(second.trajectory.xyz[0], q0=cell.arm.home + [0.0, 0.0, 1.5, 0.0, 0.0, 0.0, 0.0])
+    assert residual < 1e-8 and np.abs(second.joints[0] - q_end).max() > 0.1   # not S2-3's own start pose
+    moved = replace(plans[0], joints=np.vstack([plans[0].joints[:-1], q_end]))
+    move = cell.moves[1]
+    pulled_home = follow_move(move, second.trajectory, q_start=q_end)
+    kept = follow_move(move, second.trajectory, q_start=q_end, rest=q_end)
+    assert pulled_home.report.ok and kept.report.ok
+    # a lamp where home's pull swings the elbow, as far as it gets from anywhere the kept pose has it
+    home_elbows = cell.arm.frames(pulled_home.joints[::50])[:, 3, :3, 3]
+    kept_elbows = cell.arm.frames(kept.joints[::10])[:, 3, :3, 3]
+    apart = np.linalg.norm(home_elbows[:, None, :] - kept_elbows[None, :, :], axis=2).min(axis=1)
+    elbow = home_elbows[int(np.argmax(apart))]
+    assert apart.max() > 0.15
+    lamp = {"shape": "sphere", "name": "lamp", "center": elbow.tolist(), "radius": 0.03, "margin": 0.02}
+    lit = build_cell(CellConfig.model_validate({**ARM_MINI, "obstacles": ARM_MINI["obstacles"] + [lamp]}))
+    assert not follow_move(lit.moves[1], second.trajectory, q_start=q_end).report.ok
+    chained = chain_sequences(lit.moves, [moved, second], cell.bounds)
+    assert np.abs(chained[1].joints[0] - q_end).max() < 1e-3
+    report = check_joints(cell.arm, chained[1].trajectory.t, chained[1].joints, chained[1].trajectory.xyz,
+                          lit.moves[1].keepouts.shapes)
+    assert report.ok and chained[1].arm_report.ok
