@@ -220,6 +220,8 @@ def start_pose(arm: Arm, point: np.ndarray, shapes: tuple[Shape, ...]) -> StartP
                 best_rank = rank
                 found = StartPose(qk, clear.min_clearance_m, clear.link, clear.shape, False, START_POSE_TRIES)
         found = replace(found, tried=START_POSE_TRIES)
+    if len(_START_POSES) > 4096:   # a long batch of cells: memory stays bounded
+        _START_POSES.clear()
     _START_POSES[key] = found
     return found
 
