@@ -30,7 +30,7 @@ from cobotplan.planning.stages import (
     timed,
     verify_move,
 )
-from cobotplan.planning.retime import slow_for_arm
+from cobotplan.planning.retime import try_slowing
 from cobotplan.planning.roadmap import Route, distinct_routes
 from cobotplan.profile.setpoints import Trajectory
 from cobotplan.verification.checks import VerifyReport
@@ -231,10 +231,15 @@ def _follow_fastest(move: Move, searched: "Escalation", candidates, bounds: np.n
         if motion.report.ok:
             return replace(named(found, outcome, level), joints=motion.joints, report=motion.report,
                            blocked=tuple(blocked))
-        failure = failure or f"the arm cannot follow the fastest route ({outcome.value}): {motion.report.first_failure}"
-        if link_blocked(motion.report) and outcome is not Outcome.ARM_REPAIRED:
+        slowing = try_slowing(move, found, outcome, bounds, motion, follow_move)
+        slowed, last = slowing.slowed, slowing.last
+        if failure is None:
+            failure = f"the arm cannot follow the fastest route ({outcome.value}): {motion.report.first_failure}"
+            if slowed is None and last is not motion:   # slowing showed what else blocks it
+                failure += f"; slowed x{slowing.stretch:.4f}, {last.report.first_failure}"
+        # a link in a margin, as it is or once slowed (the IK's pull acts over time): another path can help
+        if (link_blocked(motion.report) or link_blocked(last.report)) and outcome is not Outcome.ARM_REPAIRED:
             blocked.append(found)
-        slowed = slow_for_arm(move, found, outcome, bounds, motion, follow_move)
         if slowed is not None and (fastest_slowed is None or
                                    slowed.found.trajectory.duration < fastest_slowed[0].found.trajectory.duration):
             fastest_slowed = (slowed, found, outcome, level)

@@ -83,3 +83,22 @@ def test_a_joint_jump_is_not_slowed_into_an_endless_motion():
     slowed = slow_for_arm(move, Verified(fast, move.route, verify_move(move, fast)), Outcome.FALLBACK_MANUAL,
                           cell.bounds, replace(motion, report=jump), follow)
     assert slowed is None and calls == []
+
+
+def test_a_route_too_fast_for_the_joints_whose_slowed_motion_meets_a_lamp_says_so():
+    cell = _fast_cell()
+    move = cell.moves[0]
+    fast = manual_trajectory(move.route, move.limits)
+    slowed = slow_for_arm(move, Verified(fast, move.route, verify_move(move, fast)), Outcome.FALLBACK_MANUAL,
+                          cell.bounds, follow_move(move, fast), follow_move)
+    half = len(slowed.motion.joints) // 2
+    elbow = cell.arm.frames(slowed.motion.joints[half:half + 1])[0, 3, :3, 3]
+    lamp = {"shape": "sphere", "name": "lamp", "center": elbow.tolist(), "radius": 0.03, "margin": 0.02}
+    lit = build_cell(CellConfig.model_validate({**ARM_MINI, "limits": FAST,
+                                                "obstacles": ARM_MINI["obstacles"] + [lamp]}))
+    settings = PlanSettings(control_points=(8,), order=4, check_points=50, iterations=20,
+                            abc=ABCSettings(food_sources=8), restarts=1, nelder_mead_evaluations=20,
+                            arm_repair_evaluations=0)
+    plan = plan_move(lit.moves[0], lit.bounds, settings, np.random.SeedSequence(5))
+    assert not plan.feasible and plan.outcome is Outcome.ARM_INFEASIBLE
+    assert "; slowed x" in plan.failure and "lamp" in plan.failure.split("; slowed x")[1], plan.failure
