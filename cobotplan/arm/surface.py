@@ -1,6 +1,6 @@
-"""Each link's convex hull as points spread over its surface, in its joint's frame: what the sweep and
-the IK's link avoidance test against the shapes' signed distances (a shape that reaches into a hull
-reaches through its surface)."""
+"""Each link's convex hull as points spread over its surface, in its joint's frame: what the sweep
+(arm.sweep) tests against the shapes' signed distances (a shape that reaches into a hull reaches
+through its surface)."""
 from dataclasses import dataclass
 
 import numpy as np
