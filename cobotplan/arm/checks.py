@@ -154,10 +154,15 @@ class PoseJump:
     joint: str
 
 
+def _joint_gap(arm: Arm, before: np.ndarray, after: np.ndarray) -> np.ndarray:
+    """after - before per joint, a continuous joint the shorter way round."""
+    gap = np.asarray(after, float) - np.asarray(before, float)
+    return np.where(arm.limited, gap, np.angle(np.exp(1j * gap)))
+
+
 def pose_jump(arm: Arm, before: np.ndarray, after: np.ndarray) -> PoseJump:
     """The largest joint change from the joints `before` to `after` (a continuous joint the shorter way round)."""
-    gap = np.asarray(after, float) - np.asarray(before, float)
-    gap = np.where(arm.limited, gap, np.angle(np.exp(1j * gap)))
+    gap = _joint_gap(arm, before, after)
     k = int(np.argmax(np.abs(gap)))
     return PoseJump(float(abs(gap[k])), arm.joint_names[k])
 
@@ -215,7 +220,7 @@ def start_pose(arm: Arm, point: np.ndarray, shapes: tuple[Shape, ...]) -> StartP
             if residual > 1e3 * IK_TOLERANCE or not _manipulable(arm, qk):
                 continue
             clear = link_clearance(arm, qk[None, :], keep)
-            rank = (min(clear.min_clearance_m, START_POSE_ENOUGH_M), -_joint_distance(arm, q, qk))
+            rank = (min(clear.min_clearance_m, START_POSE_ENOUGH_M), -float(np.linalg.norm(_joint_gap(arm, q, qk))))
             if rank > best_rank:
                 best_rank = rank
                 found = StartPose(qk, clear.min_clearance_m, clear.link, clear.shape, False, START_POSE_TRIES)
@@ -224,11 +229,6 @@ def start_pose(arm: Arm, point: np.ndarray, shapes: tuple[Shape, ...]) -> StartP
         _START_POSES.clear()
     _START_POSES[key] = found
     return found
-
-
-def _joint_distance(arm: Arm, a: np.ndarray, b: np.ndarray) -> float:
-    gap = b - a
-    return float(np.linalg.norm(np.where(arm.limited, gap, np.angle(np.exp(1j * gap)))))
 
 
 def _manipulable(arm: Arm, q: np.ndarray) -> bool:

@@ -4,8 +4,8 @@ A move is planned on its own (in parallel with the others), its arm followed fro
 own pose (arm.checks.start_pose). A 7-joint arm reaches a point in many poses, and the move before may
 leave it in another: the real arm cannot jump between them. So once every move is planned, each
 sequence is followed again in order, every move from the previous move's last joints (same point,
-tool at rest). A route the arm then follows too fast is slowed (retime), further than it was where
-needed.
+tool at rest), the IK pulled toward home or, where that fails, toward the pose it arrived in. A route
+the arm then follows too fast is slowed (retime), further than it was where needed.
 
 Where the arm cannot follow a move from there, the moves before it are followed backward instead,
 the last of them from this move's own start pose: IK from the end of each path to its start, so that
@@ -110,7 +110,5 @@ def _joined(move: Move, plan: MovePlan, q_start: np.ndarray | None, q_end: np.nd
     land in another pose than the one it started from); else None."""
     from cobotplan.arm.checks import pose_jump
 
-    ends = [(q_start, plan.joints[0])] if q_start is not None else [(q_end, plan.joints[-1])]
-    if any(pose_jump(move.arm, a, b).rad > move.arm.max_joint_step_rad for a, b in ends):
-        return None
-    return plan
+    given, met = (q_start, plan.joints[0]) if q_start is not None else (q_end, plan.joints[-1])
+    return None if pose_jump(move.arm, given, met).rad > move.arm.max_joint_step_rad else plan

@@ -69,16 +69,11 @@ class Slowing:
     stretch: float           # of that last motion
 
 
-def slow_for_arm(move: Move, found: Verified, outcome: Outcome, bounds: np.ndarray, motion: "JointMotion",
-                 follow: Callable[[Move, Trajectory], "JointMotion"]) -> Slowed | None:
-    """found, which the arm followed as `motion` and could not, slowed until the arm can; None when no
-    joint is too fast and the arm still fails, or MAX_STRETCHES are not enough."""
-    return try_slowing(move, found, outcome, bounds, motion, follow).slowed
-
-
 def try_slowing(move: Move, found: Verified, outcome: Outcome, bounds: np.ndarray, motion: "JointMotion",
                 follow: Callable[[Move, Trajectory], "JointMotion"], start_stretch: float = 1.0) -> Slowing:
-    """slow_for_arm, with the last motion tried when it fails; start_stretch: found is already slowed by it."""
+    """found, which the arm followed as `motion` and could not, slowed until the arm can (Slowing.slowed; None
+    when no joint is too fast and the arm still fails, or MAX_STRETCHES are not enough), with the last
+    motion tried; start_stretch: found is already slowed by it."""
     k = start_stretch
     for _ in range(MAX_STRETCHES):
         following = k * stretch_needed(motion.report)

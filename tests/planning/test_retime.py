@@ -10,7 +10,7 @@ from cobotplan.config.cell_schema import CellConfig
 from cobotplan.model.cell import build_cell
 from cobotplan.optimize.abc import ABCSettings
 from cobotplan.planning.plan import Outcome, PlanSettings, follow_move, plan_move
-from cobotplan.planning.retime import slow_for_arm, stretched, too_fast
+from cobotplan.planning.retime import stretched, too_fast, try_slowing
 from cobotplan.planning.stages import Verified, verify_move
 from cobotplan.verification.checks import Check
 from tests.arm.common import ARM_MINI
@@ -29,8 +29,8 @@ def test_a_straight_move_too_fast_for_the_joints_is_slowed_until_the_arm_follows
     report = verify_move(move, fast)
     motion = follow_move(move, fast)
     assert report.ok and not motion.report.ok and too_fast(motion.report)
-    slowed = slow_for_arm(move, Verified(fast, move.route, report), Outcome.FALLBACK_MANUAL, cell.bounds, motion,
-                          follow_move)
+    slowed = try_slowing(move, Verified(fast, move.route, report), Outcome.FALLBACK_MANUAL, cell.bounds, motion,
+                          follow_move).slowed
     assert slowed is not None and slowed.stretch > 1.0
     assert slowed.motion.report.ok and slowed.found.report.ok
     assert verify_move(move, slowed.found.trajectory).ok  # the tool's own limits still hold
@@ -80,8 +80,8 @@ def test_a_joint_jump_is_not_slowed_into_an_endless_motion():
         calls.append(traj.duration)
         return follow_move(m, traj)
 
-    slowed = slow_for_arm(move, Verified(fast, move.route, verify_move(move, fast)), Outcome.FALLBACK_MANUAL,
-                          cell.bounds, replace(motion, report=jump), follow)
+    slowed = try_slowing(move, Verified(fast, move.route, verify_move(move, fast)), Outcome.FALLBACK_MANUAL,
+                          cell.bounds, replace(motion, report=jump), follow).slowed
     assert slowed is None and calls == []
 
 
@@ -89,8 +89,8 @@ def test_a_route_too_fast_for_the_joints_whose_slowed_motion_meets_a_lamp_says_s
     cell = _fast_cell()
     move = cell.moves[0]
     fast = manual_trajectory(move.route, move.limits)
-    slowed = slow_for_arm(move, Verified(fast, move.route, verify_move(move, fast)), Outcome.FALLBACK_MANUAL,
-                          cell.bounds, follow_move(move, fast), follow_move)
+    slowed = try_slowing(move, Verified(fast, move.route, verify_move(move, fast)), Outcome.FALLBACK_MANUAL,
+                          cell.bounds, follow_move(move, fast), follow_move).slowed
     half = len(slowed.motion.joints) // 2
     elbow = cell.arm.frames(slowed.motion.joints[half:half + 1])[0, 3, :3, 3]
     lamp = {"shape": "sphere", "name": "lamp", "center": elbow.tolist(), "radius": 0.03, "margin": 0.02}
