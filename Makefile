@@ -20,8 +20,11 @@ run: $(STAMP)
 compare: $(STAMP)
 	$(VENV)/bin/cobotplan compare configs/paper_cell.yaml --rrt
 
+# one pytest worker per core; a module stays on one worker (tests/conftest.py)
+PYTEST := $(PY) -m pytest -q -n auto --dist loadgroup
+
 test: $(STAMP) browser
-	$(PY) -m pytest -q
+	$(PYTEST)
 
 # Debian's chromium for the browser test of the cycle page, where it can be installed; else that test skips
 browser:
@@ -31,7 +34,7 @@ browser:
 	  echo "chromium not installed: the browser test of the cycle page will skip"
 
 test-fast: $(STAMP)
-	$(PY) -m pytest -q -m "not slow"
+	$(PYTEST) -m "not slow"
 
 bench: $(STAMP)
 	$(PY) benchmarks/run.py

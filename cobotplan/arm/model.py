@@ -198,32 +198,63 @@ def _joint_axis(joint, name: str, field_name: str) -> tuple[np.ndarray, bool]:
     raise InputError(field_name, name, f"joint type {short} is not supported (revolute joints only)")
 
 
-def load_arm(cfg: ArmConfig, cell_dir: Path | None, field_name: str = "robot.arm") -> Arm:
+@dataclass(frozen=True)
+class _Chain:
+    """What a URDF gives for one tool frame, before the cell's base pose, tool offset and scaled limits."""
+
+    urdf: Path
+    sha256: str
+    names: tuple[str, ...]
+    placements: np.ndarray     # (n, 4, 4) parent joint frame -> joint frame, the first from the URDF's root
+    axes: np.ndarray
+    continuous: np.ndarray
+    tool_frame: np.ndarray     # (4, 4) last joint frame -> the tool frame
+    lower: np.ndarray          # rad (-inf for continuous joints)
+    upper: np.ndarray
+    velocity: np.ndarray       # rad/s, unscaled
+    links: tuple[LinkHull, ...]
+
+
+# Reading a URDF with its meshes takes a fraction of a second: once per file version and tool frame and
+# process, whatever cell, directory or limits use it (a fuzzed or batch run loads one arm many times).
+_CHAINS: dict[tuple[str, str, str], _Chain] = {}
+
+
+def _urdf_location(cfg: ArmConfig, cell_dir: Path | None, field_name: str) -> tuple[Path, list[str]]:
+    """The URDF file (resolved) and the directories its package:// meshes may be under."""
+    shipped = SHIPPED.get(cfg.urdf)
+    if shipped is not None:
+        root = models_dir()
+        return (root / shipped.relative_path).resolve(), [str(root.parent.parent)]
+    urdf = Path(cfg.urdf).expanduser()
+    if not urdf.is_absolute() and cell_dir is not None:
+        urdf = cell_dir / urdf
+    if not urdf.is_file():
+        raise InputError(f"{field_name}.urdf", cfg.urdf,
+                         f"neither a shipped model ({', '.join(sorted(SHIPPED))}) nor a URDF file")
+    # package:// meshes: any ancestor of the URDF may be the directory holding the package
+    return urdf.resolve(), [str(d) for d in urdf.resolve().parents][:8]
+
+
+def _chain(cfg: ArmConfig, tool_frame: str | None, cell_dir: Path | None, field_name: str) -> _Chain:
+    urdf, package_dirs = _urdf_location(cfg, cell_dir, field_name)
+    key = (str(urdf), hashlib.sha256(urdf.read_bytes()).hexdigest()[:16], str(tool_frame))
+    if key not in _CHAINS:
+        _CHAINS[key] = _read_chain(urdf, key[1], package_dirs, tool_frame, cfg.urdf, field_name)
+    return _CHAINS[key]
+
+
+def _read_chain(urdf: Path, sha256: str, package_dirs: list[str], tool_frame: str | None, given: str,
+                field_name: str) -> _Chain:
     """Read the URDF, keep the revolute chain from the base to the tool frame, build the link hulls."""
     import pinocchio as pin
     from scipy.spatial import ConvexHull
 
-    shipped = SHIPPED.get(cfg.urdf)
-    if shipped is not None:
-        root = models_dir()
-        urdf = root / shipped.relative_path
-        package_dirs = [str(root.parent.parent)]
-    else:
-        urdf = Path(cfg.urdf).expanduser()
-        if not urdf.is_absolute() and cell_dir is not None:
-            urdf = cell_dir / urdf
-        if not urdf.is_file():
-            raise InputError(f"{field_name}.urdf", cfg.urdf,
-                             f"neither a shipped model ({', '.join(sorted(SHIPPED))}) nor a URDF file")
-        # package:// meshes: any ancestor of the URDF may be the directory holding the package
-        package_dirs = [str(d) for d in urdf.resolve().parents][:8]
-    urdf = urdf.resolve()
     try:
         full, collision = pin.buildModelsFromUrdf(str(urdf), package_dirs=package_dirs,
                                                   geometry_types=[pin.GeometryType.COLLISION])[:2]
     except (ValueError, RuntimeError) as exc:
-        raise InputError(f"{field_name}.urdf", cfg.urdf, f"cannot be read: {str(exc).splitlines()[0]}") from None
-    tool_frame = cfg.tool_frame or (shipped.tool_frame if shipped else None)
+        raise InputError(f"{field_name}.urdf", given, f"cannot be read: {str(exc).splitlines()[0]}") from None
     if tool_frame is None or not full.existFrame(tool_frame):
         known = ", ".join(f.name for f in full.frames if f.name not in ("universe",))
         raise InputError(f"{field_name}.tool_frame", tool_frame, f"no such frame in the URDF (frames: {known[:200]})")
@@ -240,39 +271,15 @@ def load_arm(cfg: ArmConfig, cell_dir: Path | None, field_name: str = "robot.arm
     n = len(names)
     if n == 0:
         raise InputError(f"{field_name}.tool_frame", tool_frame, "no joint moves this frame")
-    rotation_base = _rpy_matrix(cfg.base_pose.rpy)
-    base = _homogeneous(rotation_base, cfg.base_pose.xyz)
     placements, axes, continuous = np.empty((n, 4, 4)), np.empty((n, 3)), np.zeros(n, bool)
     for i in range(n):
         placements[i] = model.jointPlacements[i + 1].homogeneous
         axes[i], continuous[i] = _joint_axis(model.joints[i + 1], names[i], f"{field_name}.urdf")
-    placements[0] = base @ placements[0]
-    frame = model.frames[model.getFrameId(tool_frame)]
-    offset = cfg.tool_offset_m if cfg.tool_offset_m is not None else (shipped.tool_offset_m if shipped else (0, 0, 0))
-    tool = frame.placement.homogeneous @ _homogeneous(np.eye(3), offset)
     lower, upper = np.full(n, -np.inf), np.full(n, np.inf)
     for i in range(n):
         iq = model.joints[i + 1].idx_q
         if not continuous[i]:
             lower[i], upper[i] = model.lowerPositionLimit[iq], model.upperPositionLimit[iq]
-    speed = np.asarray(model.velocityLimit, float).copy() * cfg.joint_speed_scale
-    if np.any(speed <= 0) or not np.all(np.isfinite(speed)):
-        raise InputError(f"{field_name}.urdf", cfg.urdf, "every joint needs a velocity limit")
-    accel_value = cfg.joint_acceleration_limit or (shipped.acceleration_limit if shipped else None)
-    if accel_value is None:
-        raise InputError(f"{field_name}.joint_acceleration_limit", None, "the URDF has none: give one [rad/s^2]")
-    acceleration = np.full(n, accel_value * cfg.joint_acceleration_scale)
-    home = np.asarray(cfg.home if cfg.home is not None else (shipped.home if shipped else np.zeros(n)), float)
-    if home.shape != (n,):
-        raise InputError(f"{field_name}.home", cfg.home, f"needs {n} joint angles ({', '.join(names)})")
-    for i in range(n):
-        if continuous[i] is False and not lower[i] <= home[i] <= upper[i]:
-            raise InputError(f"{field_name}.home", float(home[i]),
-                             f"{names[i]} is outside its limits [{lower[i]:.4g}, {upper[i]:.4g}] rad")
-    yaw = cfg.tool_yaw_rad
-    yaw_range = (float(yaw), float(yaw)) if isinstance(yaw, float) else (float(yaw[0]), float(yaw[1]))
-    if yaw_range[1] < yaw_range[0]:
-        raise InputError(f"{field_name}.tool_yaw_rad", list(yaw_range), "lo must not exceed hi")
     links = []
     for g in geometry.geometryObjects:
         joint = g.parentJoint - 1
@@ -288,10 +295,44 @@ def load_arm(cfg: ArmConfig, cell_dir: Path | None, field_name: str = "robot.arm
         placement = g.placement.homogeneous
         in_joint = vertices @ placement[:3, :3].T + placement[:3, 3]
         links.append(LinkHull(g.name, joint, placement, vertices, float(np.max(np.linalg.norm(in_joint, axis=1)))))
-    return Arm(urdf, hashlib.sha256(urdf.read_bytes()).hexdigest()[:16], names, placements, axes, tool,
-               tool_frame, tuple(float(v) for v in offset), tuple(cfg.base_pose.xyz), tuple(cfg.base_pose.rpy),
+    tool = model.frames[model.getFrameId(tool_frame)].placement.homogeneous
+    return _Chain(urdf, sha256, names, placements, axes, continuous, tool, lower, upper,
+                  np.asarray(model.velocityLimit, float).copy(), tuple(links))
+
+
+def load_arm(cfg: ArmConfig, cell_dir: Path | None, field_name: str = "robot.arm") -> Arm:
+    """The arm of a config: its URDF's chain to the tool frame, placed at the base pose, with its limits."""
+    shipped = SHIPPED.get(cfg.urdf)
+    tool_frame = cfg.tool_frame or (shipped.tool_frame if shipped else None)
+    chain = _chain(cfg, tool_frame, cell_dir, field_name)
+    names, n = chain.names, len(chain.names)
+    placements = chain.placements.copy()  # the cached chain is shared: never edit it
+    placements[0] = _homogeneous(_rpy_matrix(cfg.base_pose.rpy), cfg.base_pose.xyz) @ placements[0]
+    offset = cfg.tool_offset_m if cfg.tool_offset_m is not None else (shipped.tool_offset_m if shipped else (0, 0, 0))
+    tool = chain.tool_frame @ _homogeneous(np.eye(3), offset)
+    lower, upper, continuous = chain.lower.copy(), chain.upper.copy(), chain.continuous
+    speed = chain.velocity * cfg.joint_speed_scale
+    if np.any(speed <= 0) or not np.all(np.isfinite(speed)):
+        raise InputError(f"{field_name}.urdf", cfg.urdf, "every joint needs a velocity limit")
+    accel_value = cfg.joint_acceleration_limit or (shipped.acceleration_limit if shipped else None)
+    if accel_value is None:
+        raise InputError(f"{field_name}.joint_acceleration_limit", None, "the URDF has none: give one [rad/s^2]")
+    acceleration = np.full(n, accel_value * cfg.joint_acceleration_scale)
+    home = np.asarray(cfg.home if cfg.home is not None else (shipped.home if shipped else np.zeros(n)), float)
+    if home.shape != (n,):
+        raise InputError(f"{field_name}.home", cfg.home, f"needs {n} joint angles ({', '.join(names)})")
+    for i in range(n):
+        if not continuous[i] and not lower[i] <= home[i] <= upper[i]:
+            raise InputError(f"{field_name}.home", float(home[i]),
+                             f"{names[i]} is outside its limits [{lower[i]:.4g}, {upper[i]:.4g}] rad")
+    yaw = cfg.tool_yaw_rad
+    yaw_range = (float(yaw), float(yaw)) if isinstance(yaw, float) else (float(yaw[0]), float(yaw[1]))
+    if yaw_range[1] < yaw_range[0]:
+        raise InputError(f"{field_name}.tool_yaw_rad", list(yaw_range), "lo must not exceed hi")
+    return Arm(chain.urdf, chain.sha256, names, placements, chain.axes.copy(), tool, tool_frame,
+               tuple(float(v) for v in offset), tuple(cfg.base_pose.xyz), tuple(cfg.base_pose.rpy),
                lower, upper, ~continuous, speed, acceleration, home, yaw_range, cfg.min_manipulability,
-               cfg.max_joint_step_rad, tuple(links))
+               cfg.max_joint_step_rad, chain.links)
 
 
 _LOADED: dict[tuple, Arm] = {}

@@ -7,11 +7,15 @@ from pydantic import BaseModel, ValidationError
 from cobotplan.errors import InputError
 
 
-class _UniqueKeyLoader(yaml.SafeLoader):
-    """SafeLoader that refuses a mapping key given twice (PyYAML keeps the last one silently)."""
+# libyaml's parser where PyYAML was built with it: 6x faster on a cell, the same documents and errors
+_SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
 
-def _mapping(loader: yaml.SafeLoader, node: yaml.MappingNode, deep: bool = False):
+class _UniqueKeyLoader(_SAFE_LOADER):
+    """A safe loader that refuses a mapping key given twice (PyYAML keeps the last one silently)."""
+
+
+def _mapping(loader: _SAFE_LOADER, node: yaml.MappingNode, deep: bool = False):
     loader.flatten_mapping(node)
     seen = set()
     for key_node, _ in node.value:
@@ -42,6 +46,8 @@ def load_yaml(path: Path) -> dict:
     except RecursionError:
         raise InputError(str(path), "<nesting>", "nested too deeply: not a config") from None
     except yaml.YAMLError as exc:
+        if "maximum nesting depth" in str(getattr(exc, "problem", "")):  # libyaml's own recursion limit
+            raise InputError(str(path), "<nesting>", "nested too deeply: not a config") from None
         mark = getattr(exc, "problem_mark", None)
         where = f" line {mark.line + 1}" if mark else ""
         raise InputError(f"{path}{where}", getattr(exc, "problem", "?"), "malformed YAML") from None

@@ -85,6 +85,12 @@ def test_unknown_tool_frame_is_refused(tmp_path):
     assert not (tmp_path / "out").exists()
 
 
+def test_a_home_outside_a_joint_limit_is_refused_naming_the_joint(tmp_path):
+    home = [0.0, 3.0, 3.14159, -2.0, 0.0, -0.8, 1.5708]   # joint_2 is limited to about +-2.41 rad
+    line = refused(invoke("check", _cell(tmp_path, home=home)), "robot.arm.home", "3.0", "outside its limits")
+    assert "joint_2" in line
+
+
 def test_unreachable_point_is_refused_naming_it_and_by_how_much(tmp_path):
     cell = copy.deepcopy(ARM_MINI)
     cell["points"]["Q"] = [0.0, 0.85, 0.3]

@@ -68,3 +68,24 @@ def test_a_urdf_given_by_path_loads_with_its_package_meshes():
     assert residual < 1e-9
     pose = arm.tool_pose(q)
     assert np.linalg.norm(pose[:3, 3] - target) < 1e-9 and -pose[2, 2] > 1 - 1e-12
+
+
+def test_one_urdf_read_serves_every_cell_directory_and_base_pose(tmp_path, monkeypatch):
+    """The URDF is read once per process; each cell's base pose is its own (the shared chain never moves)."""
+    from cobotplan.arm import model
+    from cobotplan.config.arm_schema import ArmConfig
+
+    reads = []
+    read = model._read_chain
+    monkeypatch.setattr(model, "_CHAINS", {})
+    monkeypatch.setattr(model, "_read_chain", lambda *a, **k: reads.append(a[0]) or read(*a, **k))
+    moved = ArmConfig(urdf="kinova_gen3", base_pose={"xyz": [0.3, -0.2, 0.1], "rpy": [0.0, 0.0, 1.0]})
+    arms = [model.load_arm(ArmConfig(urdf="kinova_gen3"), tmp_path / "a"), model.load_arm(moved, tmp_path / "b"),
+            model.load_arm(ArmConfig(urdf="kinova_gen3"), None)]
+    assert len(reads) == 1
+    q = np.array([0.3, 0.5, 2.0, -1.5, 0.2, -0.6, 1.0])
+    assert np.max(np.abs(arms[0].tool_pose(q) - pinocchio_tool_pose(q))) < 1e-12
+    assert np.max(np.abs(arms[2].tool_pose(q) - arms[0].tool_pose(q))) == 0.0
+    c, s = np.cos(1.0), np.sin(1.0)
+    base = np.array([[c, -s, 0, 0.3], [s, c, 0, -0.2], [0, 0, 1, 0.1], [0, 0, 0, 1]])
+    assert np.max(np.abs(arms[1].tool_pose(q) - base @ arms[0].tool_pose(q))) < 1e-12
