@@ -1,11 +1,13 @@
 """`cobotplan compare`: the optimal cycle against manual moves and RRT*, through the same machinery.
 
 Every method gets the same limits, profiler, collision model and margins, and
-every trajectory goes through the same setpoint verifier. The optimised moves
+every trajectory goes through the same setpoint verifier. With an arm, every baseline's routes are
+followed, slowed and chained in joint space as the optimum's are (planning.chain.follow_routes), so
+each method's cycle is one the arm could run. The optimised moves
 come from the results cache when their cell and settings match; otherwise
 they are optimised first.
 """
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -24,6 +26,7 @@ from cobotplan.output.results_dir import results_lock, results_session
 from cobotplan.output.quality import path_length, smoothness_deg
 from cobotplan.output.report import (
     manual_outcome,
+    pose_jumps,
     method_row,
     sequence_totals,
     trajectory_file,
@@ -33,12 +36,18 @@ from cobotplan.output.report import (
     with_bounds,
     write_joints,
 )
-from cobotplan.planning.plan import follow_move
+from cobotplan.planning.chain import follow_routes
+from cobotplan.planning.stages import Candidate, Outcome, Verified
 from cobotplan.output.summary import CompareSummary, ReportRow
 from cobotplan.profile.setpoints import COLUMNS
 from cobotplan.profile.shapes import ProfileShape, motion_indicators, shaped_trajectory
 
 METHODS = ("optimal", "manual", "rrtstar", "rrtstar+shortcut")
+RRT_METHODS = METHODS[2:]
+# how retime re-times each baseline's route when the arm needs it slowed: the manual route stops at every
+# waypoint, an RRT* route is a polyline timed through its interpolating cubic like a known route
+BASELINE_OUTCOMES = {"manual": Outcome.FALLBACK_MANUAL, "rrtstar": Outcome.FALLBACK_KNOWN,
+                     "rrtstar+shortcut": Outcome.FALLBACK_KNOWN}
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -93,7 +102,34 @@ def _compare(cell: Cell, out: Path, runner, options: CompareOptions, view) -> Co
     run = optimise_cells([(cell, out)], runner, BatchOptions(figures=options.figures, timing=options.timing,
                                                              known_routes=known or None), view)[0]
     moves = {m.name: m for m in cell.moves}
+    plans = {p.move: p for p in run.plans}
+    baselines = _baselines(cell, run.plans, rrt_runs)
+    # the arm along every baseline as along the optimum: from its start pose, slowed, chained
+    arms = {method: follow_routes(cell.moves, {name: Candidate(BASELINE_OUTCOMES[method],
+                                                               Verified(b.trajectory, b.waypoints, b.verification))
+                                               for name, b in runs.items() if b.feasible}, cell.bounds)
+            for method, runs in baselines.items()} if cell.arm is not None else {}
+    jumps = {method: pose_jumps(cell, list(a.values())) for method, a in arms.items()}
     rows, trajectories, joints = [], {}, {}
+
+    def add_baseline(b: BaselineRun, waypoints=None):
+        arm = arms.get(b.method, {}).get(b.move)
+        traj, verification, outcome = b.trajectory, b.verification, b.outcome
+        if arm is not None and arm.feasible:
+            traj, verification = arm.trajectory, arm.verification
+            outcome += _arm_notes(cell, arm, jumps[b.method].get(b.move))
+        rows.append(with_bounds(_row(b.move, b.method, traj, verification, evaluations=b.planner_iterations,
+                                     wall_s=wall(b.wall_s), feasible=b.feasible, outcome=outcome,
+                                     waypoints=waypoints), plans[b.move]))
+        trajectories[(b.method, b.move)] = traj
+        if arm is None and b.method == "manual" and plans[b.move].manual_joints is not None:
+            arm = replace(plans[b.move], joints=plans[b.move].manual_joints,   # the tool cannot take it: as it is
+                          arm_report=plans[b.move].manual_arm_report)
+        if arm is not None:
+            joints[(b.method, b.move)] = arm.joints
+            with_arm(rows[-1], arm.arm_report)
+            _arm_verdict(rows[-1], arm.arm_report)
+
     for p in run.plans:
         rows.append(with_arm(with_bend_cost(with_bounds(_row(p.move, "optimal", p.trajectory, p.verification,
                                                              evaluations=p.evaluations, wall_s=wall(p.wall_s),
@@ -101,35 +137,38 @@ def _compare(cell: Cell, out: Path, runner, options: CompareOptions, view) -> Co
                              p.arm_report))
         rows[-1].control_points = p.n_control_points
         trajectories[("optimal", p.move)] = p.trajectory
-        manual_ok = bool(p.manual_verification and p.manual_verification.ok)
-        rows.append(with_arm(with_bounds(_row(p.move, "manual", p.manual, p.manual_verification, evaluations=0,
-                                              wall_s=wall(0.0), feasible=manual_ok, outcome=manual_outcome(p),
-                                              waypoints=moves[p.move].route), p), p.manual_arm_report))
-        trajectories[("manual", p.move)] = p.manual
-        if p.manual_joints is not None:
-            joints[("manual", p.move)] = p.manual_joints
-            _arm_verdict(rows[-1], p.manual_arm_report)
-    plans = {p.move: p for p in run.plans}
+        add_baseline(baselines["manual"][p.move], waypoints=moves[p.move].route)
     for m in cell.moves:
-        if m.name not in rrt_runs:
-            continue
-        r = rrt_runs[m.name]
-        for method, waypoints in (("rrtstar", r.waypoints), ("rrtstar+shortcut", r.shortcut)):
-            b: BaselineRun = baseline_run(method, m, waypoints, cell.bounds, r.iterations, r.wall_s,
-                                          failure=r.message)
-            rows.append(with_bounds(_row(m.name, method, b.trajectory, b.verification, evaluations=r.iterations,
-                                         wall_s=wall(r.wall_s), feasible=b.feasible, outcome=b.outcome),
-                                    plans[m.name]))
-            trajectories[(method, m.name)] = b.trajectory
-            if cell.arm is not None and b.trajectory is not None:
-                motion = follow_move(m, b.trajectory)
-                joints[(method, m.name)] = motion.joints
-                with_arm(rows[-1], motion.report)
-                _arm_verdict(rows[-1], motion.report)
+        for method in RRT_METHODS:
+            if m.name in baselines.get(method, {}):
+                add_baseline(baselines[method][m.name])
     cdir = out / COMPARE_DIR
     with results_session(cdir) as session:
         summary = _report(cell, out, cdir, run, rows, trajectories, joints, options)
     return CompareRun(summary, rows, tuple(session.removed))
+
+
+def _baselines(cell: Cell, plans, rrt_runs: dict) -> dict[str, dict[str, BaselineRun]]:
+    """Per baseline method and move: its route as the tool takes it, verified (manual from the plans)."""
+    out, routes = {"manual": {}}, {m.name: m.route for m in cell.moves}
+    for p in plans:
+        ok = bool(p.manual_verification and p.manual_verification.ok)
+        out["manual"][p.move] = BaselineRun("manual", p.move, ok, "verified" if ok else manual_outcome(p), p.manual,
+                                            p.manual_verification, routes[p.move])
+    for m in cell.moves:
+        r = rrt_runs.get(m.name)
+        for method, waypoints in (() if r is None else zip(RRT_METHODS, (r.waypoints, r.shortcut))):
+            out.setdefault(method, {})[m.name] = baseline_run(method, m, waypoints, cell.bounds, r.iterations,
+                                                              r.wall_s, failure=r.message)
+    return out
+
+
+def _arm_notes(cell: Cell, arm, jump) -> str:
+    """What the arm adds to a baseline's outcome: the slowing, and a pose change the chain could not avoid."""
+    notes = f", slowed x{arm.arm_stretch:.4f} for the arm's joint limits" if arm.arm_stretch > 1.0 else ""
+    if jump is not None and jump.rad > cell.arm.max_joint_step_rad:
+        notes += f"; the arm reconfigures {jump.joint} by {jump.rad:.3f} rad at rest before it"
+    return notes
 
 
 def _arm_verdict(row: ReportRow, report) -> None:

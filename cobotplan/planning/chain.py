@@ -12,6 +12,9 @@ the last of them from this move's own start pose: IK from the end of each path t
 each move ends exactly in the pose the next one starts in. That is kept only if every one of them
 passes. Else the move keeps its own-pose joints, and the report names the pose change the arm would
 have to make at rest (output.report.pose_jumps).
+
+A baseline's routes (compare) go through the same: each followed from its start pose, slowed where a
+joint is too fast, then chained (follow_routes), so that its cycle is the one the arm could run.
 """
 from dataclasses import replace
 
@@ -20,7 +23,7 @@ import numpy as np
 from cobotplan.model.cell import Move
 from cobotplan.planning.plan import MovePlan
 from cobotplan.planning.retime import try_slowing
-from cobotplan.planning.stages import Verified, follow_move
+from cobotplan.planning.stages import Candidate, Outcome, Verified, follow_move
 
 SAME_POINT_M = 1e-9   # a move continues the previous one where it starts within this of its end
 
@@ -47,6 +50,29 @@ def chain_sequences(moves: tuple[Move, ...], plans: list[MovePlan], bounds: np.n
             for i, back in _backward(by_name, out, order[:pos], plan.joints[0], bounds).items():
                 out[i] = back
     return out
+
+
+def follow_routes(moves: tuple[Move, ...], routes: dict[str, Candidate], bounds: np.ndarray) -> dict[str, MovePlan]:
+    """Per move with a route the tool can take (a baseline's), the arm along it: followed from the move's
+    start pose, slowed where a joint is too fast, then chained through each sequence like the optimum.
+    A route the arm cannot follow gets no trajectory and its failing motion (outcome ARM_INFEASIBLE)."""
+    plans = []
+    for move in moves:
+        route = routes.get(move.name)
+        if route is None:
+            continue
+        found, motion, stretch = route.found, follow_move(move, route.found.trajectory), 1.0
+        if not motion.report.ok:
+            slowed = try_slowing(move, found, route.outcome, bounds, motion, follow_move).slowed
+            if slowed is not None:
+                found, motion, stretch = slowed.found, slowed.motion, slowed.stretch
+        ok = motion.report.ok
+        plans.append(MovePlan(move=move.name, feasible=ok, outcome=route.outcome if ok else Outcome.ARM_INFEASIBLE,
+                              trajectory=found.trajectory if ok else None, control_points=found.control_points,
+                              knots=found.knots, verification=found.report, evaluations=0, iterations=0, wall_s=0.0,
+                              joints=motion.joints, arm_report=motion.report, arm_stretch=stretch,
+                              failure=None if ok else motion.report.first_failure))
+    return {p.move: p for p in chain_sequences(moves, plans, bounds)}
 
 
 def continues(before: MovePlan | None, plan: MovePlan) -> bool:

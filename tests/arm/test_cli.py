@@ -1,5 +1,6 @@
 """The arm as a user meets it: optimize writes joints files that verify re-checks; bad arm input is refused."""
 import copy
+import csv
 import json
 
 import numpy as np
@@ -122,6 +123,26 @@ def test_a_manual_route_out_of_reach_is_named(tmp_path):
     path = tmp_path / "cell.yaml"
     path.write_text(yaml.safe_dump(cell))
     refused(invoke("check", path), "the manual route of S1-2 by ")
+
+
+def test_compare_slows_and_chains_a_baseline_as_it_does_the_optimum(tmp_path):
+    """At fast limits joint_4 accelerates too hard on the manual S1-2 as timed for the tool: it is slowed
+    like the optimum, not failed, and its S2-3 starts where its S1-2 left the arm."""
+    cell = copy.deepcopy(ARM_MINI)
+    cell["limits"] = {"v_max": 1.0, "a_max": 2.0, "j_max": 10.0}
+    path, out = tmp_path / "cell.yaml", tmp_path / "out"
+    path.write_text(yaml.safe_dump(cell))
+    res = invoke("compare", path, "--results", out, "--no-figures")
+    assert res.exit_code == 0, res.output
+    rows = {(r["move"], r["method"]): r for r in csv.DictReader(open(out / "compare" / "report.csv"))}
+    unslowed = json.loads((out / "summary.json").read_text())["moves"]["S1-2"]["manual_time_s"]
+    manual = rows[("S1-2", "manual")]
+    assert manual["feasible"] == "true" and "slowed x" in manual["outcome"], manual["outcome"]
+    assert float(manual["time_s"]) > unslowed and float(manual["peak_joint_speed_pct"]) <= 100.0
+    joints = {m: np.loadtxt(out / "compare" / "joints" / "manual" / f"{m}.csv", delimiter=",", skiprows=1)
+              for m in ("S1-2", "S2-3")}
+    assert np.max(np.abs(joints["S2-3"][0, 1:] - joints["S1-2"][-1, 1:])) <= 0.05   # one setpoint's step
+    assert invoke("verify", out).exit_code == 0
 
 
 @pytest.mark.slow
