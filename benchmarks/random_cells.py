@@ -143,7 +143,9 @@ def main(cells: int, seed: int, arm: bool = False) -> None:
         summary, wall = compare_cell(cell_file, out)
         rows = report_rows(out)
         optimal = {r["move"]: r for r in rows if r["method"] == "optimal"}
-        shortcut = {r["move"]: float(r["time_s"]) for r in rows if r["method"] == "rrtstar+shortcut"}
+        # a baseline the tool or the arm cannot follow beats nothing
+        shortcut = {r["move"]: float(r["time_s"]) for r in rows
+                    if r["method"] == "rrtstar+shortcut" and r["feasible"] == "true"}
         lost = [m for m, r in optimal.items() if float(r["time_s"]) > shortcut.get(m, np.inf) + 1e-9]
         losses += len(lost)
         estimate = sum(float(r["route_estimate_s"]) for r in optimal.values())
@@ -154,7 +156,8 @@ def main(cells: int, seed: int, arm: bool = False) -> None:
         slowed_moves, unfollowed_moves = slowed_moves + len(slowed), unfollowed_moves + len(unfollowed)
         cycle = summary["cycle_time_s"]
         print(f"  {cell['name']:9} {'fast' if fast else 'slow':6} {len(cell['obstacles']):5d} {cycle['optimal']:8.3f} "
-              f"{cycle.get('rrtstar+shortcut', float('nan')):8.3f} {estimate:9.3f} "
+              f"{cycle.get('rrtstar+shortcut', float('nan')):8.3f}"
+              f"{' ' if summary['all_feasible'].get('rrtstar+shortcut', True) else '*'}{estimate:8.3f} "
               f"{100 * (cycle['optimal'] / estimate - 1):8.2f}% "
               f"{worst['move'] + ' ' + format(float(worst['gap_to_estimate_pct']), '.2f') + '%':>17} "
               f"{float(worst['bend_cost_pct']):9.2f}% "
@@ -164,6 +167,7 @@ def main(cells: int, seed: int, arm: bool = False) -> None:
     print(f"  moves: {len(gaps)}, median gap to estimate {np.median(finite):.2f} %, worst {max(finite):.2f} %, "
           f"slower than RRT* + shortcut: {losses}"
           + (f", slowed for the arm: {slowed_moves}, the arm follows no route: {unfollowed_moves}" if arm else ""))
+    print("  * not every move of it feasible (the tool or the arm cannot follow it): its cycle is no baseline")
 
 
 if __name__ == "__main__":
