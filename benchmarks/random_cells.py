@@ -135,7 +135,7 @@ def main(cells: int, seed: int, arm: bool = False) -> None:
     print(f"  {'cell':9} {'limits':6} {'obst.':>5} {'optimal':>8} {'rrt*+sc':>8} {'estimate':>9} {'gap est.':>9} "
           f"{'worst move':>17} {'its bends':>10} {'slower than rrt*+sc':>20} {'verified':>9} {'wall':>7}"
           + (f" {'slowed for the arm':>19} {'arm follows none':>17}" if arm else ""))
-    gaps, losses, slowed_moves, unfollowed_moves = [], 0, 0, 0
+    gaps, losses, slowed_moves, unfollowed_moves, starred = [], 0, 0, 0, False
     for k, rng in enumerate(rngs):
         fast = k % 2 == 1
         cell, cell_file = _draw(rng, f"random{k}", FAST if fast else SLOW, arm, out_root)
@@ -155,6 +155,7 @@ def main(cells: int, seed: int, arm: bool = False) -> None:
         unfollowed = [m for m, r in optimal.items() if r["outcome"].startswith("arm-infeasible")]
         slowed_moves, unfollowed_moves = slowed_moves + len(slowed), unfollowed_moves + len(unfollowed)
         cycle = summary["cycle_time_s"]
+        starred |= not summary["all_feasible"].get("rrtstar+shortcut", True)
         print(f"  {cell['name']:9} {'fast' if fast else 'slow':6} {len(cell['obstacles']):5d} {cycle['optimal']:8.3f} "
               f"{cycle.get('rrtstar+shortcut', float('nan')):8.3f}"
               f"{' ' if summary['all_feasible'].get('rrtstar+shortcut', True) else '*'}{estimate:8.3f} "
@@ -167,7 +168,8 @@ def main(cells: int, seed: int, arm: bool = False) -> None:
     print(f"  moves: {len(gaps)}, median gap to estimate {np.median(finite):.2f} %, worst {max(finite):.2f} %, "
           f"slower than RRT* + shortcut: {losses}"
           + (f", slowed for the arm: {slowed_moves}, the arm follows no route: {unfollowed_moves}" if arm else ""))
-    print("  * not every move of it feasible (the tool or the arm cannot follow it): its cycle is no baseline")
+    if starred:
+        print("  * not every move of it feasible (the tool or the arm cannot follow it): its cycle is no baseline")
 
 
 if __name__ == "__main__":

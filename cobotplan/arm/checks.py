@@ -199,36 +199,74 @@ class StartPose:
 _START_POSES: dict[tuple, StartPose] = {}
 
 
+def _key(arm: Arm, point: np.ndarray, keep: tuple) -> tuple:
+    return (arm.urdf_sha256, arm.tool_frame, arm.home.tobytes(), arm.base_xyz, arm.base_rpy, point.tobytes(), keep)
+
+
+def _scattered(arm: Arm, point: np.ndarray, keep: tuple) -> list[StartPose]:
+    """The manipulable IK solutions at point from START_POSE_TRIES scattered starts (the same in every
+    process: their own Generator), with their links' clearance, in the order the starts were drawn."""
+    rng = np.random.default_rng(START_POSE_SEED)
+    out = []
+    for _ in range(START_POSE_TRIES):
+        scattered = arm.home + rng.normal(0.0, START_POSE_SCATTER_RAD, arm.dof)
+        scattered[arm.limited] = np.clip(scattered[arm.limited], arm.lower[arm.limited], arm.upper[arm.limited])
+        qk, residual = arm.solve(point, q0=scattered)
+        if residual > 1e3 * IK_TOLERANCE or not _manipulable(arm, qk):
+            continue
+        clear = link_clearance(arm, qk[None, :], keep)
+        out.append(StartPose(qk, clear.min_clearance_m, clear.link, clear.shape, False, START_POSE_TRIES))
+    return out
+
+
 def start_pose(arm: Arm, point: np.ndarray, shapes: tuple[Shape, ...]) -> StartPose:
     from cobotplan.arm.clearance import link_shapes
 
     point = np.asarray(point, float)
     keep = link_shapes(shapes)
-    key = (arm.urdf_sha256, arm.tool_frame, arm.home.tobytes(), arm.base_xyz, arm.base_rpy, point.tobytes(), keep)
+    key = _key(arm, point, keep)
     if key in _START_POSES:
         return _START_POSES[key]
     q, _ = arm.solve(point)
     links = link_clearance(arm, q[None, :], keep)
     found = StartPose(q, links.min_clearance_m, links.link, links.shape, True, 0)
     if links.min_clearance_m < 0:
-        rng = np.random.default_rng(START_POSE_SEED)
         best_rank = (min(links.min_clearance_m, START_POSE_ENOUGH_M), 0.0)
-        for _ in range(START_POSE_TRIES):
-            scattered = arm.home + rng.normal(0.0, START_POSE_SCATTER_RAD, arm.dof)
-            scattered[arm.limited] = np.clip(scattered[arm.limited], arm.lower[arm.limited], arm.upper[arm.limited])
-            qk, residual = arm.solve(point, q0=scattered)
-            if residual > 1e3 * IK_TOLERANCE or not _manipulable(arm, qk):
-                continue
-            clear = link_clearance(arm, qk[None, :], keep)
-            rank = (min(clear.min_clearance_m, START_POSE_ENOUGH_M), -float(np.linalg.norm(_joint_gap(arm, q, qk))))
+        for pose in _scattered(arm, point, keep):
+            rank = (min(pose.clearance_m, START_POSE_ENOUGH_M), -float(np.linalg.norm(_joint_gap(arm, q, pose.joints))))
             if rank > best_rank:
-                best_rank = rank
-                found = StartPose(qk, clear.min_clearance_m, clear.link, clear.shape, False, START_POSE_TRIES)
+                best_rank, found = rank, pose
         found = replace(found, tried=START_POSE_TRIES)
     if len(_START_POSES) > 4096:   # a long batch of cells: memory stays bounded
         _START_POSES.clear()
     _START_POSES[key] = found
     return found
+
+
+# poses closer than this on every joint are one pose
+SAME_POSE_RAD = 0.1
+_OTHER_POSES: dict[tuple, tuple[StartPose, ...]] = {}
+
+
+def other_start_poses(arm: Arm, point: np.ndarray, shapes: tuple[Shape, ...]) -> tuple[StartPose, ...]:
+    """The poses with the tool at point, tool down, whose links are clear, other than start_pose's: one
+    per distinct scattered IK solution, the clearest first. Where a link meets a shape along the
+    motion from start_pose's, the elbow may pass the other side from one of these."""
+    from cobotplan.arm.clearance import link_shapes
+
+    point = np.asarray(point, float)
+    keep = link_shapes(shapes)
+    key = _key(arm, point, keep)
+    if key not in _OTHER_POSES:
+        found = [start_pose(arm, point, shapes)]
+        for pose in sorted(_scattered(arm, point, keep), key=lambda p: -p.clearance_m):
+            if pose.clearance_m >= 0 and all(np.max(np.abs(_joint_gap(arm, f.joints, pose.joints))) >= SAME_POSE_RAD
+                                             for f in found):
+                found.append(pose)
+        if len(_OTHER_POSES) > 4096:
+            _OTHER_POSES.clear()
+        _OTHER_POSES[key] = tuple(found[1:])
+    return _OTHER_POSES[key]
 
 
 def _manipulable(arm: Arm, q: np.ndarray) -> bool:

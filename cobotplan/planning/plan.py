@@ -76,6 +76,7 @@ class PlanSettings:
     polish_evaluations: int = 24000  # local searches from the best verified result, split finer (0: none)
     stall_iterations: int | None = None  # cycles without improvement that end a search (None: the full budget)
     arm_repair_evaluations: int = ARM_REPAIR_EVALUATIONS  # per start, where a link blocks the arm (0: no repair)
+    other_start_poses: int = 12     # tried where the arm follows no route from its start pose (0: none)
 
     @property
     def dense_check_points(self) -> int:
@@ -176,6 +177,9 @@ def plan_move(move: Move, bounds: np.ndarray, settings: PlanSettings, seed: np.r
         if repair.found:
             candidates += [Candidate(Outcome.ARM_REPAIRED, found) for found in repair.found]
             arm = _follow_fastest(move, searched, candidates, bounds)
+    if arm.best is None and move.arm is not None and blocked_at_start is None and settings.other_start_poses > 0:
+        # a link in a margin along every route from the start pose: the elbow may pass the other side
+        arm = _follow_from_other_poses(move, searched, candidates, bounds, settings.other_start_poses) or arm
     if arm.best is None and arm.failure is not None and blocked_at_start is not None:
         arm = replace(arm, failure=f"{arm.failure}; {blocked_at_start}")
     best, outcome, level = arm.best, arm.outcome, arm.level
@@ -208,13 +212,48 @@ class ArmChoice:
     blocked: tuple = ()             # the routes faster than best on which a link blocks the arm, fastest first
 
 
+def _ranked(searched: "Escalation", candidates) -> list[tuple[Verified, Outcome, int]]:
+    """(route, outcome, control-point level) of the search's best and every candidate, fastest first."""
+    ranked = ([(searched.best, searched.outcome, searched.level)] if searched.best is not None else [])
+    ranked += [(c.found, c.outcome, c.level) for c in candidates]
+    return sorted(ranked, key=lambda r: r[0].trajectory.duration)
+
+
+# where the arm follows no route from its start pose: the fastest routes tried from other poses
+OTHER_POSE_ROUTES = 2
+
+
+def _follow_from_other_poses(move: Move, searched: "Escalation", candidates, bounds: np.ndarray,
+                             poses: int) -> ArmChoice | None:
+    """The fastest of the OTHER_POSE_ROUTES fastest routes as the arm follows it from one of `poses` other
+    start poses (arm.checks.other_start_poses, the clearest first), the IK pulled toward that pose, slowed
+    where need be; None where it follows none of them so."""
+    from cobotplan.arm.checks import other_start_poses
+
+    best = None
+    for found, outcome, level in _ranked(searched, candidates)[:OTHER_POSE_ROUTES]:
+        for pose in other_start_poses(move.arm, move.start, move.keepouts.shapes)[:poses]:
+            def following(m: Move, traj, q=pose.joints):
+                return follow_move(m, traj, q_start=q, rest=q)
+
+            motion, stretch, route = following(move, found.trajectory), 1.0, found
+            if not motion.report.ok:
+                slowed = try_slowing(move, found, outcome, bounds, motion, following).slowed
+                if slowed is None:
+                    continue
+                motion, stretch, route = slowed.motion, slowed.stretch, slowed.found
+            if best is None or route.trajectory.duration < best.best.trajectory.duration:
+                beat_search = searched.best is not None and found is not searched.best
+                best = ArmChoice(route, outcome.faster if beat_search else outcome, level, joints=motion.joints,
+                                 report=motion.report, stretch=stretch)
+    return best
+
+
 def _follow_fastest(move: Move, searched: "Escalation", candidates, bounds: np.ndarray) -> ArmChoice:
     """The search's best and every candidate route, fastest first; with an arm, the fastest it can follow,
     where a route on which a joint moves too fast counts slowed until the arm can follow it (retime).
     A path the tool can take but the arm cannot never wins."""
-    ranked = ([(searched.best, searched.outcome, searched.level)] if searched.best is not None else [])
-    ranked += [(c.found, c.outcome, c.level) for c in candidates]
-    ranked.sort(key=lambda r: r[0].trajectory.duration)
+    ranked = _ranked(searched, candidates)
 
     def named(found, outcome, level) -> ArmChoice:
         beat_search = searched.best is not None and found is not searched.best and \

@@ -98,7 +98,7 @@ def test_a_route_too_fast_for_the_joints_whose_slowed_motion_meets_a_lamp_says_s
                                                 "obstacles": ARM_MINI["obstacles"] + [lamp]}))
     settings = PlanSettings(control_points=(8,), order=4, check_points=50, iterations=20,
                             abc=ABCSettings(food_sources=8), restarts=1, nelder_mead_evaluations=20,
-                            arm_repair_evaluations=0)
+                            arm_repair_evaluations=0, other_start_poses=0)
     plan = plan_move(lit.moves[0], lit.bounds, settings, np.random.SeedSequence(5))
     assert not plan.feasible and plan.outcome is Outcome.ARM_INFEASIBLE
     assert "; slowed x" in plan.failure and "lamp" in plan.failure.split("; slowed x")[1], plan.failure
