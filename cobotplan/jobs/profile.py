@@ -86,10 +86,20 @@ def arm_for(cell_yaml: Path):
 
 
 def follow_arm(cell, traj: Trajectory):
-    """IK and every joint-space check at every setpoint (links against every obstacle and safety area)."""
-    from cobotplan.arm.checks import follow
+    """IK and every joint-space check at every setpoint (links against every obstacle and safety area),
+    from the start point's pose, else from the first of the other start poses the arm follows it from
+    (planning.start_poses: the elbow may pass the other side of a shape); failing, the first motion."""
+    from cobotplan.arm.checks import follow, other_start_poses
+    from cobotplan.planning.start_poses import OTHER_START_POSES
 
-    return follow(cell.arm, traj.t, traj.xyz, cell.obstacles + cell.safety_areas)
+    shapes = cell.obstacles + cell.safety_areas
+    motion = follow(cell.arm, traj.t, traj.xyz, shapes)
+    if not motion.report.ok:
+        for pose in other_start_poses(cell.arm, traj.xyz[0], shapes)[:OTHER_START_POSES]:
+            other = follow(cell.arm, traj.t, traj.xyz, shapes, q_start=pose.joints, rest=pose.joints)
+            if other.report.ok:
+                return other
+    return motion
 
 
 def summary(run: ProfileRun) -> dict:

@@ -24,6 +24,7 @@ from cobotplan.model.cell import Move
 from cobotplan.planning.plan import MovePlan
 from cobotplan.planning.retime import try_slowing
 from cobotplan.planning.stages import Candidate, Outcome, Verified, follow_move
+from cobotplan.planning.start_poses import from_other_poses
 
 SAME_POINT_M = 1e-9   # a move continues the previous one where it starts within this of its end
 
@@ -54,7 +55,8 @@ def chain_sequences(moves: tuple[Move, ...], plans: list[MovePlan], bounds: np.n
 
 def follow_routes(moves: tuple[Move, ...], routes: dict[str, Candidate], bounds: np.ndarray) -> dict[str, MovePlan]:
     """Per move with a route the tool can take (a baseline's), the arm along it: followed from the move's
-    start pose, slowed where a joint is too fast, then chained through each sequence like the optimum.
+    start pose, slowed where a joint is too fast, else from other start poses (planning.start_poses),
+    then chained through each sequence like the optimum.
     A route the arm cannot follow gets no trajectory and its failing motion (outcome ARM_INFEASIBLE)."""
     plans = []
     for move in moves:
@@ -62,8 +64,9 @@ def follow_routes(moves: tuple[Move, ...], routes: dict[str, Candidate], bounds:
         if route is None:
             continue
         found, motion, stretch = route.found, follow_move(move, route.found.trajectory), 1.0
-        if not motion.report.ok:
-            slowed = try_slowing(move, found, route.outcome, bounds, motion, follow_move).slowed
+        if not motion.report.ok:   # slowed, else from another start pose; failing, the motion as timed is named
+            slowed = (try_slowing(move, found, route.outcome, bounds, motion, follow_move).slowed
+                      or from_other_poses(move, found, route.outcome, bounds))
             if slowed is not None:
                 found, motion, stretch = slowed.found, slowed.motion, slowed.stretch
         ok = motion.report.ok

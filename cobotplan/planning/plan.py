@@ -32,6 +32,7 @@ from cobotplan.planning.stages import (
 )
 from cobotplan.planning.retime import try_slowing
 from cobotplan.planning.roadmap import Route, distinct_routes
+from cobotplan.planning.start_poses import OTHER_START_POSES, from_other_poses
 from cobotplan.profile.setpoints import Trajectory
 from cobotplan.verification.checks import VerifyReport
 
@@ -76,7 +77,7 @@ class PlanSettings:
     polish_evaluations: int = 24000  # local searches from the best verified result, split finer (0: none)
     stall_iterations: int | None = None  # cycles without improvement that end a search (None: the full budget)
     arm_repair_evaluations: int = ARM_REPAIR_EVALUATIONS  # per start, where a link blocks the arm (0: no repair)
-    other_start_poses: int = 12     # tried where the arm follows no route from its start pose (0: none)
+    other_start_poses: int = OTHER_START_POSES  # tried where the arm follows no route from its start pose (0: none)
 
     @property
     def dense_check_points(self) -> int:
@@ -226,26 +227,14 @@ OTHER_POSE_ROUTES = 2
 def _follow_from_other_poses(move: Move, searched: "Escalation", candidates, bounds: np.ndarray,
                              poses: int) -> ArmChoice | None:
     """The fastest of the OTHER_POSE_ROUTES fastest routes as the arm follows it from one of `poses` other
-    start poses (arm.checks.other_start_poses, the clearest first), the IK pulled toward that pose, slowed
-    where need be; None where it follows none of them so."""
-    from cobotplan.arm.checks import other_start_poses
-
+    start poses (planning.start_poses), slowed where need be; None where it follows none of them so."""
     best = None
     for found, outcome, level in _ranked(searched, candidates)[:OTHER_POSE_ROUTES]:
-        for pose in other_start_poses(move.arm, move.start, move.keepouts.shapes)[:poses]:
-            def following(m: Move, traj, q=pose.joints):
-                return follow_move(m, traj, q_start=q, rest=q)
-
-            motion, stretch, route = following(move, found.trajectory), 1.0, found
-            if not motion.report.ok:
-                slowed = try_slowing(move, found, outcome, bounds, motion, following).slowed
-                if slowed is None:
-                    continue
-                motion, stretch, route = slowed.motion, slowed.stretch, slowed.found
-            if best is None or route.trajectory.duration < best.best.trajectory.duration:
-                beat_search = searched.best is not None and found is not searched.best
-                best = ArmChoice(route, outcome.faster if beat_search else outcome, level, joints=motion.joints,
-                                 report=motion.report, stretch=stretch)
+        slowed = from_other_poses(move, found, outcome, bounds, poses)
+        if slowed is not None and (best is None or slowed.found.trajectory.duration < best.best.trajectory.duration):
+            beat_search = searched.best is not None and found is not searched.best
+            best = ArmChoice(slowed.found, outcome.faster if beat_search else outcome, level,
+                             joints=slowed.motion.joints, report=slowed.motion.report, stretch=slowed.stretch)
     return best
 
 

@@ -5,6 +5,8 @@ import numpy as np
 
 from cobotplan.arm.model import cached_arm
 from cobotplan.config.arm_schema import ArmConfig
+from cobotplan.config.cell_schema import CellConfig
+from cobotplan.model.cell import build_cell
 
 # A small cell the Gen3 reaches everywhere, tool pointing down; the coworker's area is in front.
 ARM_MINI = {
@@ -60,3 +62,17 @@ def over_wrist_lamp(point) -> dict:
     height = tool_envelope(gen3()).above_m + 0.07   # radius 0.03, margin 0.02, 2 cm to spare
     return {"shape": "sphere", "name": "lamp", "center": (np.asarray(point, float) + [0.0, 0.0, height]).tolist(),
             "radius": 0.03, "margin": 0.02}
+
+
+def elbow_lamp() -> dict:
+    """A lamp where the elbow passes halfway from ARM_MINI's P to Q, along the line from home's IK pose."""
+    arm = gen3()
+    line = np.linspace(ARM_MINI["points"]["P"], ARM_MINI["points"]["Q"], 400)
+    joints, _, _ = arm.track(line, arm.solve(line[0])[0], 0.01)
+    elbow = arm.frames(joints[200:201])[0, 3, :3, 3]
+    return {"shape": "sphere", "name": "lamp", "center": elbow.tolist(), "radius": 0.03, "margin": 0.02}
+
+
+def elbow_lamp_cell():
+    """ARM_MINI with the elbow lamp: the tool's line is clear, the arm's from its start pose is not."""
+    return build_cell(CellConfig.model_validate({**ARM_MINI, "obstacles": ARM_MINI["obstacles"] + [elbow_lamp()]}))

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 import yaml
 
-from arm.common import ARM_MINI, gen3, over_wrist_lamp, pinocchio_tool_pose
+from arm.common import ARM_MINI, elbow_lamp, gen3, over_wrist_lamp, pinocchio_tool_pose
 from hardening.common import invoke, refused
 from cobotplan.output.files import read_table
 
@@ -174,12 +174,37 @@ def test_profile_with_an_arm_writes_the_joints_beside_and_refuses_what_the_arm_c
     q = np.column_stack([joints[n] for n in arm.joint_names])
     k = len(q) // 2
     assert np.linalg.norm(pinocchio_tool_pose(q[k])[:3, 3] - [traj["x"][k], traj["y"][k], traj["z"][k]]) < 1e-8
-    # over the base's axis, tool down: the arm cannot follow, nothing is written
+    # out beyond the reach shell, tool down: the arm cannot follow from any pose, nothing is written
+    # (over the base's axis it can now, from another start pose of its seventh joint)
     over = tmp_path / "over.csv"
-    over.write_text("x,y,z\n0.3,0.02,0.45\n0.1,0.02,0.45\n-0.1,0.02,0.45\n-0.3,0.02,0.45\n")
+    over.write_text("x,y,z\n0.5,0.0,0.3\n0.65,0.0,0.3\n0.8,0.0,0.3\n0.95,0.0,0.3\n")
     res = invoke("profile", over, "--arm", cell, "-o", tmp_path / "over_out.csv")
     refused(res, "--arm", "the arm cannot follow")
     assert not (tmp_path / "over_out.csv").exists() and not (tmp_path / "over_out.joints.csv").exists()
+
+
+def test_profile_with_an_arm_starts_in_another_pose_where_the_elbow_meets_a_lamp_from_the_first(tmp_path):
+    from cobotplan.arm.checks import check_joints, pose_jump, start_pose
+    from cobotplan.model.cell import load_cell
+
+    cell = copy.deepcopy(ARM_MINI)
+    cell["obstacles"] = cell["obstacles"] + [elbow_lamp()]
+    cell_file, path, out = tmp_path / "cell.yaml", tmp_path / "line.csv", tmp_path / "prof.csv"
+    cell_file.write_text(yaml.safe_dump(cell))
+    (p, q) = (cell["points"]["P"], cell["points"]["Q"])
+    path.write_text("x,y,z\n" + "\n".join(",".join(map(str, np.add(p, f * np.subtract(q, p))))
+                                         for f in (0.0, 1 / 3, 2 / 3, 1.0)) + "\n")
+    res = invoke("profile", path, "--arm", cell_file, "-o", out)
+    assert res.exit_code == 0, res.output
+    arm, loaded = gen3(), load_cell(cell_file)
+    joints = read_table(tmp_path / "prof.joints.csv", ("t",) + arm.joint_names)
+    q0 = np.array([joints[n][0] for n in arm.joint_names])
+    own = start_pose(arm, np.asarray(p, float), loaded.obstacles + loaded.safety_areas).joints
+    assert pose_jump(arm, own, q0).rad > 0.1
+    traj = read_table(out, ("t", "x", "y", "z"))
+    q = np.column_stack([joints[n] for n in arm.joint_names])
+    xyz = np.column_stack([traj["x"], traj["y"], traj["z"]])
+    assert check_joints(arm, traj["t"], q, xyz, loaded.obstacles + loaded.safety_areas).ok   # the file, re-checked
 
 
 def test_a_move_no_joint_feasible_path_can_do_exits_1_naming_setpoint_joint_and_limit(tmp_path):

@@ -12,24 +12,14 @@ from cobotplan.planning.arm_repair import ArmAwareProblem
 from cobotplan.planning.plan import Outcome, PlanSettings, follow_move, plan_move
 from cobotplan.planning.problem import MoveProblem
 from cobotplan.planning.stages import verify_move
-from tests.arm.common import ARM_MINI, gen3
+from tests.arm.common import ARM_MINI, elbow_lamp_cell, gen3
 
 SETTINGS = PlanSettings(control_points=(8,), order=4, check_points=50, iterations=30, abc=ABCSettings(food_sources=8),
                         restarts=1, nelder_mead_evaluations=30, arm_repair_evaluations=3000)
 
 
-def _elbow_lamp_cell():
-    """ARM_MINI with a lamp where the elbow passes halfway from P to Q: the tool's line is clear, the arm's is not."""
-    arm = gen3()
-    line = np.linspace(ARM_MINI["points"]["P"], ARM_MINI["points"]["Q"], 400)
-    joints, _, _ = arm.track(line, arm.solve(line[0])[0], 0.01)
-    elbow = arm.frames(joints[200:201])[0, 3, :3, 3]
-    lamp = {"shape": "sphere", "name": "lamp", "center": elbow.tolist(), "radius": 0.03, "margin": 0.02}
-    return build_cell(CellConfig.model_validate({**ARM_MINI, "obstacles": ARM_MINI["obstacles"] + [lamp]}))
-
-
 def test_the_arm_aware_problem_counts_a_link_in_a_margin_and_passes_a_clear_path():
-    cell = _elbow_lamp_cell()
+    cell = elbow_lamp_cell()
     move = cell.moves[0]
     base = MoveProblem(move, 8, 4, cell.bounds, 50)
     straight = base.straight_seed()
@@ -45,7 +35,7 @@ def test_the_arm_aware_problem_counts_a_link_in_a_margin_and_passes_a_clear_path
 
 
 def test_a_move_whose_links_hit_a_lamp_gets_a_route_the_arm_follows_and_none_without_the_repair():
-    cell = _elbow_lamp_cell()
+    cell = elbow_lamp_cell()
     move = cell.moves[0]
     plan = plan_move(move, cell.bounds, SETTINGS, np.random.SeedSequence(3))
     assert plan.feasible and plan.outcome is Outcome.ARM_REPAIRED, plan.outcome_text
@@ -64,7 +54,7 @@ def test_without_the_repair_the_arm_takes_a_route_from_another_start_pose_where_
     the arm follows a route the tool takes as it is, and the plan's joints start in that pose."""
     from cobotplan.arm.checks import other_start_poses, pose_jump, start_pose
 
-    cell = _elbow_lamp_cell()
+    cell = elbow_lamp_cell()
     move = cell.moves[0]
     plan = plan_move(move, cell.bounds, replace(SETTINGS, arm_repair_evaluations=0), np.random.SeedSequence(3))
     assert plan.feasible and plan.arm_report.ok, plan.outcome_text

@@ -8,10 +8,10 @@ from cobotplan.arm.checks import check_joints
 from cobotplan.config.cell_schema import CellConfig
 from cobotplan.model.cell import build_cell
 from cobotplan.optimize.abc import ABCSettings
-from cobotplan.planning.chain import chain_sequences
+from cobotplan.planning.chain import chain_sequences, follow_routes
 from cobotplan.planning.plan import PlanSettings, plan_move
-from cobotplan.planning.stages import follow_move
-from tests.arm.common import ARM_MINI
+from cobotplan.planning.stages import Candidate, Outcome, Verified, follow_move, verify_move
+from tests.arm.common import ARM_MINI, elbow_lamp_cell
 
 SETTINGS = PlanSettings(control_points=(8,), order=4, check_points=50, iterations=20, abc=ABCSettings(food_sources=8),
                         restarts=1, nelder_mead_evaluations=20)
@@ -107,3 +107,24 @@ def test_where_home_s_pull_swings_the_elbow_into_a_shape_the_arm_keeps_the_pose_
     report = check_joints(cell.arm, chained[1].trajectory.t, chained[1].joints, chained[1].trajectory.xyz,
                           lit.moves[1].keepouts.shapes)
     assert report.ok and chained[1].arm_report.ok
+
+
+def test_a_baseline_the_elbow_blocks_from_its_start_pose_is_followed_from_another():
+    """compare's baselines get the optimum's chances: the manual line of the elbow-lamp cell, which the arm
+    follows on no timing from its start pose, is followed from another, and the next move chained from it."""
+    from cobotplan.arm.checks import pose_jump, start_pose
+    from cobotplan.baselines.manual import manual_trajectory
+
+    cell = elbow_lamp_cell()
+    routes = {}
+    for move in cell.moves:
+        traj = manual_trajectory(move.route, move.limits)
+        routes[move.name] = Candidate(Outcome.FALLBACK_MANUAL, Verified(traj, move.route, verify_move(move, traj)))
+    first = cell.moves[0]
+    assert not follow_move(first, routes[first.name].found.trajectory).report.ok
+    arms = follow_routes(cell.moves, routes, cell.bounds)
+    assert all(p.feasible and p.arm_report.ok for p in arms.values()), [p.failure for p in arms.values()]
+    own = start_pose(first.arm, first.start, first.keepouts.shapes).joints
+    assert pose_jump(first.arm, own, arms[first.name].joints[0]).rad > 0.1
+    joined = pose_jump(first.arm, arms[first.name].joints[-1], arms[cell.moves[1].name].joints[0])
+    assert joined.rad <= first.arm.max_joint_step_rad
