@@ -22,6 +22,7 @@ import numpy as np
 
 from cobotplan.model.cell import Move
 from cobotplan.planning.plan import MovePlan
+from cobotplan.planning.arm_repair import link_blocked
 from cobotplan.planning.retime import try_slowing
 from cobotplan.planning.stages import Candidate, Outcome, Verified, follow_move
 from cobotplan.planning.start_poses import from_other_poses
@@ -55,8 +56,8 @@ def chain_sequences(moves: tuple[Move, ...], plans: list[MovePlan], bounds: np.n
 
 def follow_routes(moves: tuple[Move, ...], routes: dict[str, Candidate], bounds: np.ndarray) -> dict[str, MovePlan]:
     """Per move with a route the tool can take (a baseline's), the arm along it: followed from the move's
-    start pose, slowed where a joint is too fast, else from other start poses (planning.start_poses),
-    then chained through each sequence like the optimum.
+    start pose, slowed where a joint is too fast, else, where a link blocks it, from other start poses
+    (planning.start_poses), then chained through each sequence like the optimum.
     A route the arm cannot follow gets no trajectory and its failing motion (outcome ARM_INFEASIBLE)."""
     plans = []
     for move in moves:
@@ -64,9 +65,11 @@ def follow_routes(moves: tuple[Move, ...], routes: dict[str, Candidate], bounds:
         if route is None:
             continue
         found, motion, stretch = route.found, follow_move(move, route.found.trajectory), 1.0
-        if not motion.report.ok:   # slowed, else from another start pose; failing, the motion as timed is named
-            slowed = (try_slowing(move, found, route.outcome, bounds, motion, follow_move).slowed
-                      or from_other_poses(move, found, route.outcome, bounds))
+        if not motion.report.ok:   # slowed, else (a link blocked) from another start pose, as the plan does
+            slowing = try_slowing(move, found, route.outcome, bounds, motion, follow_move)
+            slowed = slowing.slowed
+            if slowed is None and (link_blocked(motion.report) or link_blocked(slowing.last.report)):
+                slowed = from_other_poses(move, found, route.outcome, bounds)
             if slowed is not None:
                 found, motion, stretch = slowed.found, slowed.motion, slowed.stretch
         ok = motion.report.ok

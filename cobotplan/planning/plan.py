@@ -178,9 +178,11 @@ def plan_move(move: Move, bounds: np.ndarray, settings: PlanSettings, seed: np.r
         if repair.found:
             candidates += [Candidate(Outcome.ARM_REPAIRED, found) for found in repair.found]
             arm = _follow_fastest(move, searched, candidates, bounds)
-    if arm.best is None and move.arm is not None and blocked_at_start is None and settings.other_start_poses > 0:
-        # a link in a margin along every route from the start pose: the elbow may pass the other side
-        arm = _follow_from_other_poses(move, searched, candidates, bounds, settings.other_start_poses) or arm
+    if arm.blocked and blocked_at_start is None and settings.other_start_poses > 0:
+        # a link meets a shape on a faster route from the start pose: the elbow may pass the other side
+        other = _follow_from_other_poses(move, searched, candidates, arm.blocked, bounds, settings.other_start_poses)
+        if other is not None and (arm.best is None or other.best.trajectory.duration < arm.best.trajectory.duration):
+            arm = other
     if arm.best is None and arm.failure is not None and blocked_at_start is not None:
         arm = replace(arm, failure=f"{arm.failure}; {blocked_at_start}")
     best, outcome, level = arm.best, arm.outcome, arm.level
@@ -220,16 +222,21 @@ def _ranked(searched: "Escalation", candidates) -> list[tuple[Verified, Outcome,
     return sorted(ranked, key=lambda r: r[0].trajectory.duration)
 
 
-# where the arm follows no route from its start pose: the fastest routes tried from other poses
-OTHER_POSE_ROUTES = 2
+# link-blocked routes tried from other start poses: the fastest few, and every route a baseline takes (so
+# that compare's baselines, which get other poses too, never beat the optimum by them)
+OTHER_POSE_ROUTES = 3
+BASELINE_OUTCOMES = (Outcome.FALLBACK_MANUAL, Outcome.FALLBACK_KNOWN)
 
 
-def _follow_from_other_poses(move: Move, searched: "Escalation", candidates, bounds: np.ndarray,
+def _follow_from_other_poses(move: Move, searched: "Escalation", candidates, blocked, bounds: np.ndarray,
                              poses: int) -> ArmChoice | None:
-    """The fastest of the OTHER_POSE_ROUTES fastest routes as the arm follows it from one of `poses` other
-    start poses (planning.start_poses), slowed where need be; None where it follows none of them so."""
+    """The fastest of the blocked routes (the OTHER_POSE_ROUTES fastest, and the baselines' routes) as the
+    arm follows it from one of `poses` other start poses (planning.start_poses), slowed where need be;
+    None where it follows none of them so."""
+    tried = [r for r in _ranked(searched, candidates) if any(r[0] is b for b in blocked)]
+    tried = tried[:OTHER_POSE_ROUTES] + [r for r in tried[OTHER_POSE_ROUTES:] if r[1] in BASELINE_OUTCOMES]
     best = None
-    for found, outcome, level in _ranked(searched, candidates)[:OTHER_POSE_ROUTES]:
+    for found, outcome, level in tried:
         slowed = from_other_poses(move, found, outcome, bounds, poses)
         if slowed is not None and (best is None or slowed.found.trajectory.duration < best.best.trajectory.duration):
             beat_search = searched.best is not None and found is not searched.best

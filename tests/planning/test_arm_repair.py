@@ -37,14 +37,14 @@ def test_the_arm_aware_problem_counts_a_link_in_a_margin_and_passes_a_clear_path
 def test_a_move_whose_links_hit_a_lamp_gets_a_route_the_arm_follows_and_none_without_the_repair():
     cell = elbow_lamp_cell()
     move = cell.moves[0]
-    plan = plan_move(move, cell.bounds, SETTINGS, np.random.SeedSequence(3))
+    repair_only = replace(SETTINGS, other_start_poses=0)   # from another pose the line itself would do
+    plan = plan_move(move, cell.bounds, repair_only, np.random.SeedSequence(3))
     assert plan.feasible and plan.outcome is Outcome.ARM_REPAIRED, plan.outcome_text
     assert plan.arm_report.ok and plan.failure is None
     assert verify_move(move, plan.trajectory).ok
     assert follow_move(move, plan.trajectory).report.ok   # followed again, independently of the plan
     assert plan.n_control_points == len(plan.control_points)
-    without = plan_move(move, cell.bounds, replace(SETTINGS, arm_repair_evaluations=0, other_start_poses=0),
-                        np.random.SeedSequence(3))
+    without = plan_move(move, cell.bounds, replace(repair_only, arm_repair_evaluations=0), np.random.SeedSequence(3))
     assert not without.feasible and without.outcome is Outcome.ARM_INFEASIBLE and "lamp" in without.failure
     assert plan.evaluations > without.evaluations   # the repair's evaluations are counted
 
@@ -76,7 +76,8 @@ def test_a_move_whose_start_pose_from_home_has_the_elbow_in_a_lamp_starts_in_ano
     lamp = {"shape": "sphere", "name": "lamp", "center": elbow.tolist(), "radius": 0.03, "margin": 0.02}
     cell = build_cell(CellConfig.model_validate({**ARM_MINI, "obstacles": ARM_MINI["obstacles"] + [lamp]}))
     move = cell.moves[0]
-    plan = plan_move(move, cell.bounds, SETTINGS, np.random.SeedSequence(3))
+    # start_pose's own choice (other_start_poses has its test above)
+    plan = plan_move(move, cell.bounds, replace(SETTINGS, other_start_poses=0), np.random.SeedSequence(3))
     assert plan.feasible and plan.arm_report.ok, plan.failure
     assert np.abs(plan.joints[0] - home_pose).max() > 0.1   # not home's pose, which the lamp blocks
     assert follow_move(move, plan.trajectory).report.ok
