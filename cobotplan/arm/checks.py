@@ -197,15 +197,27 @@ class StartPose:
 
 
 _START_POSES: dict[tuple, StartPose] = {}
+_SCATTERED: dict[tuple, tuple[StartPose, ...]] = {}
+CACHE_ENTRIES = 4096   # per cache: a long batch of cells keeps its memory bounded
+
+
+def _remember(cache: dict, key: tuple, value):
+    if len(cache) > CACHE_ENTRIES:
+        cache.clear()
+    cache[key] = value
+    return value
 
 
 def _key(arm: Arm, point: np.ndarray, keep: tuple) -> tuple:
     return (arm.urdf_sha256, arm.tool_frame, arm.home.tobytes(), arm.base_xyz, arm.base_rpy, point.tobytes(), keep)
 
 
-def _scattered(arm: Arm, point: np.ndarray, keep: tuple) -> list[StartPose]:
+def _scattered(arm: Arm, point: np.ndarray, keep: tuple, key: tuple) -> tuple[StartPose, ...]:
     """The manipulable IK solutions at point from START_POSE_TRIES scattered starts (the same in every
-    process: their own Generator), with their links' clearance, in the order the starts were drawn."""
+    process: their own Generator), with their links' clearance, in the order the starts were drawn;
+    solved once per key, for start_pose and other_start_poses alike."""
+    if key in _SCATTERED:
+        return _SCATTERED[key]
     rng = np.random.default_rng(START_POSE_SEED)
     out = []
     for _ in range(START_POSE_TRIES):
@@ -216,7 +228,7 @@ def _scattered(arm: Arm, point: np.ndarray, keep: tuple) -> list[StartPose]:
             continue
         clear = link_clearance(arm, qk[None, :], keep)
         out.append(StartPose(qk, clear.min_clearance_m, clear.link, clear.shape, False, START_POSE_TRIES))
-    return out
+    return _remember(_SCATTERED, key, tuple(out))
 
 
 def start_pose(arm: Arm, point: np.ndarray, shapes: tuple[Shape, ...]) -> StartPose:
@@ -232,20 +244,16 @@ def start_pose(arm: Arm, point: np.ndarray, shapes: tuple[Shape, ...]) -> StartP
     found = StartPose(q, links.min_clearance_m, links.link, links.shape, True, 0)
     if links.min_clearance_m < 0:
         best_rank = (min(links.min_clearance_m, START_POSE_ENOUGH_M), 0.0)
-        for pose in _scattered(arm, point, keep):
+        for pose in _scattered(arm, point, keep, key):
             rank = (min(pose.clearance_m, START_POSE_ENOUGH_M), -float(np.linalg.norm(_joint_gap(arm, q, pose.joints))))
             if rank > best_rank:
                 best_rank, found = rank, pose
         found = replace(found, tried=START_POSE_TRIES)
-    if len(_START_POSES) > 4096:   # a long batch of cells: memory stays bounded
-        _START_POSES.clear()
-    _START_POSES[key] = found
-    return found
+    return _remember(_START_POSES, key, found)
 
 
 # poses closer than this on every joint are one pose
 SAME_POSE_RAD = 0.1
-_OTHER_POSES: dict[tuple, tuple[StartPose, ...]] = {}
 
 
 def other_start_poses(arm: Arm, point: np.ndarray, shapes: tuple[Shape, ...]) -> tuple[StartPose, ...]:
@@ -256,17 +264,12 @@ def other_start_poses(arm: Arm, point: np.ndarray, shapes: tuple[Shape, ...]) ->
 
     point = np.asarray(point, float)
     keep = link_shapes(shapes)
-    key = _key(arm, point, keep)
-    if key not in _OTHER_POSES:
-        found = [start_pose(arm, point, shapes)]
-        for pose in sorted(_scattered(arm, point, keep), key=lambda p: -p.clearance_m):
-            if pose.clearance_m >= 0 and all(np.max(np.abs(_joint_gap(arm, f.joints, pose.joints))) >= SAME_POSE_RAD
-                                             for f in found):
-                found.append(pose)
-        if len(_OTHER_POSES) > 4096:
-            _OTHER_POSES.clear()
-        _OTHER_POSES[key] = tuple(found[1:])
-    return _OTHER_POSES[key]
+    found = [start_pose(arm, point, shapes)]
+    for pose in sorted(_scattered(arm, point, keep, _key(arm, point, keep)), key=lambda p: -p.clearance_m):
+        if pose.clearance_m >= 0 and all(np.max(np.abs(_joint_gap(arm, f.joints, pose.joints))) >= SAME_POSE_RAD
+                                         for f in found):
+            found.append(pose)
+    return tuple(found[1:])
 
 
 def _manipulable(arm: Arm, q: np.ndarray) -> bool:

@@ -26,8 +26,8 @@ from cobotplan.output.results_dir import results_lock, results_session
 from cobotplan.output.quality import path_length, smoothness_deg
 from cobotplan.output.report import (
     manual_outcome,
-    pose_jumps,
     method_row,
+    pose_jumps,
     sequence_totals,
     trajectory_file,
     verification_summary,

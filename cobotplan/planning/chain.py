@@ -14,7 +14,8 @@ passes. Else the move keeps its own-pose joints, and the report names the pose c
 have to make at rest (output.report.pose_jumps).
 
 A baseline's routes (compare) go through the same: each followed from its start pose, slowed where a
-joint is too fast, then chained (follow_routes), so that its cycle is the one the arm could run.
+joint is too fast, from other start poses where a link blocks it (as the plan does), then chained
+(follow_routes), so that its cycle is the one the arm could run.
 """
 from dataclasses import replace
 

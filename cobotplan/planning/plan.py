@@ -77,7 +77,7 @@ class PlanSettings:
     polish_evaluations: int = 24000  # local searches from the best verified result, split finer (0: none)
     stall_iterations: int | None = None  # cycles without improvement that end a search (None: the full budget)
     arm_repair_evaluations: int = ARM_REPAIR_EVALUATIONS  # per start, where a link blocks the arm (0: no repair)
-    other_start_poses: int = OTHER_START_POSES  # tried where the arm follows no route from its start pose (0: none)
+    other_start_poses: int = OTHER_START_POSES  # where a link blocks a faster route from the start pose (0: none)
 
     @property
     def dense_check_points(self) -> int:
@@ -225,7 +225,7 @@ def _ranked(searched: "Escalation", candidates) -> list[tuple[Verified, Outcome,
 # link-blocked routes tried from other start poses: the fastest few, and every route a baseline takes (so
 # that compare's baselines, which get other poses too, never beat the optimum by them)
 OTHER_POSE_ROUTES = 3
-BASELINE_OUTCOMES = (Outcome.FALLBACK_MANUAL, Outcome.FALLBACK_KNOWN)
+BASELINE_ROUTE_OUTCOMES = (Outcome.FALLBACK_MANUAL, Outcome.FALLBACK_KNOWN)
 
 
 def _follow_from_other_poses(move: Move, searched: "Escalation", candidates, blocked, bounds: np.ndarray,
@@ -234,7 +234,7 @@ def _follow_from_other_poses(move: Move, searched: "Escalation", candidates, blo
     arm follows it from one of `poses` other start poses (planning.start_poses), slowed where need be;
     None where it follows none of them so."""
     tried = [r for r in _ranked(searched, candidates) if any(r[0] is b for b in blocked)]
-    tried = tried[:OTHER_POSE_ROUTES] + [r for r in tried[OTHER_POSE_ROUTES:] if r[1] in BASELINE_OUTCOMES]
+    tried = tried[:OTHER_POSE_ROUTES] + [r for r in tried[OTHER_POSE_ROUTES:] if r[1] in BASELINE_ROUTE_OUTCOMES]
     best = None
     for found, outcome, level in tried:
         slowed = from_other_poses(move, found, outcome, bounds, poses)

@@ -3,7 +3,8 @@ import numpy as np
 import pytest
 
 from arm.common import gen3, over_wrist_lamp
-from cobotplan.arm.checks import START_POSE_TRIES, _START_POSES, check_joints, follow, start_pose, start_pose_blocked
+from cobotplan.arm.checks import (START_POSE_TRIES, _SCATTERED, _START_POSES, check_joints, follow, start_pose,
+                                   start_pose_blocked)
 from cobotplan.arm.clearance import link_clearance
 from cobotplan.geometry.shapes import KeepOuts, Role, Shape, ShapeKind
 
@@ -116,6 +117,7 @@ def test_a_start_pose_with_the_elbow_in_a_margin_is_swung_clear_with_the_tool_wh
     assert np.linalg.norm(tool[:3, 3] - start) < 1e-8 and tool[2, 2] < -1 + 1e-12   # same point, tool down
     assert start_pose_blocked(arm, start, (pillar,)) is None
     _START_POSES.clear()   # a fresh process chooses the same pose
+    _SCATTERED.clear()
     assert np.array_equal(start_pose(arm, start, (pillar,)).joints, pose.joints)
     far = Shape("pillar", ShapeKind.SPHERE, (-0.5, -0.5, 0.2, 0.03), 0.02, Role.OBSTACLE)
     clear = start_pose(arm, start, (far,))
