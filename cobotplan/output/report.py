@@ -62,8 +62,9 @@ def with_bounds(row: ReportRow, plan: MovePlan) -> ReportRow:
 
 
 def with_bend_cost(row: ReportRow, plan: MovePlan) -> ReportRow:
-    """The optimum's row with what its bends cost: its time over a straight move as long as its path.
-    With its extra length over the route, it makes up the gap to the route estimate (a straight move)."""
+    """The optimum's row with what its bends cost: its time over a straight move as long as its path, slowed
+    alike where the arm needs it. With its extra length over the route and that slowing, it makes up the
+    gap to the route estimate (a straight move at the tool's own limits)."""
     row.bend_cost_pct = gap_pct(row.time_s, plan.straight_of_path_s)
     return row
 
@@ -306,7 +307,8 @@ def _markdown(cell: Cell, rows: list[ReportRow], totals, summary: CellSummary, f
     above = [r for r in rows if r.method == "optimal" and r.gap_to_estimate_pct > ESTIMATE_FLAG_PCT]
     lines += ["", f"Moves more than {ESTIMATE_FLAG_PCT:g} % above their route estimate (the shortest collision-free "
                   "route found, timed as a straight move; an estimate, not a bound), with what the bends of "
-                  "each path cost (its time over a straight move as long as it; the rest is its extra length): "
+                  "each path cost (its time over a straight move as long as it, slowed alike where the arm needs it; "
+                  "the rest is its extra length and any slowing for the arm): "
               + (", ".join(f"{r.move} ({r.gap_to_estimate_pct:.2f} %; bends {r.bend_cost_pct:.2f} %)" for r in above)
                  if above else "none") + "."]
     if cell.arm is not None:

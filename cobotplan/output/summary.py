@@ -64,7 +64,7 @@ class MoveSummary(_Json):
     route_length_m: float
     gap_to_bound_pct: float
     gap_to_estimate_pct: float
-    bend_cost_pct: float       # the time over a straight move as long as the path: what its bends cost
+    bend_cost_pct: float       # the time over a straight move as long as the path, slowed alike: what its bends cost
     arm: dict | None = None    # the arm's figures along the trajectory: peaks as % of limits, manipulability
     _OMIT_NONE = ("arm",)
 

@@ -186,7 +186,9 @@ def plan_move(move: Move, bounds: np.ndarray, settings: PlanSettings, seed: np.r
     if arm.best is None and arm.failure is not None and blocked_at_start is not None:
         arm = replace(arm, failure=f"{arm.failure}; {blocked_at_start}")
     best, outcome, level = arm.best, arm.outcome, arm.level
-    unbent = searched.problem.straight_time_of_length(float(best.trajectory.s[-1])) if best else float("nan")
+    # the bends' cost under the limits the path was timed at: slowing for the arm is no bend
+    unbent = (searched.problem.straight_time_of_length(float(best.trajectory.s[-1]), arm.stretch) if best
+              else float("nan"))
     manual_arm = follow_move(move, manual) if move.arm is not None else None
     return MovePlan(move=move.name, feasible=best is not None, outcome=outcome, failure=arm.failure,
                     joints=arm.joints, arm_report=arm.report, arm_stretch=arm.stretch,

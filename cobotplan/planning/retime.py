@@ -44,10 +44,6 @@ class Slowed:
     stretch: float           # k: the tool's limits were v_max / k, a_max / k^2, j_max / k^3
 
 
-def stretched(limits: Limits, k: float) -> Limits:
-    return limits.replace(v_max=limits.v_max / k, a_max=limits.a_max / k**2, j_max=limits.j_max / k**3)
-
-
 def too_fast(report: "ArmReport") -> bool:
     """A joint goes over its speed or acceleration limit: a slower motion along the same path may not."""
     from cobotplan.arm.checks import JOINT_ACCELERATION_CHECK, JOINT_SPEED_CHECK
@@ -79,7 +75,7 @@ def try_slowing(move: Move, found: Verified, outcome: Outcome, bounds: np.ndarra
         following = k * stretch_needed(motion.report)
         if not too_fast(motion.report) or following > MAX_STRETCH:
             break
-        traj = _profiled(move, found, outcome, stretched(move.limits, following), bounds)
+        traj = _profiled(move, found, outcome, move.limits.stretched(following), bounds)
         if traj is None:
             break
         report = verify_move(move, traj)  # against the move's own limits: a slower motion must still pass

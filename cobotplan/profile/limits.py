@@ -35,3 +35,7 @@ class Limits:
         values = {f.name: getattr(self, f.name) for f in fields(self)}
         values.update({k: v for k, v in changes.items() if v is not None})
         return Limits(**values)
+
+    def stretched(self, k: float) -> "Limits":
+        """The limits of the same motion slowed as a uniform time stretch by k: v / k, a / k^2, j / k^3."""
+        return self.replace(v_max=self.v_max / k, a_max=self.a_max / k**2, j_max=self.j_max / k**3)

@@ -9,9 +9,11 @@ from cobotplan.baselines.manual import manual_trajectory
 from cobotplan.config.cell_schema import CellConfig
 from cobotplan.model.cell import build_cell
 from cobotplan.optimize.abc import ABCSettings
+from cobotplan.path.bspline import BSpline
 from cobotplan.planning.plan import Outcome, PlanSettings, follow_move, plan_move
-from cobotplan.planning.retime import stretched, too_fast, try_slowing
+from cobotplan.planning.retime import too_fast, try_slowing
 from cobotplan.planning.stages import Verified, verify_move
+from cobotplan.profile.profiler import profile_path
 from cobotplan.verification.checks import Check
 from tests.arm.common import ARM_MINI
 
@@ -49,22 +51,38 @@ def test_a_route_whose_joints_are_within_their_limits_is_not_slowed():
 
 def test_stretched_limits_are_a_uniform_time_stretch():
     limits = _fast_cell().moves[0].limits
-    slow = stretched(limits, 2.0)
+    slow = limits.stretched(2.0)
     assert (slow.v_max, slow.a_max, slow.j_max) == (0.5, 0.5, 1.25)
     assert (slow.chord_error, slow.dt) == (limits.chord_error, limits.dt)
 
 
-def test_the_plan_reports_the_slowed_route_and_its_stretch_where_it_was_arm_infeasible():
-    cell = _fast_cell()
-    move = cell.moves[0]
-    settings = PlanSettings(control_points=(8,), order=4, check_points=50, iterations=20,
+SMALL_SEARCH = PlanSettings(control_points=(8,), order=4, check_points=50, iterations=20,
                             abc=ABCSettings(food_sources=8), restarts=1, nelder_mead_evaluations=20)
-    plan = plan_move(move, cell.bounds, settings, np.random.SeedSequence(2))
+
+
+@pytest.fixture(scope="module")
+def slowed_plan():
+    cell = _fast_cell()
+    return cell, plan_move(cell.moves[0], cell.bounds, SMALL_SEARCH, np.random.SeedSequence(2))
+
+
+def test_the_plan_reports_the_slowed_route_and_its_stretch_where_it_was_arm_infeasible(slowed_plan):
+    cell, plan = slowed_plan
+    move, settings = cell.moves[0], SMALL_SEARCH
     assert plan.feasible and plan.arm_stretch > 1.0 and plan.arm_report.ok
     assert verify_move(move, plan.trajectory).ok
     assert "slowed" in plan.outcome_text
     unslowed = plan_move(replace(move, arm=None), cell.bounds, settings, np.random.SeedSequence(2))
     assert plan.time_s > unslowed.time_s  # the tool alone could go faster: the arm is what slows it
+
+
+def test_a_slowed_plans_bends_are_measured_against_a_straight_move_slowed_alike(slowed_plan):
+    """Slowing for the arm is no bend: the bend cost compares the path with a straight move as long, at the
+    same stretched limits (a stretch by k makes a straight move k times as long, up to the period)."""
+    cell, plan = slowed_plan
+    line = BSpline(np.linspace([0.0, 0.0, 0.0], [plan.trajectory.s[-1], 0.0, 0.0], 8))
+    unslowed = profile_path(line, cell.moves[0].limits).duration
+    assert plan.straight_of_path_s == pytest.approx(plan.arm_stretch * unslowed, rel=0.01)
 
 
 def test_a_joint_jump_is_not_slowed_into_an_endless_motion():
