@@ -37,6 +37,7 @@ from cobotplan.output.report import (
     write_joints,
 )
 from cobotplan.planning.chain import follow_routes
+from cobotplan.planning.plan import MovePlan
 from cobotplan.planning.stages import Candidate, Outcome, Verified
 from cobotplan.output.summary import CompareSummary, ReportRow
 from cobotplan.profile.setpoints import COLUMNS
@@ -128,7 +129,7 @@ def _compare(cell: Cell, out: Path, runner, options: CompareOptions, view) -> Co
         if arm is not None:
             joints[(b.method, b.move)] = arm.joints
             with_arm(rows[-1], arm.arm_report)
-            _arm_verdict(rows[-1], arm.arm_report)
+            _arm_verdict(rows[-1], arm)
 
     for p in run.plans:
         rows.append(with_arm(with_bend_cost(with_bounds(_row(p.move, "optimal", p.trajectory, p.verification,
@@ -171,10 +172,11 @@ def _arm_notes(cell: Cell, arm, jump) -> str:
     return notes
 
 
-def _arm_verdict(row: ReportRow, report) -> None:
-    """A baseline the tool can take but the arm cannot follow is a failed baseline, its reason in the row."""
-    if row.feasible and not report.ok:
-        row.feasible, row.outcome = False, f"arm-infeasible: {report.first_failure}"
+def _arm_verdict(row: ReportRow, arm: MovePlan) -> None:
+    """A baseline the tool can take but the arm cannot follow is a failed baseline, its reason in the row
+    (what slowing and other start poses met too, where they were tried)."""
+    if row.feasible and not arm.arm_report.ok:
+        row.feasible, row.outcome = False, f"arm-infeasible: {arm.failure or arm.arm_report.first_failure}"
 
 
 def _report(cell: Cell, out: Path, cdir: Path, run, rows, trajectories, joints, options: CompareOptions) \

@@ -24,7 +24,7 @@ import numpy as np
 from cobotplan.model.cell import Move
 from cobotplan.planning.plan import MovePlan
 from cobotplan.planning.arm_repair import link_blocked
-from cobotplan.planning.retime import try_slowing
+from cobotplan.planning.retime import try_slowing, why_not_followed
 from cobotplan.planning.stages import Candidate, Outcome, Verified, follow_move
 from cobotplan.planning.start_poses import from_other_poses
 
@@ -66,19 +66,21 @@ def follow_routes(moves: tuple[Move, ...], routes: dict[str, Candidate], bounds:
         if route is None:
             continue
         found, motion, stretch = route.found, follow_move(move, route.found.trajectory), 1.0
+        failure = None
         if not motion.report.ok:   # slowed, else (a link blocked) from another start pose, as the plan does
             slowing = try_slowing(move, found, route.outcome, bounds, motion, follow_move)
-            slowed = slowing.slowed
+            slowed, failure = slowing.slowed, why_not_followed(motion, slowing)
             if slowed is None and (link_blocked(motion.report) or link_blocked(slowing.last.report)):
                 slowed = from_other_poses(move, found, route.outcome, bounds)
+                failure += "; nor from another start pose"
             if slowed is not None:
-                found, motion, stretch = slowed.found, slowed.motion, slowed.stretch
+                found, motion, stretch, failure = slowed.found, slowed.motion, slowed.stretch, None
         ok = motion.report.ok
         plans.append(MovePlan(move=move.name, feasible=ok, outcome=route.outcome if ok else Outcome.ARM_INFEASIBLE,
                               trajectory=found.trajectory if ok else None, control_points=found.control_points,
                               knots=found.knots, verification=found.report, evaluations=0, iterations=0, wall_s=0.0,
                               joints=motion.joints, arm_report=motion.report, arm_stretch=stretch,
-                              failure=None if ok else motion.report.first_failure))
+                              failure=failure))
     return {p.move: p for p in chain_sequences(moves, plans, bounds)}
 
 

@@ -30,7 +30,7 @@ from cobotplan.planning.stages import (
     timed,
     verify_move,
 )
-from cobotplan.planning.retime import try_slowing
+from cobotplan.planning.retime import try_slowing, why_not_followed
 from cobotplan.planning.roadmap import Route, distinct_routes
 from cobotplan.planning.start_poses import OTHER_START_POSES, from_other_poses
 from cobotplan.profile.setpoints import Trajectory
@@ -183,6 +183,8 @@ def plan_move(move: Move, bounds: np.ndarray, settings: PlanSettings, seed: np.r
         other = _follow_from_other_poses(move, searched, candidates, arm.blocked, bounds, settings.other_start_poses)
         if other is not None and (arm.best is None or other.best.trajectory.duration < arm.best.trajectory.duration):
             arm = other
+        elif arm.best is None and arm.failure is not None:
+            arm = replace(arm, failure=f"{arm.failure}; nor from another start pose")
     if arm.best is None and arm.failure is not None and blocked_at_start is not None:
         arm = replace(arm, failure=f"{arm.failure}; {blocked_at_start}")
     best, outcome, level = arm.best, arm.outcome, arm.level
@@ -271,9 +273,7 @@ def _follow_fastest(move: Move, searched: "Escalation", candidates, bounds: np.n
         slowing = try_slowing(move, found, outcome, bounds, motion, follow_move)
         slowed, last = slowing.slowed, slowing.last
         if failure is None:
-            failure = f"the arm cannot follow the fastest route ({outcome.value}): {motion.report.first_failure}"
-            if slowed is None and last is not motion:   # slowing showed what else blocks it
-                failure += f"; slowed x{slowing.stretch:.4f}, {last.report.first_failure}"
+            failure = f"the arm cannot follow the fastest route ({outcome.value}): {why_not_followed(motion, slowing)}"
         # a link in a margin, as it is or once slowed (the IK's pull acts over time): another path can help
         if (link_blocked(motion.report) or link_blocked(last.report)) and outcome is not Outcome.ARM_REPAIRED:
             blocked.append(found)

@@ -65,6 +65,15 @@ class Slowing:
     stretch: float           # of that last motion
 
 
+def why_not_followed(motion: "JointMotion", slowing: Slowing) -> str:
+    """Why the arm cannot follow a route: its first failure as timed, and where slowing it showed what
+    else blocks it (a link the slower motion moves into a margin), that too."""
+    text = str(motion.report.first_failure)
+    if slowing.slowed is None and slowing.last is not motion:
+        text += f"; slowed x{slowing.stretch:.4f}, {slowing.last.report.first_failure}"
+    return text
+
+
 def try_slowing(move: Move, found: Verified, outcome: Outcome, bounds: np.ndarray, motion: "JointMotion",
                 follow: Callable[[Move, Trajectory], "JointMotion"], start_stretch: float = 1.0) -> Slowing:
     """found, which the arm followed as `motion` and could not, slowed until the arm can (Slowing.slowed; None

@@ -12,7 +12,7 @@ from cobotplan.optimize.abc import ABCSettings
 from cobotplan.path.bspline import BSpline
 from cobotplan.planning.plan import Outcome, PlanSettings, follow_move, plan_move
 from cobotplan.planning.retime import too_fast, try_slowing
-from cobotplan.planning.stages import Verified, verify_move
+from cobotplan.planning.stages import Candidate, Verified, verify_move
 from cobotplan.profile.profiler import profile_path
 from cobotplan.verification.checks import Check
 from tests.arm.common import ARM_MINI
@@ -103,7 +103,9 @@ def test_a_joint_jump_is_not_slowed_into_an_endless_motion():
     assert slowed is None and calls == []
 
 
-def test_a_route_too_fast_for_the_joints_whose_slowed_motion_meets_a_lamp_says_so():
+def _lamp_where_the_slowed_elbow_passes():
+    """The fast cell with a lamp where the elbow passes halfway along P to Q once the move is slowed for
+    the joints: as timed a joint is too fast, and slowed the elbow meets the lamp."""
     cell = _fast_cell()
     move = cell.moves[0]
     fast = manual_trajectory(move.route, move.limits)
@@ -112,11 +114,42 @@ def test_a_route_too_fast_for_the_joints_whose_slowed_motion_meets_a_lamp_says_s
     half = len(slowed.motion.joints) // 2
     elbow = cell.arm.frames(slowed.motion.joints[half:half + 1])[0, 3, :3, 3]
     lamp = {"shape": "sphere", "name": "lamp", "center": elbow.tolist(), "radius": 0.03, "margin": 0.02}
-    lit = build_cell(CellConfig.model_validate({**ARM_MINI, "limits": FAST,
-                                                "obstacles": ARM_MINI["obstacles"] + [lamp]}))
+    return build_cell(CellConfig.model_validate({**ARM_MINI, "limits": FAST,
+                                                 "obstacles": ARM_MINI["obstacles"] + [lamp]}))
+
+
+def test_a_route_too_fast_for_the_joints_whose_slowed_motion_meets_a_lamp_says_so():
+    lit = _lamp_where_the_slowed_elbow_passes()
     settings = PlanSettings(control_points=(8,), order=4, check_points=50, iterations=20,
                             abc=ABCSettings(food_sources=8), restarts=1, nelder_mead_evaluations=20,
                             arm_repair_evaluations=0, other_start_poses=0)
     plan = plan_move(lit.moves[0], lit.bounds, settings, np.random.SeedSequence(5))
     assert not plan.feasible and plan.outcome is Outcome.ARM_INFEASIBLE
     assert "; slowed x" in plan.failure and "lamp" in plan.failure.split("; slowed x")[1], plan.failure
+
+
+def test_a_baseline_the_arm_cannot_follow_says_what_slowing_and_the_other_poses_met(monkeypatch):
+    """compare's baselines get the plan's failure text: the first failure as timed, the lamp once slowed,
+    and that no other start pose helped (here none is offered)."""
+    from cobotplan.planning import chain
+
+    lit = _lamp_where_the_slowed_elbow_passes()
+    move = lit.moves[0]
+    fast = manual_trajectory(move.route, move.limits)
+    routes = {move.name: Candidate(Outcome.FALLBACK_MANUAL, Verified(fast, move.route, verify_move(move, fast)))}
+    monkeypatch.setattr(chain, "from_other_poses", lambda *args, **kwargs: None)
+    plan = chain.follow_routes((move,), routes, lit.bounds)[move.name]
+    assert not plan.feasible and plan.outcome is Outcome.ARM_INFEASIBLE
+    as_timed, slowed = plan.failure.split("; slowed x")
+    assert as_timed.startswith("setpoint "), plan.failure
+    assert "lamp" in slowed and slowed.endswith("; nor from another start pose"), plan.failure
+
+
+def test_a_plan_the_arm_follows_from_no_pose_says_the_other_poses_were_tried(monkeypatch):
+    from cobotplan.planning import plan as plan_module
+
+    lit = _lamp_where_the_slowed_elbow_passes()
+    monkeypatch.setattr(plan_module, "from_other_poses", lambda *args, **kwargs: None)
+    settings = replace(SMALL_SEARCH, arm_repair_evaluations=0, other_start_poses=12)
+    plan = plan_move(lit.moves[0], lit.bounds, settings, np.random.SeedSequence(5))
+    assert not plan.feasible and plan.failure.endswith("; nor from another start pose"), plan.failure
