@@ -272,6 +272,13 @@ def other_start_poses(arm: Arm, point: np.ndarray, shapes: tuple[Shape, ...]) ->
     return tuple(found[1:])
 
 
+def clear_poses(arm: Arm, point: np.ndarray, shapes: tuple[Shape, ...]) -> tuple[StartPose, ...]:
+    """Every distinct pose with the tool at point whose links are clear: start_pose's (where clear), then
+    other_start_poses, the clearest first."""
+    own = start_pose(arm, point, shapes)
+    return ((own,) if own.clearance_m >= 0 else ()) + other_start_poses(arm, point, shapes)
+
+
 def _manipulable(arm: Arm, q: np.ndarray) -> bool:
     from cobotplan.arm import _kinematics
 

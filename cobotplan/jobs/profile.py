@@ -87,16 +87,25 @@ def arm_for(cell_yaml: Path):
 
 def follow_arm(cell, traj: Trajectory):
     """IK and every joint-space check at every setpoint (links against every obstacle and safety area),
-    from the start point's pose, else from the first of the other start poses the arm follows it from
-    (planning.start_poses: the elbow may pass the other side of a shape); failing, the first motion."""
+    from the start point's pose, else from the first of the other start poses the arm follows it from,
+    else through the first pose along the path it follows it through (planning.start_poses: the elbow
+    may pass the other side of a shape; a profile is never slowed); failing, the first motion."""
     from cobotplan.arm.checks import follow, other_start_poses
-    from cobotplan.planning.start_poses import OTHER_START_POSES
+    from cobotplan.arm.via import via_poses
+    from cobotplan.planning.start_poses import OTHER_START_POSES, VIA_FOLLOWED
 
     shapes = cell.obstacles + cell.safety_areas
+
+    def poses():   # (start pose, pose the IK pulls toward); lazy: the poses along are screened only if needed
+        for pose in other_start_poses(cell.arm, traj.xyz[0], shapes)[:OTHER_START_POSES]:
+            yield pose.joints, pose.joints
+        for via in via_poses(cell.arm, traj.t, traj.xyz, traj.s, shapes)[:VIA_FOLLOWED]:
+            yield via.start, via.via
+
     motion = follow(cell.arm, traj.t, traj.xyz, shapes)
     if not motion.report.ok:
-        for pose in other_start_poses(cell.arm, traj.xyz[0], shapes)[:OTHER_START_POSES]:
-            other = follow(cell.arm, traj.t, traj.xyz, shapes, q_start=pose.joints, rest=pose.joints)
+        for start, rest in poses():
+            other = follow(cell.arm, traj.t, traj.xyz, shapes, q_start=start, rest=rest)
             if other.report.ok:
                 return other
     return motion

@@ -1,0 +1,60 @@
+"""Poses taken along a route, where a link must pass a shape, rather than at its start.
+
+From any pose at the start point the IK's null space pulls toward that pose, and a post beside the
+route can stay in the way of the upper arm whichever start pose is taken. A pose chosen where the route
+passes the post can lead round it: IK from that pose backward to the start point gives the start pose,
+and the route is followed forward from there, pulled toward the pose along it. (Two halves tracked apart
+from the pose would meet with a kink: the null space's pull reverses there, a joint-acceleration spike
+that no slowing removes.) Every clear pose at VIA_FRACTIONS of the route's length is screened by the
+arm sweep's proxy on about VIA_SCREEN_SAMPLES of the setpoints; the shallowest come first.
+"""
+from dataclasses import dataclass
+
+import numpy as np
+
+from cobotplan.arm.checks import clear_poses
+from cobotplan.arm.model import Arm
+from cobotplan.arm.sweep import ArmSweep
+from cobotplan.geometry.shapes import Shape
+
+VIA_FRACTIONS = (0.2, 0.35, 0.5, 0.65, 0.8)   # of the route's length
+VIA_SCREEN_SAMPLES = 100
+
+
+@dataclass(frozen=True)
+class ViaPose:
+    start: np.ndarray      # the pose at the start point that IK backward from `via` arrives in
+    via: np.ndarray        # the pose along the route, which the IK's null space pulls toward
+    fraction: float        # where along the route's length it was taken
+    depth_m: float         # the screen: how deep the links go into the margins, plus any reach shortfall
+
+
+def via_poses(arm: Arm, t: np.ndarray, xyz: np.ndarray, s: np.ndarray, shapes: tuple[Shape, ...]) \
+        -> tuple[ViaPose, ...]:
+    """The clear poses at VIA_FRACTIONS of the route (setpoints t, xyz at arc length s), with their start
+    poses and screened depths, the shallowest first."""
+    sweep = ArmSweep(arm, shapes)
+    found = []
+    for fraction in VIA_FRACTIONS:
+        via = setpoint_at(s, fraction)
+        for pose in clear_poses(arm, xyz[via], shapes):
+            start, depth = _screen(sweep, t, xyz, via, pose.joints)
+            found.append(ViaPose(start, pose.joints, fraction, depth))
+    return tuple(sorted(found, key=lambda v: v.depth_m))
+
+
+def setpoint_at(s: np.ndarray, fraction: float) -> int:
+    """The first setpoint at or past this fraction of the route's length."""
+    return min(int(np.searchsorted(s, fraction * s[-1])), len(s) - 1)
+
+
+def _screen(sweep: ArmSweep, t: np.ndarray, xyz: np.ndarray, via: int, q_via: np.ndarray) -> tuple[np.ndarray, float]:
+    n = len(t)
+    stride = max(n // VIA_SCREEN_SAMPLES, 1)
+    back = np.unique(np.r_[np.arange(via, -1, -stride), 0])[::-1]   # from via to the first setpoint
+    ahead = np.unique(np.r_[np.arange(0, n, stride), n - 1])
+    dt = float(t[min(stride, n - 1)] - t[0]) or 1e-3   # the same pull over time as at every setpoint
+    start = sweep.arm.track(xyz[back], q_via, dt, rest=q_via)[0][-1]
+    joints, residuals, _ = sweep.arm.track(xyz[ahead], start, dt, rest=q_via)
+    result = sweep.depth(joints, residuals)
+    return start, result.worst_m + result.reach_m

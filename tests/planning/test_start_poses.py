@@ -1,0 +1,75 @@
+"""A route a link blocks from its start pose, followed from another pose: at the start, or along the route."""
+import numpy as np
+import pytest
+
+from cobotplan.arm.checks import SAME_POSE_RAD, check_joints, other_start_poses, pose_jump, start_pose
+from cobotplan.baselines.fit import baseline_run
+from cobotplan.config.cell_schema import CellConfig
+from cobotplan.model.cell import build_cell
+from cobotplan.planning.arm_repair import link_blocked
+from cobotplan.planning.stages import Outcome, Verified, follow_move, verify_move
+from cobotplan.planning.start_poses import from_other_poses, through_poses_along
+
+# Found by `benchmarks/random_cells.py 4 211 --arm` (random3): the move sweeps across the front of the base
+# from right to left, and post o2 (0.28 m out, 0.56 m tall) stands between the base and the route.
+POSTS = {
+    "name": "posts", "limits": {"v_max": 1.0, "a_max": 2.0, "j_max": 10.0},
+    "robot": {"base": [0.0, 0.0, 0.0], "min_distance": 0.2, "max_reach": 1.1, "arm": {"urdf": "kinova_gen3"}},
+    "bounds": {"x": [-0.2, 0.95], "y": [-0.75, 0.75], "z": [0.05, 0.75]},
+    "obstacles": [
+        {"shape": "sphere", "name": "o0", "center": [0.311, 0.079, 0.314], "radius": 0.047, "margin": 0.02},
+        {"shape": "cylinder", "name": "o1", "center": [0.459, 0.147], "radius": 0.054, "z_min": 0.0, "z_max": 0.246,
+         "margin": 0.02},
+        {"shape": "cylinder", "name": "o2", "center": [0.28, 0.149], "radius": 0.063, "z_min": 0.0, "z_max": 0.562,
+         "margin": 0.02}],
+    "points": {"p1": [0.177, -0.488, 0.284], "p2": [0.386, 0.4, 0.331]},
+    "sequences": [{"name": "R", "moves": [{"start": "p1", "end": "p2"}], "safety_area": "coworker"}],
+    "safety_areas": [{"shape": "box", "name": "coworker", "min": [-0.2, 0.7, 0.0], "max": [1.0, 0.9, 1.0],
+                      "margin": 0.05}],
+}
+# the roadmap's route there (its one corner passes in front of the sphere)
+ROUTE = np.array([[0.177, -0.488, 0.284], [0.48903960050494349, 0.043746562426334235, 0.35467636657214896],
+                  [0.386, 0.4, 0.331]])
+
+
+@pytest.fixture(scope="module")
+def blocked_route():
+    cell = build_cell(CellConfig.model_validate(POSTS))
+    move = cell.moves[0]
+    run = baseline_run(Outcome.FALLBACK_ROADMAP.value, move, ROUTE, cell.bounds)
+    assert run.feasible, run.outcome   # the tool takes it
+    return cell, move, Verified(run.trajectory, ROUTE, run.verification)
+
+
+def _starts(move):
+    """start_pose's and every other start pose from_other_poses tries first."""
+    return (start_pose(move.arm, move.start, move.keepouts.shapes),) + \
+        other_start_poses(move.arm, move.start, move.keepouts.shapes)
+
+
+def _followed_and_checked(move, slowed):
+    traj, joints = slowed.found.trajectory, slowed.motion.joints
+    assert verify_move(move, traj).ok    # the tool's own limits and clearance still hold
+    assert check_joints(move.arm, traj.t, joints, traj.xyz, move.keepouts.shapes).ok
+    return joints
+
+
+def test_a_route_no_start_pose_leads_round_a_post_is_followed_through_a_pose_at_the_post(blocked_route):
+    cell, move, found = blocked_route
+    assert link_blocked(follow_move(move, found.trajectory).report)   # from the start point's own pose
+    slowed = through_poses_along(move, found, Outcome.FALLBACK_ROADMAP, cell.bounds)
+    assert slowed is not None
+    joints = _followed_and_checked(move, slowed)
+    # it starts in a pose of its own, none of the start poses
+    assert all(pose_jump(move.arm, s.joints, joints[0]).rad >= SAME_POSE_RAD for s in _starts(move))
+
+
+def test_from_other_poses_goes_along_the_route_where_no_start_pose_serves(blocked_route):
+    """No start pose leads the arm round the post, slowed or not: from_other_poses goes on to the poses
+    along the route, and its result starts in none of the start poses; with no poses to try (0), none."""
+    cell, move, found = blocked_route
+    slowed = from_other_poses(move, found, Outcome.FALLBACK_ROADMAP, cell.bounds)
+    assert slowed is not None
+    joints = _followed_and_checked(move, slowed)
+    assert all(pose_jump(move.arm, s.joints, joints[0]).rad >= SAME_POSE_RAD for s in _starts(move))
+    assert from_other_poses(move, found, Outcome.FALLBACK_ROADMAP, cell.bounds, poses=0) is None
