@@ -49,9 +49,7 @@ def from_other_poses(move: Move, found: Verified, outcome: Outcome, bounds: np.n
 
     best = None
     for pose in other_start_poses(move.arm, move.start, move.keepouts.shapes)[:poses]:
-        slowed = followed(move, found, outcome, bounds, pose.joints).slowed
-        if slowed is not None and (best is None or slowed.found.trajectory.duration < best.found.trajectory.duration):
-            best = slowed
+        best = _faster(best, followed(move, found, outcome, bounds, pose.joints).slowed)
     return best if best is not None or poses <= 0 else through_poses_along(move, found, outcome, bounds)
 
 
@@ -71,7 +69,11 @@ def through_poses_along(move: Move, found: Verified, outcome: Outcome, bounds: n
             clear.append((motion.report.min_link_clearance_m, pose, motion))
     best = None
     for _, pose, motion in sorted(clear, key=lambda c: -c[0])[:VIA_SLOWED]:
-        slowed = followed(move, found, outcome, bounds, pose.start, rest=pose.via, motion=motion).slowed
-        if slowed is not None and (best is None or slowed.found.trajectory.duration < best.found.trajectory.duration):
-            best = slowed
+        best = _faster(best, followed(move, found, outcome, bounds, pose.start, rest=pose.via, motion=motion).slowed)
+    return best
+
+
+def _faster(best: Slowed | None, other: Slowed | None) -> Slowed | None:
+    if other is not None and (best is None or other.found.trajectory.duration < best.found.trajectory.duration):
+        return other
     return best
