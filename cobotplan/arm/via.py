@@ -19,6 +19,9 @@ from cobotplan.geometry.shapes import Shape
 
 VIA_FRACTIONS = (0.2, 0.35, 0.5, 0.65, 0.8)   # of the route's length
 VIA_SCREEN_SAMPLES = 100
+# a pose the screen finds this deep is not followed: the proxy pads every margin by SWEEP_PAD_M and can
+# miss a contact by less than that, so at every setpoint its links are deeper than this less the pad
+SCREEN_BLOCKED_M = 0.01
 
 
 @dataclass(frozen=True)
@@ -32,7 +35,7 @@ class ViaPose:
 def via_poses(arm: Arm, t: np.ndarray, xyz: np.ndarray, s: np.ndarray, shapes: tuple[Shape, ...]) \
         -> tuple[ViaPose, ...]:
     """The clear poses at VIA_FRACTIONS of the route (setpoints t, xyz at arc length s), with their start
-    poses and screened depths, the shallowest first."""
+    poses and screened depths, the shallowest first; those deeper than SCREEN_BLOCKED_M left out."""
     sweep = ArmSweep(arm, shapes)
     found = []
     for fraction in VIA_FRACTIONS:
@@ -40,7 +43,7 @@ def via_poses(arm: Arm, t: np.ndarray, xyz: np.ndarray, s: np.ndarray, shapes: t
         for pose in clear_poses(arm, xyz[via], shapes):
             start, depth = _screen(sweep, t, xyz, via, pose.joints)
             found.append(ViaPose(start, pose.joints, fraction, depth))
-    return tuple(sorted(found, key=lambda v: v.depth_m))
+    return tuple(sorted((v for v in found if v.depth_m <= SCREEN_BLOCKED_M), key=lambda v: v.depth_m))
 
 
 def setpoint_at(s: np.ndarray, fraction: float) -> int:
@@ -48,13 +51,25 @@ def setpoint_at(s: np.ndarray, fraction: float) -> int:
     return min(int(np.searchsorted(s, fraction * s[-1])), len(s) - 1)
 
 
-def _screen(sweep: ArmSweep, t: np.ndarray, xyz: np.ndarray, via: int, q_via: np.ndarray) -> tuple[np.ndarray, float]:
-    n = len(t)
-    stride = max(n // VIA_SCREEN_SAMPLES, 1)
-    back = np.unique(np.r_[np.arange(via, -1, -stride), 0])[::-1]   # from via to the first setpoint
-    ahead = np.unique(np.r_[np.arange(0, n, stride), n - 1])
-    dt = float(t[min(stride, n - 1)] - t[0]) or 1e-3   # the same pull over time as at every setpoint
-    start = sweep.arm.track(xyz[back], q_via, dt, rest=q_via)[0][-1]
-    joints, residuals, _ = sweep.arm.track(xyz[ahead], start, dt, rest=q_via)
+def screened_depth(sweep: ArmSweep, t: np.ndarray, xyz: np.ndarray, start: np.ndarray, rest: np.ndarray) -> float:
+    """How deep the links go into the margins [m] (plus any reach shortfall) as the route is tracked from
+    start, pulled toward rest, on about VIA_SCREEN_SAMPLES of its setpoints: the arm sweep's proxy, padded,
+    so a pose it finds deeper than SCREEN_BLOCKED_M is blocked at every setpoint too."""
+    stride, dt = _stride(t)
+    ahead = np.unique(np.r_[np.arange(0, len(t), stride), len(t) - 1])
+    joints, residuals, _ = sweep.arm.track(xyz[ahead], start, dt, rest=rest)
     result = sweep.depth(joints, residuals)
-    return start, result.worst_m + result.reach_m
+    return result.worst_m + result.reach_m
+
+
+def _stride(t: np.ndarray) -> tuple[int, float]:
+    """Every how many setpoints the screen takes one, and the time between (the same pull over time)."""
+    stride = max(len(t) // VIA_SCREEN_SAMPLES, 1)
+    return stride, float(t[min(stride, len(t) - 1)] - t[0]) or 1e-3
+
+
+def _screen(sweep: ArmSweep, t: np.ndarray, xyz: np.ndarray, via: int, q_via: np.ndarray) -> tuple[np.ndarray, float]:
+    stride, dt = _stride(t)
+    back = np.unique(np.r_[np.arange(via, -1, -stride), 0])[::-1]   # from via to the first setpoint
+    start = sweep.arm.track(xyz[back], q_via, dt, rest=q_via)[0][-1]
+    return start, screened_depth(sweep, t, xyz, start, q_via)

@@ -44,11 +44,17 @@ def followed(move: Move, found: Verified, outcome: Outcome, bounds: np.ndarray, 
 def from_other_poses(move: Move, found: Verified, outcome: Outcome, bounds: np.ndarray,
                      poses: int = OTHER_START_POSES) -> Slowed | None:
     """The fastest of found as the arm follows it from each of `poses` other start poses (slowed where need
-    be); None where it follows it from none."""
+    be; those the arm sweep's screen finds blocked are not followed), else through a pose along it; None
+    where it follows it from none."""
     from cobotplan.arm.checks import other_start_poses
+    from cobotplan.arm.sweep import ArmSweep
+    from cobotplan.arm.via import SCREEN_BLOCKED_M, screened_depth
 
-    best = None
+    traj, best = found.trajectory, None
+    sweep = ArmSweep(move.arm, move.keepouts.shapes)
     for pose in other_start_poses(move.arm, move.start, move.keepouts.shapes)[:poses]:
+        if screened_depth(sweep, traj.t, traj.xyz, pose.joints, pose.joints) > SCREEN_BLOCKED_M:
+            continue   # a link is deep in a margin on the way: slowing will not clear it
         best = _faster(best, followed(move, found, outcome, bounds, pose.joints).slowed)
     return best if best is not None or poses <= 0 else through_poses_along(move, found, outcome, bounds)
 

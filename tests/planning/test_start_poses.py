@@ -73,3 +73,19 @@ def test_from_other_poses_goes_along_the_route_where_no_start_pose_serves(blocke
     joints = _followed_and_checked(move, slowed)
     assert all(pose_jump(move.arm, s.joints, joints[0]).rad >= SAME_POSE_RAD for s in _starts(move))
     assert from_other_poses(move, found, Outcome.FALLBACK_ROADMAP, cell.bounds, poses=0) is None
+
+
+def test_a_pose_the_screen_finds_blocked_is_blocked_at_every_setpoint(blocked_route):
+    """The screen skips a start pose whose links it finds deeper than SCREEN_BLOCKED_M in a margin: followed
+    at every setpoint, such a pose must be blocked too (else the skip would lose a route)."""
+    from cobotplan.arm.sweep import SWEEP_PAD_M, ArmSweep
+    from cobotplan.arm.via import SCREEN_BLOCKED_M, screened_depth
+
+    _, move, found = blocked_route
+    traj, sweep = found.trajectory, ArmSweep(move.arm, move.keepouts.shapes)
+    skipped = [p for p in _starts(move)
+               if screened_depth(sweep, traj.t, traj.xyz, p.joints, p.joints) > SCREEN_BLOCKED_M]
+    assert skipped   # the post blocks some start poses deeply
+    for pose in skipped:
+        motion = follow_move(move, traj, q_start=pose.joints, rest=pose.joints)
+        assert link_blocked(motion.report) and motion.report.min_link_clearance_m < -(SCREEN_BLOCKED_M - SWEEP_PAD_M)
