@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 import yaml
 
-from arm.common import ARM_MINI, elbow_lamp, gen3, over_wrist_lamp, pinocchio_tool_pose
+from arm.common import ARM_MINI, POSTS, POSTS_ROUTE, elbow_lamp, gen3, over_wrist_lamp, pinocchio_tool_pose
 from hardening.common import invoke, refused
 from cobotplan.output.files import read_table
 
@@ -205,6 +205,29 @@ def test_profile_with_an_arm_starts_in_another_pose_where_the_elbow_meets_a_lamp
     q = np.column_stack([joints[n] for n in arm.joint_names])
     xyz = np.column_stack([traj["x"], traj["y"], traj["z"]])
     assert check_joints(arm, traj["t"], q, xyz, loaded.obstacles + loaded.safety_areas).ok   # the file, re-checked
+
+
+def test_profile_with_an_arm_passes_a_post_through_a_pose_along_the_path(tmp_path):
+    """At profile's default (slow) limits no slowing is needed, but from no start pose does the upper arm
+    get past the post: the joints written start in a pose IK backward from one along the path arrives in."""
+    from cobotplan.arm.checks import SAME_POSE_RAD, check_joints, other_start_poses, pose_jump, start_pose
+    from cobotplan.model.cell import load_cell
+
+    cell_file, path, out = tmp_path / "posts.yaml", tmp_path / "route.csv", tmp_path / "prof.csv"
+    cell_file.write_text(yaml.safe_dump(POSTS))
+    path.write_text("x,y,z\n" + "\n".join(",".join(map(repr, map(float, p))) for p in POSTS_ROUTE) + "\n")
+    res = invoke("profile", path, "--through", "--arm", cell_file, "-o", out)
+    assert res.exit_code == 0, res.output
+    arm, loaded = gen3(), load_cell(cell_file)
+    shapes = loaded.obstacles + loaded.safety_areas
+    joints = read_table(tmp_path / "prof.joints.csv", ("t",) + arm.joint_names)
+    q = np.column_stack([joints[n] for n in arm.joint_names])
+    start = POSTS_ROUTE[0]
+    starts = (start_pose(arm, start, shapes),) + other_start_poses(arm, start, shapes)
+    assert all(pose_jump(arm, s.joints, q[0]).rad >= SAME_POSE_RAD for s in starts)
+    traj = read_table(out, ("t", "x", "y", "z"))
+    xyz = np.column_stack([traj["x"], traj["y"], traj["z"]])
+    assert check_joints(arm, traj["t"], q, xyz, shapes).ok   # the file, re-checked
 
 
 def test_a_move_no_joint_feasible_path_can_do_exits_1_naming_setpoint_joint_and_limit(tmp_path):

@@ -9,36 +9,15 @@ from cobotplan.model.cell import build_cell
 from cobotplan.planning.arm_repair import link_blocked
 from cobotplan.planning.stages import Outcome, Verified, follow_move, verify_move
 from cobotplan.planning.start_poses import from_other_poses, through_poses_along
-
-# Found by `benchmarks/random_cells.py 4 211 --arm` (random3): the move sweeps across the front of the base
-# from right to left, and post o2 (0.28 m out, 0.56 m tall) stands between the base and the route.
-POSTS = {
-    "name": "posts", "limits": {"v_max": 1.0, "a_max": 2.0, "j_max": 10.0},
-    "robot": {"base": [0.0, 0.0, 0.0], "min_distance": 0.2, "max_reach": 1.1, "arm": {"urdf": "kinova_gen3"}},
-    "bounds": {"x": [-0.2, 0.95], "y": [-0.75, 0.75], "z": [0.05, 0.75]},
-    "obstacles": [
-        {"shape": "sphere", "name": "o0", "center": [0.311, 0.079, 0.314], "radius": 0.047, "margin": 0.02},
-        {"shape": "cylinder", "name": "o1", "center": [0.459, 0.147], "radius": 0.054, "z_min": 0.0, "z_max": 0.246,
-         "margin": 0.02},
-        {"shape": "cylinder", "name": "o2", "center": [0.28, 0.149], "radius": 0.063, "z_min": 0.0, "z_max": 0.562,
-         "margin": 0.02}],
-    "points": {"p1": [0.177, -0.488, 0.284], "p2": [0.386, 0.4, 0.331]},
-    "sequences": [{"name": "R", "moves": [{"start": "p1", "end": "p2"}], "safety_area": "coworker"}],
-    "safety_areas": [{"shape": "box", "name": "coworker", "min": [-0.2, 0.7, 0.0], "max": [1.0, 0.9, 1.0],
-                      "margin": 0.05}],
-}
-# the roadmap's route there (its one corner passes in front of the sphere)
-ROUTE = np.array([[0.177, -0.488, 0.284], [0.48903960050494349, 0.043746562426334235, 0.35467636657214896],
-                  [0.386, 0.4, 0.331]])
-
+from tests.arm.common import POSTS, POSTS_ROUTE
 
 @pytest.fixture(scope="module")
 def blocked_route():
     cell = build_cell(CellConfig.model_validate(POSTS))
     move = cell.moves[0]
-    run = baseline_run(Outcome.FALLBACK_ROADMAP.value, move, ROUTE, cell.bounds)
+    run = baseline_run(Outcome.FALLBACK_ROADMAP.value, move, POSTS_ROUTE, cell.bounds)
     assert run.feasible, run.outcome   # the tool takes it
-    return cell, move, Verified(run.trajectory, ROUTE, run.verification)
+    return cell, move, Verified(run.trajectory, POSTS_ROUTE, run.verification)
 
 
 def _starts(move):
