@@ -46,6 +46,20 @@ def via_poses(arm: Arm, t: np.ndarray, xyz: np.ndarray, s: np.ndarray, shapes: t
     return tuple(sorted((v for v in found if v.depth_m <= SCREEN_BLOCKED_M), key=lambda v: v.depth_m))
 
 
+def pose_gap(arm: Arm, xyz: np.ndarray, s: np.ndarray, shapes: tuple[Shape, ...]) -> str | None:
+    """Where along the route no pose of the arm tried keeps its links clear (the first of VIA_FRACTIONS
+    with none): the tool cannot pass there whatever the start pose or the timing; None: each has one."""
+    from cobotplan.arm.checks import START_POSE_TRIES
+
+    for fraction in VIA_FRACTIONS:
+        point = xyz[setpoint_at(s, fraction)]
+        if not clear_poses(arm, point, shapes):
+            x, y, z = point
+            return (f"at {100 * fraction:.0f} % of the route, ({x:.3f}, {y:.3f}, {z:.3f}) m, no pose of the arm "
+                    f"(IK from home and {START_POSE_TRIES} scattered starts) keeps its links clear")
+    return None
+
+
 def setpoint_at(s: np.ndarray, fraction: float) -> int:
     """The first setpoint at or past this fraction of the route's length."""
     return min(int(np.searchsorted(s, fraction * s[-1])), len(s) - 1)

@@ -26,7 +26,7 @@ from cobotplan.planning.plan import MovePlan
 from cobotplan.planning.arm_repair import link_blocked
 from cobotplan.planning.retime import try_slowing, why_not_followed
 from cobotplan.planning.stages import Candidate, Outcome, Verified, follow_move
-from cobotplan.planning.start_poses import from_other_poses
+from cobotplan.planning.start_poses import from_other_poses, no_other_pose
 
 SAME_POINT_M = 1e-9   # a move continues the previous one where it starts within this of its end
 
@@ -72,7 +72,7 @@ def follow_routes(moves: tuple[Move, ...], routes: dict[str, Candidate], bounds:
             slowed, failure = slowing.slowed, why_not_followed(motion, slowing)
             if slowed is None and (link_blocked(motion.report) or link_blocked(slowing.last.report)):
                 slowed = from_other_poses(move, found, route.outcome, bounds)
-                failure += "; nor from another start pose"
+                failure += no_other_pose(move, found)
             if slowed is not None:
                 found, motion, stretch, failure = slowed.found, slowed.motion, slowed.stretch, None
         ok = motion.report.ok

@@ -32,7 +32,7 @@ from cobotplan.planning.stages import (
 )
 from cobotplan.planning.retime import try_slowing, why_not_followed
 from cobotplan.planning.roadmap import Route, distinct_routes
-from cobotplan.planning.start_poses import OTHER_START_POSES, from_other_poses
+from cobotplan.planning.start_poses import OTHER_START_POSES, from_other_poses, no_other_pose
 from cobotplan.profile.setpoints import Trajectory
 from cobotplan.verification.checks import VerifyReport
 
@@ -184,7 +184,7 @@ def plan_move(move: Move, bounds: np.ndarray, settings: PlanSettings, seed: np.r
         if other is not None and (arm.best is None or other.best.trajectory.duration < arm.best.trajectory.duration):
             arm = other
         elif arm.best is None and arm.failure is not None:
-            arm = replace(arm, failure=f"{arm.failure}; nor from another start pose")
+            arm = replace(arm, failure=arm.failure + no_other_pose(move, arm.blocked[0]))
     if arm.best is None and arm.failure is not None and blocked_at_start is not None:
         arm = replace(arm, failure=f"{arm.failure}; {blocked_at_start}")
     best, outcome, level = arm.best, arm.outcome, arm.level

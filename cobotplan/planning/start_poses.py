@@ -83,3 +83,12 @@ def _faster(best: Slowed | None, other: Slowed | None) -> Slowed | None:
     if other is not None and (best is None or other.found.trajectory.duration < best.found.trajectory.duration):
         return other
     return best
+
+
+def no_other_pose(move: Move, found: Verified) -> str:
+    """What a failure adds once no other pose served found: that, and where along it no pose is clear."""
+    from cobotplan.arm.via import pose_gap
+
+    traj = found.trajectory
+    gap = pose_gap(move.arm, traj.xyz, traj.s, move.keepouts.shapes)
+    return "; nor from another start pose" + (f"; {gap}" if gap else "")
