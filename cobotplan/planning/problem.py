@@ -83,7 +83,7 @@ class MoveProblem:
 
     def straight_time_of_length(self, length_m: float, stretch: float = 1.0) -> float:
         """The time [s] of a straight move of this length under the move's limits, slowed by a time
-        stretch (retime.stretched; 1: as they are)."""
+        stretch (Limits.stretched; 1: as they are)."""
         limits = self.limits_array if stretch == 1.0 else self.move.limits.stretched(stretch).as_array()
         ctrl = np.linspace([0.0, 0.0, 0.0], [length_m, 0.0, 0.0], self.n_ctrl)
         return float(self.grid.time(np.ascontiguousarray(ctrl), limits).duration)
