@@ -135,11 +135,9 @@ def _followed(move: Move, plan: MovePlan, bounds: np.ndarray, q_start: np.ndarra
     if slowing.slowed is None:
         return None
     slowed = slowing.slowed
-    # a straight move as long, slowed alike, for the bend cost (a stretch scales its time, up to the period)
-    unbent = plan.straight_of_path_s * slowed.stretch / plan.arm_stretch
     return _joined(move, replace(plan, trajectory=slowed.found.trajectory, verification=slowed.found.report,
                                  joints=slowed.motion.joints, arm_report=slowed.motion.report,
-                                 arm_stretch=slowed.stretch, straight_of_path_s=unbent), q_start, q_end)
+                                 arm_stretch=slowed.stretch), q_start, q_end)
 
 
 def _joined(move: Move, plan: MovePlan, q_start: np.ndarray | None, q_end: np.ndarray | None) -> MovePlan | None:

@@ -115,12 +115,18 @@ class MovePlan:
     lower_bound_s: float = float("nan")     # the straight line's time: no path is faster
     route_estimate_s: float = float("nan")  # the shortest known collision-free route, timed as a straight move
     route_length_m: float = float("nan")
-    straight_of_path_s: float = float("nan")  # a straight move as long as the reported path: its time without bends
+    unslowed_straight_of_path_s: float = float("nan")  # a straight move as long as the reported path, own limits
     joints: np.ndarray | None = None        # the arm's joints at every setpoint of trajectory (None: no arm)
     arm_report: "ArmReport | None" = None
     manual_joints: np.ndarray | None = None
     manual_arm_report: "ArmReport | None" = None
     arm_stretch: float = 1.0                # the time stretch that let the arm follow (1: none; see retime)
+
+    @property
+    def straight_of_path_s(self) -> float:
+        """A straight move as long as the reported path, slowed alike: its time without bends (a time
+        stretch by k makes a straight move k times as long, up to the period)."""
+        return self.unslowed_straight_of_path_s * self.arm_stretch
 
     @property
     def time_s(self) -> float:
@@ -188,9 +194,7 @@ def plan_move(move: Move, bounds: np.ndarray, settings: PlanSettings, seed: np.r
     if arm.best is None and arm.failure is not None and blocked_at_start is not None:
         arm = replace(arm, failure=f"{arm.failure}; {blocked_at_start}")
     best, outcome, level = arm.best, arm.outcome, arm.level
-    # the bends' cost under the limits the path was timed at: slowing for the arm is no bend
-    unbent = (searched.problem.straight_time_of_length(float(best.trajectory.s[-1]), arm.stretch) if best
-              else float("nan"))
+    unbent = searched.problem.straight_time_of_length(float(best.trajectory.s[-1])) if best else float("nan")
     manual_arm = follow_move(move, manual) if move.arm is not None else None
     return MovePlan(move=move.name, feasible=best is not None, outcome=outcome, failure=arm.failure,
                     joints=arm.joints, arm_report=arm.report, arm_stretch=arm.stretch,
@@ -202,7 +206,7 @@ def plan_move(move: Move, bounds: np.ndarray, settings: PlanSettings, seed: np.r
                     wall_s=time.perf_counter() - start_time, seed=seed_words(seed), manual=manual,
                     manual_verification=manual_report, history=searched.history, n_control_points=level,
                     lower_bound_s=lower_bound, route_estimate_s=estimate, route_length_m=route_length,
-                    straight_of_path_s=unbent)
+                    unslowed_straight_of_path_s=unbent)
 
 
 @dataclass(frozen=True)

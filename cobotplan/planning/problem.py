@@ -81,12 +81,10 @@ class MoveProblem:
         """The straight line's time [s], obstacles ignored: a lower bound on T(x) for every x."""
         return float(self.grid.time(self.control_points(self.straight_seed()), self.limits_array).duration)
 
-    def straight_time_of_length(self, length_m: float, stretch: float = 1.0) -> float:
-        """The time [s] of a straight move of this length under the move's limits, slowed by a time
-        stretch (Limits.stretched; 1: as they are)."""
-        limits = self.limits_array if stretch == 1.0 else self.move.limits.stretched(stretch).as_array()
+    def straight_time_of_length(self, length_m: float) -> float:
+        """The time [s] of a straight move of this length under the move's limits."""
         ctrl = np.linspace([0.0, 0.0, 0.0], [length_m, 0.0, 0.0], self.n_ctrl)
-        return float(self.grid.time(np.ascontiguousarray(ctrl), limits).duration)
+        return float(self.grid.time(np.ascontiguousarray(ctrl), self.limits_array).duration)
 
     def route_seed(self, route: np.ndarray) -> np.ndarray:
         """Least-squares fit of the control points to a polyline route (ends fixed)."""
