@@ -56,13 +56,30 @@ def resolution(settings: RRTSettings, margins: np.ndarray) -> float:
     return float(max(min(positive.min() if positive.size else 0.01, 0.01) / 4.0, 1e-4))
 
 
+def state_validity(query: RRTQuery):
+    """OMPL's state validity test: inside the bounds and every margin clear (the optimiser's check)."""
+    from cobotplan.geometry._sdf import violation
+
+    point = np.empty((1, 3))
+    (x_lo, x_hi), (y_lo, y_hi), (z_lo, z_hi) = np.asarray(query.bounds, dtype=float).tolist()
+    kinds, params, margins = query.kinds, query.params, query.margins
+
+    def valid(state) -> bool:
+        # OMPL calls this some 40 times an iteration: plain float tests, no numpy reductions
+        x, y, z = state[0], state[1], state[2]
+        if not (x_lo <= x <= x_hi and y_lo <= y <= y_hi and z_lo <= z <= z_hi):
+            return False
+        point[0, 0], point[0, 1], point[0, 2] = x, y, z
+        return violation(point, kinds, params, margins) == 0.0
+
+    return valid
+
+
 def plan(query: RRTQuery) -> RRTResult:
     """One RRT* query. Call it in a fresh process (see plan_all) for reproducible results."""
     from ompl import base as ob
     from ompl import geometric as og
     from ompl import util as ou
-
-    from cobotplan.geometry._sdf import violation
 
     t0 = time.perf_counter()
     ou.setLogLevel(ou.LogLevel.LOG_NONE)
@@ -74,16 +91,7 @@ def plan(query: RRTQuery) -> RRTResult:
         bounds.setHigh(k, float(query.bounds[k, 1]))
     space.setBounds(bounds)
     si = ob.SpaceInformation(space)
-    point = np.empty((1, 3))
-    lo, hi = query.bounds[:, 0], query.bounds[:, 1]
-
-    def valid(state) -> bool:
-        point[0, 0], point[0, 1], point[0, 2] = state[0], state[1], state[2]
-        if np.any(point[0] < lo) or np.any(point[0] > hi):
-            return False
-        return violation(point, query.kinds, query.params, query.margins) == 0.0
-
-    si.setStateValidityChecker(valid)
+    si.setStateValidityChecker(state_validity(query))
     si.setStateValidityCheckingResolution(resolution(query.settings, query.margins) / space.getMaximumExtent())
     si.setup()
     start, goal = space.allocState(), space.allocState()
