@@ -11,7 +11,7 @@ from typing import Callable
 import numpy as np
 
 from cobotplan.optimize._abc_kernels import greedy_select
-from cobotplan.optimize.problem import Problem
+from cobotplan.optimize.problem import Audit, Problem
 from cobotplan.optimize.result import OptimizeResult, Status, deb_best_index, deb_better
 from cobotplan.optimize.termination import Termination
 
@@ -30,7 +30,7 @@ def _fitness(f: np.ndarray) -> np.ndarray:
 
 def abc_minimize(problem: Problem, settings: ABCSettings, termination: Termination, rng: np.random.Generator,
                  initial: tuple[np.ndarray, ...] = (), progress: Callable[[int, float, bool], None] | None = None,
-                 progress_every: int = 200) -> OptimizeResult:
+                 progress_every: int = 200, audit: Audit | None = None) -> OptimizeResult:
     fn, dim = settings.food_sources, problem.dim
     limit = settings.limit or fn * dim
     spp = settings.scout_period or fn * dim
@@ -63,6 +63,7 @@ def abc_minimize(problem: Problem, settings: ABCSettings, termination: Terminati
 
     nit = 0
     last_improved, reference = 0, bfv[0] if bfv[1] == 0 else np.inf  # for the stall rule
+    passed, failed_at = None, None  # the last best that passed the audit (x, f, v, nit); where one failed
     while not termination.done(nit, bfv[0], bfv[1] == 0, last_improved):
         nit += 1
         select(rows, neighbours(rows))                          # employed bees
@@ -85,8 +86,19 @@ def abc_minimize(problem: Problem, settings: ABCSettings, termination: Terminati
             history.append((nfev, bfv[0] if bfv[1] == 0 else np.inf))
             if progress:
                 progress(nit, float(bfv[0]), bool(bfv[1] == 0))
+        if audit is not None and nit % audit.every == 0 and bfv[1] == 0 and \
+                (passed is None or bfv[0] < passed[1]):
+            if audit.passes(bx):
+                passed = (bx.copy(), float(bfv[0]), float(bfv[1]), nit)
+            elif passed is not None:
+                failed_at = nit
+                bx[:], bfv[:] = passed[0], passed[1:3]
+                break
     bf, bv = float(bfv[0]), float(bfv[1])
-    if termination.reached_target(bf, bv == 0):
+    if failed_at is not None:
+        status, message = Status.AUDIT_FAILED, (f"the best failed the audit at cycle {failed_at}: kept the last "
+                                                f"that passed, from cycle {passed[3]}")
+    elif termination.reached_target(bf, bv == 0):
         status, message = Status.LOWER_BOUND, f"reached the lower bound after {nit} cycles"
     elif termination.stalled(nit, last_improved, bv == 0) and nit < termination.max_iterations:
         status, message = Status.STALLED, f"no improvement over {nit - last_improved} cycles (stopped at {nit})"

@@ -1,6 +1,6 @@
 """What an optimiser sees of a problem: bounds and a batch evaluation (objective and violation)."""
 from dataclasses import dataclass
-from typing import Protocol
+from typing import Callable, Protocol
 
 import numpy as np
 
@@ -19,3 +19,14 @@ class Problem(Protocol):
     upper: np.ndarray
 
     def evaluate(self, X: np.ndarray) -> Evaluation: ...
+
+
+@dataclass(frozen=True)
+class Audit:
+    """A finer check of a point than the batch evaluation makes (for a move: its clearance between the
+    check points). A search runs it on its best every `every` cycles; where the best fails it, the
+    search stops and returns the last best that passed: past that point it exploits the evaluation's
+    blind spots rather than improving."""
+
+    passes: Callable[[np.ndarray], bool]
+    every: int = 250

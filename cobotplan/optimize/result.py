@@ -13,6 +13,7 @@ class Status(Enum):
     FEASIBLE = "feasible"
     LOWER_BOUND = "feasible, at the proven lower bound"
     STALLED = "feasible, no longer improving"
+    AUDIT_FAILED = "feasible, stopped where the best failed the audit"
     INFEASIBLE = "infeasible"
 
 

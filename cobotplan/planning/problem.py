@@ -2,12 +2,16 @@
 import numpy as np
 
 from cobotplan.model.cell import Move
-from cobotplan.optimize.problem import Evaluation
-from cobotplan.path._kernels import clamped_uniform_knots, grid_basis
+from cobotplan.optimize.problem import Audit, Evaluation
+from cobotplan.path._kernels import clamped_uniform_knots, eval_grid, grid_basis
 from cobotplan.path.bspline import BSpline
 from cobotplan.planning._objective import evaluate_batch
 from cobotplan.profile.profiler import PathGrid
 from cobotplan.profile.types import ProfilerSettings
+
+AUDIT_CHECK_FACTOR = 8   # the audit samples the path this many times as densely as the check points
+AUDIT_DEPTH_M = 0.005    # a path deeper than this in a margin between check points slips through a shape:
+                         # a local repair (steps of a few mm) cannot pull it out, so the search is stopped
 
 
 class MoveProblem:
@@ -29,6 +33,7 @@ class MoveProblem:
         self.limits_array = move.limits.as_array()
         self.conservative = conservative  # inflate margins by half the largest check-point gap
         self.margin_pad_m = margin_pad_m  # added to every margin [m]
+        self._audit_basis = grid_basis(knots, order, n_ctrl, np.linspace(0.0, 1.0, AUDIT_CHECK_FACTOR * check_points), 0)
 
     def densified(self, check_points: int) -> "MoveProblem":
         """The same problem with more check points and the conservative (Lipschitz) clearance test."""
@@ -72,6 +77,18 @@ class MoveProblem:
                               margins, self.conservative, *self.grid.kernel_args, self.limits_array,
                               self.grid.settings.kernel_tuple)
         return Evaluation(e.times, e.violations)
+
+    def depth_between_checks(self, x: np.ndarray) -> float:
+        """How deep the path of x goes into a margin at AUDIT_CHECK_FACTOR times the check points [m] (0: clear)."""
+        spans, basis = self._audit_basis
+        pts = np.empty((spans.shape[0], 1, 3))
+        eval_grid(np.ascontiguousarray(self.control_points(x)), spans, basis, pts)
+        clearance = self.move.keepouts.clearance(pts[:, 0, :]) - self.margin_pad_m
+        return max(0.0, -float(clearance.min())) if clearance.size else 0.0
+
+    def audit(self) -> Audit:
+        """The search's check on its best: no deeper than AUDIT_DEPTH_M in a margin between the check points."""
+        return Audit(lambda x: self.depth_between_checks(x) <= AUDIT_DEPTH_M)
 
     # -- seeds ---------------------------------------------------------------
     def straight_seed(self) -> np.ndarray:

@@ -95,8 +95,9 @@ def search(problem: MoveProblem, settings: SearchSettings, termination: Terminat
     """ABC `restarts` times (the Deb-best kept), then Nelder-Mead unless the lower bound was reached.
     The runs not kept still count in nfev and nit: they were spent."""
     best, spent_nfev, spent_nit = None, 0, 0
+    audit = problem.audit()
     for _ in range(settings.restarts):
-        res = abc_minimize(problem, settings.abc, termination, rng, seeds, progress)
+        res = abc_minimize(problem, settings.abc, termination, rng, seeds, progress, audit=audit)
         spent_nfev, spent_nit = spent_nfev + res.nfev, spent_nit + res.nit
         if best is None or deb_better(res.fun, res.violation, best.fun, best.violation):
             best = res
@@ -104,6 +105,8 @@ def search(problem: MoveProblem, settings: SearchSettings, termination: Terminat
             break  # nothing can beat it: no restart, no refinement
     refinement = None if best.status is Status.LOWER_BOUND else refine(problem, best.x,
                                                                         settings.nelder_mead_evaluations)
+    if refinement is not None and refinement.fun < best.fun and not audit.passes(refinement.x):
+        refinement = None  # Nelder-Mead slipped through a shape between the check points: not an improvement
     return StageResult(stage=stage, problem=problem, search=best, refinement=refinement,
                        prior_nfev=(prior.nfev if prior else 0) + spent_nfev - best.nfev,
                        prior_nit=(prior.nit if prior else 0) + spent_nit - best.nit)

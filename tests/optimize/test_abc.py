@@ -4,6 +4,7 @@ import pytest
 
 from cobotplan.optimize.abc import ABCSettings, abc_minimize
 from cobotplan.optimize.neldermead import refine
+from cobotplan.optimize.problem import Audit
 from cobotplan.optimize.result import Status, deb_better
 from cobotplan.optimize.termination import Termination
 from support import Ev, Toy
@@ -68,3 +69,25 @@ def test_stops_at_a_proven_lower_bound():
 ])
 def test_deb_rules(a, b, expected):
     assert deb_better(*a, *b) is expected
+
+
+def test_an_audit_that_fails_stops_the_search_with_the_last_best_that_passed():
+    # the audit rejects points within 0.01 of the optimum: the evaluation's "blind spot"
+    audit = Audit(lambda x: Toy().evaluate(x).times[0] >= 0.09, every=5)
+    res = abc_minimize(Toy(), ABCSettings(food_sources=10), Termination(400), np.random.default_rng(3), audit=audit)
+    assert res.status is Status.AUDIT_FAILED and res.nit < 400 and res.feasible
+    assert audit.passes(res.x) and res.fun == Toy().evaluate(res.x).times[0]
+    assert "kept the last that passed" in res.message
+
+
+def test_an_audit_that_always_passes_changes_nothing():
+    plain = abc_minimize(Toy(), ABCSettings(food_sources=8), Termination(200), np.random.default_rng(5))
+    audited = abc_minimize(Toy(), ABCSettings(food_sources=8), Termination(200), np.random.default_rng(5),
+                           audit=Audit(lambda x: True, every=7))
+    assert np.array_equal(plain.x, audited.x) and plain.nit == audited.nit and audited.status is plain.status
+
+
+def test_a_search_whose_best_never_passed_the_audit_runs_on():
+    res = abc_minimize(Toy(), ABCSettings(food_sources=8), Termination(100), np.random.default_rng(5),
+                       audit=Audit(lambda x: False, every=5))
+    assert res.nit == 100 and res.status is Status.FEASIBLE  # nothing that passed to return: no stop

@@ -85,3 +85,39 @@ def test_a_padded_problem_is_the_reference_with_every_margin_grown(name, rng):
             pts = padded.path(x).evaluate(u)
             want = sum(np.maximum(m + pad - _sdf(k, p, pts), 0).sum() for k, p, m in zip(ko.kinds, ko.params, ko.margins))
             assert v == pytest.approx(want, rel=1e-9, abs=1e-12)
+
+
+THIN_WALL_CELL = """
+name: thin_wall
+limits: {v_max: 0.2, a_max: 0.2, j_max: 0.5}
+robot: {base: [0.0, 0.0, 0.0], min_distance: 0.2, max_reach: 1.1}
+bounds: {x: [-0.2, 0.95], y: [-0.7, 0.7], z: [0.05, 0.6]}
+obstacles:
+- {shape: box, name: sheet, min: [0.3, -0.005, 0.0], max: [0.7, 0.005, 0.7], margin: 0.01}
+points:
+  pick: [0.5, -0.25, 0.30]
+  place: [0.5, 0.25, 0.30]
+sequences:
+- name: T
+  moves:
+  - {start: pick, end: place, waypoints: [[0.8, -0.1, 0.3], [0.8, 0.1, 0.3]]}
+"""
+
+
+def test_the_audit_sees_a_path_slip_through_a_sheet_between_the_check_points(tmp_path):
+    from cobotplan.model.cell import load_cell
+    from cobotplan.planning.problem import AUDIT_CHECK_FACTOR, AUDIT_DEPTH_M
+
+    cell_file = tmp_path / "thin_wall.yaml"
+    cell_file.write_text(THIN_WALL_CELL)
+    cell = load_cell(cell_file)
+    move = cell.moves[0]
+    problem = MoveProblem(move, 8, 4, cell.bounds, 10)  # check points 5.6 cm apart: the sheet's 3 cm fall between
+    through, around = problem.straight_seed(), problem.route_seed(move.route)
+    assert problem.evaluate(through).violations[0] == 0.0  # the batch evaluation cannot see the sheet
+    dense = problem.path(through).evaluate(np.linspace(0, 1, 2001))
+    audited = problem.path(through).evaluate(np.linspace(0, 1, AUDIT_CHECK_FACTOR * 10))
+    half_gap = 0.5 * np.linalg.norm(np.diff(audited, axis=0), axis=1).max()  # distances are 1-Lipschitz
+    assert problem.depth_between_checks(through) == pytest.approx(-move.keepouts.clearance(dense).min(), abs=half_gap)
+    assert problem.depth_between_checks(through) > AUDIT_DEPTH_M and not problem.audit().passes(through)
+    assert problem.depth_between_checks(around) == 0.0 and problem.audit().passes(around)
