@@ -64,6 +64,8 @@ def abc_minimize(problem: Problem, settings: ABCSettings, termination: Terminati
     nit = 0
     last_improved, reference = 0, bfv[0] if bfv[1] == 0 else np.inf  # for the stall rule
     passed, failed_at = None, None  # the last best that passed the audit (x, f, v, nit); where one failed
+    if audit is not None and bfv[1] == 0 and audit.passes(bx):
+        passed = (bx.copy(), float(bfv[0]), float(bfv[1]), 0)
     while not termination.done(nit, bfv[0], bfv[1] == 0, last_improved):
         nit += 1
         select(rows, neighbours(rows))                          # employed bees

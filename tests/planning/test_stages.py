@@ -155,3 +155,20 @@ def test_a_search_counts_the_evaluations_and_cycles_of_every_restart(restarts):
     result = search(problem, settings, Termination(30), np.random.default_rng(4), [problem.straight_seed()])
     assert result.nfev == problem.rows  # the runs not kept were spent too
     assert result.nit == 30 * restarts
+
+
+def test_a_colony_that_slips_through_a_plate_between_check_points_is_stopped_with_a_best_that_passes():
+    from cobotplan.optimize.result import Status
+    from cobotplan.optimize.termination import Termination
+    from cobotplan.planning.stages import SearchSettings, search
+
+    cell = _cell([{**PLATE, "margin": 0.02}], waypoints=[[0.44, 0.3, 0.5]], check_points=8)
+    move = cell.moves[0]
+    problem = MoveProblem(move, 8, 4, cell.bounds, 8)
+    over = problem.route_seed(move.route)
+    assert problem.audit().passes(over) and problem.evaluate(over).violations[0] == 0.0
+    settings = SearchSettings(restarts=1, abc=ABCSettings(food_sources=8), nelder_mead_evaluations=300)
+    result = search(problem, settings, Termination(4000), np.random.default_rng(2), [over])
+    assert result.search.status is Status.AUDIT_FAILED  # the colony found a way through the plate ...
+    assert result.feasible and problem.audit().passes(result.x)  # ... and kept the best from before it
+    assert result.fun <= problem.evaluate(over).times[0]
