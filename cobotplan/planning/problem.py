@@ -33,7 +33,8 @@ class MoveProblem:
         self.limits_array = move.limits.as_array()
         self.conservative = conservative  # inflate margins by half the largest check-point gap
         self.margin_pad_m = margin_pad_m  # added to every margin [m]
-        self._audit_basis = grid_basis(knots, order, n_ctrl, np.linspace(0.0, 1.0, AUDIT_CHECK_FACTOR * check_points), 0)
+        u_audit = np.linspace(0.0, 1.0, AUDIT_CHECK_FACTOR * check_points)
+        self._audit_basis = grid_basis(knots, order, n_ctrl, u_audit, 0)
 
     def densified(self, check_points: int) -> "MoveProblem":
         """The same problem with more check points and the conservative (Lipschitz) clearance test."""
@@ -84,7 +85,7 @@ class MoveProblem:
         pts = np.empty((spans.shape[0], 1, 3))
         eval_grid(np.ascontiguousarray(self.control_points(x)), spans, basis, pts)
         clearance = self.move.keepouts.clearance(pts[:, 0, :]) - self.margin_pad_m
-        return max(0.0, -float(clearance.min())) if clearance.size else 0.0
+        return max(0.0, -float(clearance.min()))
 
     def audit(self) -> Audit:
         """The search's check on its best: no deeper than AUDIT_DEPTH_M in a margin between the check points."""
