@@ -106,7 +106,8 @@ def search(problem: MoveProblem, settings: SearchSettings, termination: Terminat
     refinement = None if best.status is Status.LOWER_BOUND else refine(problem, best.x,
                                                                         settings.nelder_mead_evaluations)
     if refinement is not None and refinement.fun < best.fun and not audit.passes(refinement.x):
-        refinement = None  # Nelder-Mead slipped through a shape between the check points: not an improvement
+        # Nelder-Mead slipped through a shape between the check points: no improvement (its evaluations count)
+        refinement = replace(refinement, x=best.x, fun=best.fun, message="not kept: it failed the audit")
     return StageResult(stage=stage, problem=problem, search=best, refinement=refinement,
                        prior_nfev=(prior.nfev if prior else 0) + spent_nfev - best.nfev,
                        prior_nit=(prior.nit if prior else 0) + spent_nit - best.nit)

@@ -172,3 +172,18 @@ def test_a_colony_that_slips_through_a_plate_between_check_points_is_stopped_wit
     assert result.search.status is Status.AUDIT_FAILED  # the colony found a way through the plate ...
     assert result.feasible and problem.audit().passes(result.x)  # ... and kept the best from before it
     assert result.fun <= problem.evaluate(over).times[0]
+
+
+def test_a_nelder_mead_step_through_a_plate_is_not_kept_and_its_evaluations_count():
+    from cobotplan.optimize.neldermead import refine
+    from cobotplan.optimize.termination import Termination
+    from cobotplan.planning.stages import SearchSettings, search
+
+    cell = _cell([{**PLATE, "margin": 0.02}], waypoints=[[0.44, 0.3, 0.5]], check_points=8)
+    problem = MoveProblem(cell.moves[0], 8, 4, cell.bounds, 8)
+    over = problem.route_seed(cell.moves[0].route)
+    settings = SearchSettings(restarts=1, abc=ABCSettings(food_sources=8), nelder_mead_evaluations=2000)
+    result = search(problem, settings, Termination(1), np.random.default_rng(2), [over])
+    assert not problem.audit().passes(refine(problem, result.search.x, 2000).x)  # Nelder-Mead alone slips through
+    assert not result.improved and problem.audit().passes(result.x)
+    assert result.nfev == result.search.nfev + result.refinement.nfev and result.refinement.nfev > 1000
