@@ -93,7 +93,9 @@ def search(problem: MoveProblem, settings: SearchSettings, termination: Terminat
            seeds, progress: IterationCallback | None = None, *, stage: Stage = Stage.SEARCH,
            prior: StageResult | None = None) -> StageResult:
     """ABC `restarts` times (the Deb-best kept), then Nelder-Mead unless the lower bound was reached.
-    The runs not kept still count in nfev and nit: they were spent."""
+    The problem's audit stops a colony whose best slips through a shape between the check points, and
+    a Nelder-Mead result that fails it is no improvement. The runs not kept still count in nfev and
+    nit: they were spent."""
     best, spent_nfev, spent_nit = None, 0, 0
     audit = problem.audit()
     for _ in range(settings.restarts):
