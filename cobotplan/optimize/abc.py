@@ -63,9 +63,9 @@ def abc_minimize(problem: Problem, settings: ABCSettings, termination: Terminati
 
     nit = 0
     last_improved, reference = 0, bfv[0] if bfv[1] == 0 else np.inf  # for the stall rule
-    passed, failed_at = None, None  # the last best that passed the audit (x, f, v, nit); where one failed
+    passed, failed_at = None, None  # the last (feasible) best that passed the audit (x, f, nit); where one failed
     if audit is not None and bfv[1] == 0 and audit.passes(bx):
-        passed = (bx.copy(), float(bfv[0]), float(bfv[1]), 0)
+        passed = (bx.copy(), float(bfv[0]), 0)
     while not termination.done(nit, bfv[0], bfv[1] == 0, last_improved):
         nit += 1
         select(rows, neighbours(rows))                          # employed bees
@@ -91,15 +91,15 @@ def abc_minimize(problem: Problem, settings: ABCSettings, termination: Terminati
         if audit is not None and nit % audit.every == 0 and bfv[1] == 0 and \
                 (passed is None or bfv[0] < passed[1]):
             if audit.passes(bx):
-                passed = (bx.copy(), float(bfv[0]), float(bfv[1]), nit)
+                passed = (bx.copy(), float(bfv[0]), nit)
             elif passed is not None:
                 failed_at = nit
-                bx[:], bfv[:] = passed[0], passed[1:3]
+                bx[:], bfv[:] = passed[0], (passed[1], 0.0)
                 break
     bf, bv = float(bfv[0]), float(bfv[1])
     if failed_at is not None:
         status, message = Status.AUDIT_FAILED, (f"the best failed the audit at cycle {failed_at}: kept the last "
-                                                f"that passed, from cycle {passed[3]}")
+                                                f"that passed, from cycle {passed[2]}")
     elif termination.reached_target(bf, bv == 0):
         status, message = Status.LOWER_BOUND, f"reached the lower bound after {nit} cycles"
     elif termination.stalled(nit, last_improved, bv == 0) and nit < termination.max_iterations:

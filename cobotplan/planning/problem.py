@@ -1,4 +1,6 @@
 """One move as an optimisation problem: x = the inner control points (3 per point)."""
+from functools import cached_property
+
 import numpy as np
 
 from cobotplan.model.cell import Move
@@ -33,8 +35,6 @@ class MoveProblem:
         self.limits_array = move.limits.as_array()
         self.conservative = conservative  # inflate margins by half the largest check-point gap
         self.margin_pad_m = margin_pad_m  # added to every margin [m]
-        u_audit = np.linspace(0.0, 1.0, AUDIT_CHECK_FACTOR * check_points)
-        self._audit_basis = grid_basis(knots, order, n_ctrl, u_audit, 0)
 
     def densified(self, check_points: int) -> "MoveProblem":
         """The same problem with more check points and the conservative (Lipschitz) clearance test."""
@@ -78,6 +78,12 @@ class MoveProblem:
                               margins, self.conservative, *self.grid.kernel_args, self.limits_array,
                               self.grid.settings.kernel_tuple)
         return Evaluation(e.times, e.violations)
+
+    @cached_property
+    def _audit_basis(self) -> tuple[np.ndarray, np.ndarray]:
+        """The audit's sample grid: built on the first audit, since the local stages' problems never run one."""
+        u_audit = np.linspace(0.0, 1.0, AUDIT_CHECK_FACTOR * self.check_points)
+        return grid_basis(self.grid.knots, self.order, self.n_ctrl, u_audit, 0)
 
     def depth_between_checks(self, x: np.ndarray) -> float:
         """How deep the path of x goes into a margin at AUDIT_CHECK_FACTOR times the check points [m] (0: clear)."""
