@@ -177,8 +177,11 @@ def solve(q0, target, yaw, fixed_yaw, placements, axes, tool, home, lower, upper
 
 @njit(cache=True)
 def track(q_start, targets, yaws, fixed_yaw, placements, axes, tool, home, lower, upper, limited,
-          pull_gain, max_pull, tolerance, max_iterations, yaw_half=0.0):
-    """IK at every target, each warm-started from the previous solution (one continuous branch).
+          pull_per_m, max_pull_per_m, tolerance, max_iterations, yaw_half=0.0):
+    """IK at every target, each warm-started from the previous solution (one continuous branch); q_start
+    is at targets[0]. The null space pulls toward home by pull_per_m (at most max_pull_per_m rad on a
+    joint) per metre the tool moves between targets: the joints' path follows from the tool's path alone,
+    whatever its timing, and the joints rest wherever the tool does.
 
     Returns joints (n, dof), residuals (n,) and manipulability (n,)."""
     n, dof = targets.shape[0], q_start.shape[0]
@@ -187,8 +190,11 @@ def track(q_start, targets, yaws, fixed_yaw, placements, axes, tool, home, lower
     manip = np.empty(n)
     q = q_start.copy()
     for k in range(n):
+        moved = 0.0
+        if k > 0:
+            moved = math.sqrt(np.sum((targets[k] - targets[k - 1]) ** 2))
         q, r, m = solve(q, targets[k], yaws[k], fixed_yaw, placements, axes, tool, home, lower, upper, limited,
-                        pull_gain, max_pull, tolerance, max_iterations, yaw_half)
+                        pull_per_m * moved, max_pull_per_m * moved, tolerance, max_iterations, yaw_half)
         joints[k] = q
         residuals[k] = r
         manip[k] = m

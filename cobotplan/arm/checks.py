@@ -53,22 +53,22 @@ class JointMotion:
     report: ArmReport
 
 
-def follow(arm: Arm, t: np.ndarray, xyz: np.ndarray, shapes: tuple[Shape, ...],
+def follow(arm: Arm, t: np.ndarray, xyz: np.ndarray, shapes: tuple[Shape, ...], pace_m_s: float,
            q_start: np.ndarray | None = None, q_end: np.ndarray | None = None,
            rest: np.ndarray | None = None) -> JointMotion:
     """IK at every setpoint, each warm-started from the one before; the first from q_start (where the
     move before left the arm, at the same point) or else from the start point's pose (start_pose). With
     q_end, IK runs backward from the last setpoint instead, so the joints end exactly in q_end (where
     the next move starts); the checks judge them forward, as always. From q_start or q_end the null
-    space pulls toward rest (None: home); from the start point's pose, toward that pose's rest."""
-    dt = float(t[1] - t[0]) if len(t) > 1 else 1e-3
+    space pulls toward rest (None: home); from the start point's pose, toward that pose's rest; per metre
+    the tool moves, at the rate Arm.track gives pace_m_s (the move's tool speed limit)."""
     if q_end is not None:
-        joints = np.ascontiguousarray(arm.track(xyz[::-1], np.asarray(q_end, float), dt, rest=rest)[0][::-1])
+        joints = np.ascontiguousarray(arm.track(xyz[::-1], np.asarray(q_end, float), pace_m_s, rest=rest)[0][::-1])
     elif q_start is not None:
-        joints, _, _ = arm.track(xyz, np.asarray(q_start, float), dt, rest=rest)
+        joints, _, _ = arm.track(xyz, np.asarray(q_start, float), pace_m_s, rest=rest)
     else:
         pose = start_pose(arm, xyz[0], shapes)
-        joints, _, _ = arm.track(xyz, pose.joints, dt, rest=pose.rest)
+        joints, _, _ = arm.track(xyz, pose.joints, pace_m_s, rest=pose.rest)
     return JointMotion(joints, check_joints(arm, t, joints, xyz, shapes))
 
 
@@ -88,7 +88,7 @@ def check_joints(arm: Arm, t: np.ndarray, joints: np.ndarray, xyz: np.ndarray, s
 
     def add(name, values, limit, unit, what, offset=0):
         """values per setpoint (or (setpoint, joint)); the worst judged against limit. Row k of a difference
-        belongs to setpoint k + offset (a step: the later setpoint; a second difference: the middle one)."""
+        belongs to setpoint k + offset (a step: the later setpoint)."""
         values = np.asarray(values, float)
         flat = values.max(axis=1) if values.ndim == 2 else values
         worst = float(np.nanmax(flat)) if flat.size else 0.0
@@ -123,11 +123,13 @@ def check_joints(arm: Arm, t: np.ndarray, joints: np.ndarray, xyz: np.ndarray, s
         speed_ratio = step / dt / arm.speed_limit
         peak_speed = float(speed_ratio.max()) * 100
         add(JOINT_SPEED_CHECK, speed_ratio, 1 + tol.speed, "", "speed / limit", offset=1)
-    if n > 2:
-        acc_ratio = np.abs(np.diff(joints, 2, axis=0)) / dt**2 / arm.acceleration_limit
+    if n > 1:
+        # the arm starts and ends at rest, as the tool does: the first and last setpoints' second
+        # differences count a step from and to rest (a null space still turning there would stop at once)
+        from_rest = np.vstack([joints[:1], joints, joints[-1:]])
+        acc_ratio = np.abs(np.diff(from_rest, 2, axis=0)) / dt**2 / arm.acceleration_limit
         peak_acc = float(acc_ratio.max()) * 100
-        add(JOINT_ACCELERATION_CHECK, acc_ratio, 1 + tol.acceleration, "", "acceleration / limit",
-            offset=1)
+        add(JOINT_ACCELERATION_CHECK, acc_ratio, 1 + tol.acceleration, "", "acceleration / limit")
     from cobotplan.arm import _kinematics
 
     manip = _kinematics.manipulabilities(joints, arm.placements, arm.axes, arm.tool, arm.fixed_yaw)
@@ -306,6 +308,7 @@ def ik_reach(arm: Arm, point: np.ndarray) -> float:
 
 
 ROUTE_SAMPLE_M = 0.01
+ROUTE_PACE_M_S = 0.1   # a strong pull toward home: a tenth of a second's worth per 1 cm sample
 
 
 def route_reach(arm: Arm, route: np.ndarray) -> float:
@@ -317,7 +320,7 @@ def route_reach(arm: Arm, route: np.ndarray) -> float:
         pieces.append(a + np.linspace(0, 1, n)[1:, None] * (b - a))
     samples = np.vstack(pieces)
     q0, _ = arm.solve(samples[0])
-    joints, residuals, _ = arm.track(samples, q0, 0.1)
+    joints, residuals, _ = arm.track(samples, q0, ROUTE_PACE_M_S)
     pos, zax, _ = arm.tool_points(joints)
     short = np.linalg.norm(pos - samples, axis=1)
     tilted = np.arctan2(np.hypot(zax[:, 0], zax[:, 1]), -zax[:, 2]) > 1e-6

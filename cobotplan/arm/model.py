@@ -35,7 +35,10 @@ SHIPPED = {
 IK_TOLERANCE = 1e-10
 IK_ITERATIONS_TRACK = 20
 IK_ITERATIONS_COLD = 400
-# The home pull rate [1/s]: a tenth of the way home per second, at most a tenth of each joint's speed limit.
+# The null space's pull toward home (or a pose's rest) along a followed route, at the tool's speed limit:
+# this rate [1/s], at most this share of the slowest joint's speed limit. The pull scales with the tool's
+# speed (it acts per metre the tool moves), so the joints rest where the tool does and a route slowed
+# for the arm keeps its joints' path.
 HOME_PULL_RATE = 1.0
 HOME_PULL_SPEED_SHARE = 0.3
 
@@ -139,16 +142,19 @@ class Arm:
                 break
         return best
 
-    def track(self, targets: np.ndarray, q_start: np.ndarray, dt: float, tolerance: float = IK_TOLERANCE,
+    def track(self, targets: np.ndarray, q_start: np.ndarray, pace_m_s: float, tolerance: float = IK_TOLERANCE,
               rest: np.ndarray | None = None):
-        """IK at every target from q_start, warm-started: (joints, residuals, manipulability). The null space
-        pulls toward rest (None: home)."""
+        """IK at every target from q_start (at the first target), warm-started: (joints, residuals,
+        manipulability). The null space pulls toward rest (None: home) as HOME_PULL_RATE per second of
+        travel at pace_m_s (the tool's speed limit, not a slowed one), i.e. per metre the tool moves."""
         targets = np.ascontiguousarray(targets, float)
         yaws = np.full(len(targets), self._yaw(None))
-        max_pull = float(np.min(self.speed_limit)) * HOME_PULL_SPEED_SHARE * dt
+        pull_per_m = HOME_PULL_RATE / pace_m_s
+        max_pull_per_m = float(np.min(self.speed_limit)) * HOME_PULL_SPEED_SHARE / pace_m_s
         return self._kernels.track(np.asarray(q_start, float), targets, yaws, self.fixed_yaw, self.placements,
                                    self.axes, self.tool, self.home if rest is None else np.asarray(rest, float),
-                                   self.lower, self.upper, self.limited, HOME_PULL_RATE * dt, max_pull, tolerance, IK_ITERATIONS_TRACK, self.yaw_half)
+                                   self.lower, self.upper, self.limited, pull_per_m, max_pull_per_m, tolerance,
+                                   IK_ITERATIONS_TRACK, self.yaw_half)
 
     def _yaw(self, yaw: float | None) -> float:
         if yaw is not None:

@@ -40,10 +40,11 @@ class SweepResult:
 
 
 class ArmSweep:
-    """The arm and the shapes its links keep clear of, each margin padded by pad_m."""
+    """The arm and the shapes its links keep clear of, each margin padded by pad_m; the IK pulls as it does
+    along a move whose tool speed limit is pace_m_s (Arm.track)."""
 
-    def __init__(self, arm: Arm, shapes: tuple[Shape, ...], pad_m: float = SWEEP_PAD_M):
-        self.arm, self.shapes = arm, shapes
+    def __init__(self, arm: Arm, shapes: tuple[Shape, ...], pace_m_s: float, pad_m: float = SWEEP_PAD_M):
+        self.arm, self.shapes, self.pace_m_s = arm, shapes, pace_m_s
         keep = KeepOuts(link_shapes(shapes))
         self.kinds, self.params, self.margins = keep.kinds, keep.params, keep.margins + pad_m
         self.clouds = link_clouds(arm)
@@ -54,19 +55,24 @@ class ArmSweep:
 
         return start_pose(self.arm, point, self.shapes)
 
-    def joints(self, points: np.ndarray, duration_s: float) -> tuple[np.ndarray, np.ndarray]:
-        """IK along points (in order, one continuous branch, timed as duration_s): joints and residuals."""
-        dt = duration_s / max(len(points) - 1, 1)
-        pose = self.start_pose(points[0])
-        joints, residuals, _ = self.arm.track(points, pose.joints, dt, tolerance=SWEEP_IK_TOLERANCE, rest=pose.rest)
+    def track(self, points: np.ndarray, q_start: np.ndarray, rest: np.ndarray | None,
+              tolerance: float = SWEEP_IK_TOLERANCE) -> tuple[np.ndarray, np.ndarray]:
+        """IK along points (in order, one continuous branch) from q_start, pulled toward rest: joints and
+        residuals. The pull acts per metre, so a few points along a path pull as its every setpoint would."""
+        joints, residuals, _ = self.arm.track(points, q_start, self.pace_m_s, tolerance=tolerance, rest=rest)
         return joints, residuals
 
-    def sweep(self, points: np.ndarray, duration_s: float) -> SweepResult:
+    def joints(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """IK along points from the start point's pose: joints and residuals."""
+        pose = self.start_pose(points[0])
+        return self.track(points, pose.joints, pose.rest)
+
+    def sweep(self, points: np.ndarray) -> SweepResult:
         """How deep the links go into the padded margins along the tool points."""
         points = np.ascontiguousarray(points, float)
         if not self.kinds.size or len(points) == 0:
             return SweepResult(0.0, 0.0, 0.0)
-        joints, residuals = self.joints(points, duration_s)
+        joints, residuals = self.joints(points)
         return self.depth(joints, residuals)
 
     def depth(self, joints: np.ndarray, residuals: np.ndarray | None = None) -> SweepResult:

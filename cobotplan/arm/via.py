@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from cobotplan.arm.checks import clear_poses
-from cobotplan.arm.model import Arm
+from cobotplan.arm.model import IK_TOLERANCE, Arm
 from cobotplan.arm.sweep import ArmSweep
 from cobotplan.geometry.shapes import Shape
 
@@ -32,16 +32,17 @@ class ViaPose:
     depth_m: float         # the screen: how deep the links go into the margins, plus any reach shortfall
 
 
-def via_poses(arm: Arm, t: np.ndarray, xyz: np.ndarray, s: np.ndarray, shapes: tuple[Shape, ...]) \
+def via_poses(arm: Arm, xyz: np.ndarray, s: np.ndarray, shapes: tuple[Shape, ...], pace_m_s: float) \
         -> tuple[ViaPose, ...]:
-    """The clear poses at VIA_FRACTIONS of the route (setpoints t, xyz at arc length s), with their start
-    poses and screened depths, the shallowest first; those deeper than SCREEN_BLOCKED_M left out."""
-    sweep = ArmSweep(arm, shapes)
+    """The clear poses at VIA_FRACTIONS of the route (setpoints xyz at arc length s, on a move whose tool
+    speed limit is pace_m_s), with their start poses and screened depths, the shallowest first; those
+    deeper than SCREEN_BLOCKED_M left out."""
+    sweep = ArmSweep(arm, shapes, pace_m_s)
     found = []
     for fraction in VIA_FRACTIONS:
         via = setpoint_at(s, fraction)
         for pose in clear_poses(arm, xyz[via], shapes):
-            start, depth = _screen(sweep, t, xyz, via, pose.joints)
+            start, depth = _screen(sweep, xyz, via, pose.joints)
             found.append(ViaPose(start, pose.joints, fraction, depth))
     return tuple(sorted((v for v in found if v.depth_m <= SCREEN_BLOCKED_M), key=lambda v: v.depth_m))
 
@@ -65,25 +66,23 @@ def setpoint_at(s: np.ndarray, fraction: float) -> int:
     return min(int(np.searchsorted(s, fraction * s[-1])), len(s) - 1)
 
 
-def screened_depth(sweep: ArmSweep, t: np.ndarray, xyz: np.ndarray, start: np.ndarray, rest: np.ndarray) -> float:
-    """How deep the links go into the margins [m] (plus any reach shortfall) as the route is tracked from
-    start, pulled toward rest, on about VIA_SCREEN_SAMPLES of its setpoints: the arm sweep's proxy, padded,
-    so a pose it finds deeper than SCREEN_BLOCKED_M is blocked at every setpoint too."""
-    stride, dt = _stride(t)
-    ahead = np.unique(np.r_[np.arange(0, len(t), stride), len(t) - 1])
-    joints, residuals, _ = sweep.arm.track(xyz[ahead], start, dt, rest=rest)
+def screened_depth(sweep: ArmSweep, xyz: np.ndarray, start: np.ndarray, rest: np.ndarray) -> float:
+    """How deep the links go into the margins [m] (plus any reach shortfall) as the route's setpoints xyz
+    are tracked from start, pulled toward rest, on about VIA_SCREEN_SAMPLES of them: the arm sweep's proxy,
+    padded, so a pose it finds deeper than SCREEN_BLOCKED_M is blocked at every setpoint too."""
+    stride = _stride(len(xyz))
+    ahead = np.unique(np.r_[np.arange(0, len(xyz), stride), len(xyz) - 1])
+    joints, residuals = sweep.track(xyz[ahead], start, rest, tolerance=IK_TOLERANCE)
     result = sweep.depth(joints, residuals)
     return result.worst_m + result.reach_m
 
 
-def _stride(t: np.ndarray) -> tuple[int, float]:
-    """Every how many setpoints the screen takes one, and the time between (the same pull over time)."""
-    stride = max(len(t) // VIA_SCREEN_SAMPLES, 1)
-    return stride, float(t[min(stride, len(t) - 1)] - t[0]) or 1e-3
+def _stride(setpoints: int) -> int:
+    """Every how many setpoints the screen takes one."""
+    return max(setpoints // VIA_SCREEN_SAMPLES, 1)
 
 
-def _screen(sweep: ArmSweep, t: np.ndarray, xyz: np.ndarray, via: int, q_via: np.ndarray) -> tuple[np.ndarray, float]:
-    stride, dt = _stride(t)
-    back = np.unique(np.r_[np.arange(via, -1, -stride), 0])[::-1]   # from via to the first setpoint
-    start = sweep.arm.track(xyz[back], q_via, dt, rest=q_via)[0][-1]
-    return start, screened_depth(sweep, t, xyz, start, q_via)
+def _screen(sweep: ArmSweep, xyz: np.ndarray, via: int, q_via: np.ndarray) -> tuple[np.ndarray, float]:
+    back = np.unique(np.r_[np.arange(via, -1, -_stride(len(xyz))), 0])[::-1]   # from via to the first setpoint
+    start = sweep.track(xyz[back], q_via, q_via, tolerance=IK_TOLERANCE)[0][-1]
+    return start, screened_depth(sweep, xyz, start, q_via)

@@ -28,7 +28,7 @@ ARM_SAMPLES = 24                 # path points the arm's IK tracks per candidate
 ARM_REPAIR_EVALUATIONS = 8000    # per start (3000 left random1's R1-2 still blocked; 8000 cleared it)
 ARM_REPAIR_STARTS = 2            # the fastest routes a link keeps the arm from following
 ARM_REPAIR_LEVEL = 12            # control points of a polyline route's fit
-ARM_REPAIR_PASSES = 3            # each from the last's result, timed as slowed and padded by what it missed
+ARM_REPAIR_PASSES = 3            # each from the last's result, its margins padded by what it missed
 # a link is centimetres off: bigger steps than the polish's nudges, more coordinates changed at once
 ARM_ES = LocalESSettings(initial_step=1e-2, max_step=5e-2, mutation_share=0.5)
 
@@ -44,13 +44,11 @@ class ArmAwareProblem:
     """A move's problem whose violation [m] adds the links' sweep depth and the tool's reach shortfall to
     the tool's. Every candidate is swept, the tool-infeasible too: were they not, a candidate barely
     off the tool's margins would look better than one a link blocks, and the search would drift there.
-    The IK's pull toward home depends on time: the sweep times a candidate by its profile where the
-    tool's path is feasible, else as duration_s, and either stretched by time_scale (the slowing the
-    arm's joints will need, see retime)."""
+    The IK's pull acts per metre of the tool's path (Arm.track), so the sweep needs no timing: a
+    candidate's links are the same however it is timed or slowed."""
 
-    def __init__(self, base: MoveProblem, sweep: "ArmSweep", duration_s: float, time_scale: float = 1.0,
-                 samples: int = ARM_SAMPLES):
-        self.base, self.sweep, self.duration_s, self.time_scale = base, sweep, duration_s, time_scale
+    def __init__(self, base: MoveProblem, sweep: "ArmSweep", samples: int = ARM_SAMPLES):
+        self.base, self.sweep = base, sweep
         self.dim, self.lower, self.upper = base.dim, base.lower, base.upper
         self.spans, self.basis = grid_basis(base.grid.knots, base.order, base.n_ctrl, np.linspace(0.0, 1.0, samples), 0)
 
@@ -64,8 +62,7 @@ class ArmAwareProblem:
         e = self.base.evaluate(X)
         times, violations = e.times.copy(), e.violations.copy()
         for r in range(len(X)):
-            duration = float(times[r]) if np.isfinite(times[r]) else self.duration_s
-            v = self.sweep.sweep(self.points(X[r]), duration * self.time_scale).violation
+            v = self.sweep.sweep(self.points(X[r])).violation
             if v > 0:
                 times[r], violations[r] = np.inf, violations[r] + v
         return Evaluation(times, violations)
@@ -82,19 +79,18 @@ def repair_for_arm(move: Move, starts: list[Verified], problem: MoveProblem, bou
                    evaluations: int = ARM_REPAIR_EVALUATIONS) -> ArmRepair:
     """Each start (a verified route: a B-spline, or a polyline it fits first) pushed clear of the
     links' shapes and refined; the results that verify for the tool. Each result is followed exactly,
-    slowed where a joint is too fast, as the plan will; where the arm still fails, the search runs again
-    from it: timed as slowed (the IK's pull toward home acts over time, so a slower motion moves the
-    links a little) and with the margins padded further by what the proxy missed."""
+    slowed where a joint is too fast, as the plan will; where a link still enters a margin (between the
+    proxy's samples), the search runs again from it with the margins padded further by what it missed."""
     from cobotplan.arm.sweep import SWEEP_PAD_M, ArmSweep
     from cobotplan.planning.retime import try_slowing
 
     found, nfev = [], 0
     for route in starts[:ARM_REPAIR_STARTS]:
         base, x = _start(move, route, problem, check_points)
-        scale, pad, budget = 1.0, SWEEP_PAD_M, evaluations
+        pad, budget = SWEEP_PAD_M, evaluations
         for _ in range(ARM_REPAIR_PASSES):
-            aware = ArmAwareProblem(base.padded(check_points, LOCAL_CHECK_PAD_M), ArmSweep(move.arm, move.keepouts.shapes, pad),
-                                    route.trajectory.duration, time_scale=scale)
+            sweep = ArmSweep(move.arm, move.keepouts.shapes, move.limits.v_max, pad)
+            aware = ArmAwareProblem(base.padded(check_points, LOCAL_CHECK_PAD_M), sweep)
             result = local_es(aware, x, budget, rng, ARM_ES)
             nfev += result.nfev
             candidate = timed(base, result.x) if result.feasible else None
@@ -107,7 +103,7 @@ def repair_for_arm(move: Move, starts: list[Verified], problem: MoveProblem, bou
             slowing = try_slowing(move, candidate, Outcome.ARM_REPAIRED, bounds, motion, follow_move)
             if slowing.slowed is not None or not link_blocked(slowing.last.report):
                 break
-            scale, x, budget = slowing.stretch, result.x, evaluations // 2
+            x, budget = result.x, evaluations // 2
             pad += max(-slowing.last.report.min_link_clearance_m, 0.0) + SWEEP_PAD_M
     return ArmRepair(found, nfev)
 

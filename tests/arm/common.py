@@ -22,6 +22,17 @@ ARM_MINI = {
 }
 
 
+PACE_M_S = 0.2   # the tool speed limit the IK's pull is scaled to (the paper's v_max)
+
+
+def rest_to_rest(a, b, n: int) -> np.ndarray:
+    """n points from a to b on a minimum-jerk profile: taken 1 ms apart, a motion at rest at both ends, as
+    every move is."""
+    u = np.linspace(0.0, 1.0, n)[:, None]
+    s = u**3 * (10.0 - 15.0 * u + 6.0 * u**2)
+    return np.asarray(a, float) + s * (np.asarray(b, float) - np.asarray(a, float))
+
+
 def gen3():
     return cached_arm(ArmConfig(urdf="kinova_gen3"), None)
 
@@ -68,7 +79,7 @@ def elbow_lamp() -> dict:
     """A lamp where the elbow passes halfway from ARM_MINI's P to Q, along the line from home's IK pose."""
     arm = gen3()
     line = np.linspace(ARM_MINI["points"]["P"], ARM_MINI["points"]["Q"], 400)
-    joints, _, _ = arm.track(line, arm.solve(line[0])[0], 0.01)
+    joints, _, _ = arm.track(line, arm.solve(line[0])[0], PACE_M_S)
     elbow = arm.frames(joints[200:201])[0, 3, :3, 3]
     return {"shape": "sphere", "name": "lamp", "center": elbow.tolist(), "radius": 0.03, "margin": 0.02}
 

@@ -283,7 +283,8 @@ def test_the_pose_change_between_consecutive_moves_is_reported_from_the_joints_f
     gap[~arm.limited] = (gap[~arm.limited] + np.pi) % (2 * np.pi) - np.pi
     second = summary["moves"]["S2-3"]["arm"]
     assert second["pose_jump_from_previous_rad"] == pytest.approx(np.abs(gap).max(), abs=1e-9)
-    assert second["pose_jump_joint"] == arm.joint_names[int(np.argmax(np.abs(gap)))]
+    named = arm.joint_names.index(second["pose_jump_joint"])   # the joint that turns most (ties: within 1e-9)
+    assert abs(gap[named]) == pytest.approx(np.abs(gap).max(), abs=1e-9)
     assert "reconfigure at rest" in (optimised / "report.md").read_text()
     assert second["pose_jump_from_previous_rad"] < arm.max_joint_step_rad   # chained: the next move starts where S1-2 ended
     jump = pose_jump(arm, np.zeros(arm.dof), np.where(arm.limited, 0.0, 2 * np.pi - 0.1))

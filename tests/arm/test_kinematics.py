@@ -1,7 +1,7 @@
 """Forward kinematics against pinocchio's, IK against forward kinematics, at seeded random configurations."""
 import numpy as np
 
-from arm.common import gen3, pinocchio_tool_pose
+from arm.common import PACE_M_S, gen3, pinocchio_tool_pose
 from conftest import SUITE_SIZE
 from cobotplan.arm.reach import reach_shell
 
@@ -47,7 +47,7 @@ def test_tracking_stays_on_one_branch(rng):
     arm = gen3()
     line = np.linspace([0.5, -0.2, 0.25], [0.2, 0.45, 0.3], 2000)
     q0, _ = arm.solve(line[0])
-    joints, residuals, _ = arm.track(line, q0, 1e-3)
+    joints, residuals, _ = arm.track(line, q0, PACE_M_S)
     assert residuals.max() < 1e-9
     assert np.abs(np.diff(joints, axis=0)).max() < 0.01
     poses = np.array([pinocchio_tool_pose(q)[:3, 3] for q in joints[::100]])

@@ -2,7 +2,7 @@
 import numpy as np
 from scipy.spatial import ConvexHull
 
-from arm.common import gen3
+from arm.common import PACE_M_S, gen3
 from cobotplan.arm.checks import follow
 from cobotplan.arm.clearance import link_clearance
 from cobotplan.arm.surface import SURFACE_SPACING_M, surface_points
@@ -35,7 +35,7 @@ def test_the_sweep_depth_is_the_exact_link_depth_within_the_sampling():
     than the ball and its margin are wide). Vertices alone, or a capsule round each link, are
     centimetres off here (see arm.sweep)."""
     arm = gen3()
-    joints = follow(arm, np.arange(len(LINE)) * 1e-3, LINE, ()).joints
+    joints = follow(arm, np.arange(len(LINE)) * 1e-3, LINE, (), PACE_M_S).joints
     elbow = arm.frames(joints[750:751])[0, 3, :3, 3]
     compared = 0
     for direction in ((0.0, 0.0, 1.0), (-1.0, 0.0, 0.0)):
@@ -45,7 +45,7 @@ def test_the_sweep_depth_is_the_exact_link_depth_within_the_sampling():
             exact = -link_clearance(arm, joints, (ball,)).min_clearance_m
             if not 0.0 < exact < 0.05:
                 continue
-            proxy = ArmSweep(arm, (ball,), pad_m=0.0).depth(joints).worst_m
+            proxy = ArmSweep(arm, (ball,), PACE_M_S, pad_m=0.0).depth(joints).worst_m
             assert abs(proxy - exact) < 0.5 * SURFACE_SPACING_M, (direction, offset, proxy, exact)
             compared += 1
     assert compared >= 6
@@ -53,17 +53,17 @@ def test_the_sweep_depth_is_the_exact_link_depth_within_the_sampling():
 
 def test_a_clear_path_sweeps_nothing_and_a_blocked_one_more_the_more_it_is_padded():
     arm = gen3()
-    joints = follow(arm, np.arange(len(LINE)) * 1e-3, LINE, ()).joints
+    joints = follow(arm, np.arange(len(LINE)) * 1e-3, LINE, (), PACE_M_S).joints
     far = Shape("far", ShapeKind.SPHERE, (-0.5, -0.5, 0.2, 0.05), 0.02, Role.OBSTACLE)
-    assert ArmSweep(arm, (far,)).sweep(LINE[::60], 1.5).violation == 0.0
+    assert ArmSweep(arm, (far,), PACE_M_S).sweep(LINE[::60]).violation == 0.0
     area = _elbow_pillar(arm, joints, 750, 0.04, Role.SAFETY_AREA)
-    depths = [ArmSweep(arm, (area,), pad_m=pad).sweep(LINE[::60], 1.5).violation for pad in (0.0, 0.01, 0.02)]
+    depths = [ArmSweep(arm, (area,), PACE_M_S, pad_m=pad).sweep(LINE[::60]).violation for pad in (0.0, 0.01, 0.02)]
     assert 0.0 < depths[0] < depths[1] < depths[2]
-    assert ArmSweep(arm, (area,)).sweep(LINE[::60], 1.5).reach_m == 0.0
+    assert ArmSweep(arm, (area,), PACE_M_S).sweep(LINE[::60]).reach_m == 0.0
 
 
 def test_a_point_out_of_reach_counts():
     arm = gen3()
     points = np.linspace([0.5, 0.0, 0.3], [1.6, 0.0, 0.3], 12)   # the Gen3 reaches about 0.9 m
     far = Shape("far", ShapeKind.SPHERE, (-0.5, -0.5, 0.2, 0.05), 0.02, Role.OBSTACLE)
-    assert ArmSweep(arm, (far,)).sweep(points, 2.0).reach_m > 0.1
+    assert ArmSweep(arm, (far,), PACE_M_S).sweep(points).reach_m > 0.1

@@ -25,12 +25,12 @@ def test_the_arm_aware_problem_counts_a_link_in_a_margin_and_passes_a_clear_path
     straight = base.straight_seed()
     tool = base.evaluate(straight[None])
     assert tool.violations[0] == 0.0 and np.isfinite(tool.times[0])   # the tool alone would take the line
-    aware = ArmAwareProblem(base, ArmSweep(move.arm, move.keepouts.shapes), float(tool.times[0]))
+    aware = ArmAwareProblem(base, ArmSweep(move.arm, move.keepouts.shapes, move.limits.v_max))
     e = aware.evaluate(straight[None])
     assert e.violations[0] > 0.0 and np.isinf(e.times[0])
     clear = build_cell(CellConfig.model_validate(ARM_MINI)).moves[0]
     plain = MoveProblem(clear, 8, 4, cell.bounds, 50)
-    e = ArmAwareProblem(plain, ArmSweep(clear.arm, clear.keepouts.shapes), 1.0).evaluate(straight[None])
+    e = ArmAwareProblem(plain, ArmSweep(clear.arm, clear.keepouts.shapes, clear.limits.v_max)).evaluate(straight[None])
     assert e.violations[0] == 0.0 and e.times[0] == plain.evaluate(straight[None]).times[0]
 
 

@@ -61,9 +61,9 @@ def test_a_pose_the_screen_finds_blocked_is_blocked_at_every_setpoint(blocked_ro
     from cobotplan.arm.via import SCREEN_BLOCKED_M, screened_depth
 
     _, move, found = blocked_route
-    traj, sweep = found.trajectory, ArmSweep(move.arm, move.keepouts.shapes)
+    traj, sweep = found.trajectory, ArmSweep(move.arm, move.keepouts.shapes, move.limits.v_max)
     skipped = [p for p in _starts(move)
-               if screened_depth(sweep, traj.t, traj.xyz, p.joints, p.joints) > SCREEN_BLOCKED_M]
+               if screened_depth(sweep, traj.xyz, p.joints, p.joints) > SCREEN_BLOCKED_M]
     assert skipped   # the post blocks some start poses deeply
     for pose in skipped:
         motion = follow_move(move, traj, q_start=pose.joints, rest=pose.joints)
