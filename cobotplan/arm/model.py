@@ -38,9 +38,11 @@ IK_ITERATIONS_COLD = 400
 # The null space's pull toward home (or a pose's rest) along a followed route, at the tool's speed limit:
 # this rate [1/s], at most this share of the slowest joint's speed limit. The pull scales with the tool's
 # speed (it acts per metre the tool moves), so the joints rest where the tool does and a route slowed
-# for the arm keeps its joints' path.
+# for the arm keeps its joints' path. A move averages about half its speed limit, so the share is twice
+# the 0.3 a pull per second had: at 0.3, B6-7 of the paper cell, from where B5-6 leaves the arm, passes
+# a singular pose (manipulability 0.008 < 0.01).
 HOME_PULL_RATE = 1.0
-HOME_PULL_SPEED_SHARE = 0.3
+HOME_PULL_SPEED_SHARE = 0.6
 
 
 @dataclass(frozen=True)
