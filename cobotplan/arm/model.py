@@ -35,12 +35,11 @@ SHIPPED = {
 IK_TOLERANCE = 1e-10
 IK_ITERATIONS_TRACK = 20
 IK_ITERATIONS_COLD = 400
-# The null space's pull toward home (or a pose's rest) along a followed route, at the tool's speed limit:
-# this rate [1/s], at most this share of the slowest joint's speed limit. The pull scales with the tool's
-# speed (it acts per metre the tool moves), so the joints rest where the tool does and a route slowed
-# for the arm keeps its joints' path. A move averages about half its speed limit, so the share is twice
-# the 0.3 a pull per second had: at 0.3, B6-7 of the paper cell, from where B5-6 leaves the arm, passes
-# a singular pose (manipulability 0.008 < 0.01).
+# The null space's pull toward home (or a pose's rest) along a followed route, while the tool moves at
+# its peak speed: this rate [1/s], at most this share of the slowest joint's speed limit. The pull scales
+# with the tool's speed (it acts per metre the tool moves), so the joints rest where the tool does. A
+# move averages about half its peak speed, so the share is twice the 0.3 a pull per second had: at 0.3,
+# B6-7 of the paper cell, from where B5-6 leaves the arm, passes a singular pose (manipulability 0.008).
 HOME_PULL_RATE = 1.0
 HOME_PULL_SPEED_SHARE = 0.6
 
@@ -147,8 +146,9 @@ class Arm:
     def track(self, targets: np.ndarray, q_start: np.ndarray, pace_m_s: float, tolerance: float = IK_TOLERANCE,
               rest: np.ndarray | None = None):
         """IK at every target from q_start (at the first target), warm-started: (joints, residuals,
-        manipulability). The null space pulls toward rest (None: home) as HOME_PULL_RATE per second of
-        travel at pace_m_s (the tool's speed limit, not a slowed one), i.e. per metre the tool moves."""
+        manipulability). The null space pulls toward rest (None: home) per metre the tool moves: as
+        HOME_PULL_RATE per second where it moves at pace_m_s (the trajectory's peak speed), not at all
+        where it stands."""
         targets = np.ascontiguousarray(targets, float)
         yaws = np.full(len(targets), self._yaw(None))
         pull_per_m = HOME_PULL_RATE / pace_m_s

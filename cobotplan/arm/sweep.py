@@ -41,7 +41,7 @@ class SweepResult:
 
 class ArmSweep:
     """The arm and the shapes its links keep clear of, each margin padded by pad_m; the IK pulls as it does
-    along a move whose tool speed limit is pace_m_s (Arm.track)."""
+    along a trajectory whose peak speed is pace_m_s (Arm.track)."""
 
     def __init__(self, arm: Arm, shapes: tuple[Shape, ...], pace_m_s: float, pad_m: float = SWEEP_PAD_M):
         self.arm, self.shapes, self.pace_m_s = arm, shapes, pace_m_s
@@ -58,7 +58,7 @@ class ArmSweep:
     def track(self, points: np.ndarray, q_start: np.ndarray, rest: np.ndarray | None,
               tolerance: float = SWEEP_IK_TOLERANCE) -> tuple[np.ndarray, np.ndarray]:
         """IK along points (in order, one continuous branch) from q_start, pulled toward rest: joints and
-        residuals. The pull acts per metre, so a few points along a path pull as its every setpoint would."""
+        residuals. The pull acts per metre, so a few points along a path pull as its setpoints would."""
         joints, residuals, _ = self.arm.track(points, q_start, self.pace_m_s, tolerance=tolerance, rest=rest)
         return joints, residuals
 

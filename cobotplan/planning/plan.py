@@ -278,7 +278,7 @@ def _follow_fastest(move: Move, searched: "Escalation", candidates, bounds: np.n
         slowed, last = slowing.slowed, slowing.last
         if failure is None:
             failure = f"the arm cannot follow the fastest route ({outcome.value}): {why_not_followed(motion, slowing)}"
-        # a link in a margin, as it is or once slowed (a new profile's setpoints fall elsewhere): another path can help
+        # a link in a margin, as it is or once slowed (the IK's pull then moves the links): another path can help
         if (link_blocked(motion.report) or link_blocked(last.report)) and outcome is not Outcome.ARM_REPAIRED:
             blocked.append(found)
         if slowed is not None and (fastest_slowed is None or

@@ -8,9 +8,10 @@ verified and followed again, and stretched further while a joint is still over i
 A route is slowed whenever a joint speed or acceleration fails, whatever else does: the IK tracker's
 steps shrink with a slower motion and can stay on a branch that a fast one jumps off (a manipulability
 or tool-axis failure that goes away). Slowing stops once no joint is over its limit, whatever else
-fails. The IK's pull toward home acts per metre of the tool's path (Arm.track), so the slowed joints
-take the same path as the fast ones; the slowed route must still pass every check all the same (its
-setpoints fall elsewhere along the path, and the IK's smaller steps can keep another branch).
+fails. The slowed route must still pass every check: the joints along the same path change little
+with time, but they do change (the IK's pull toward home runs at the pace of the tool's peak speed, so
+a slower motion pulls further per metre and moves the links a little), and a link that cleared a shape
+at speed can touch its margin when slowed.
 """
 import math
 from dataclasses import dataclass, replace

@@ -159,7 +159,7 @@ def follow_move(move: Move, traj: Trajectory, q_start: np.ndarray | None = None,
     followed backward so that the last are q_end (where the next move starts); pulled toward rest."""
     from cobotplan.arm.checks import follow
 
-    return follow(move.arm, traj.t, traj.xyz, move.keepouts.shapes, move.limits.v_max, q_start, q_end, rest)
+    return follow(move.arm, traj.t, traj.xyz, move.keepouts.shapes, q_start, q_end, rest)
 
 
 def start_pose_blocked(move: Move) -> str | None:

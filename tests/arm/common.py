@@ -22,7 +22,7 @@ ARM_MINI = {
 }
 
 
-PACE_M_S = 0.2   # the tool speed limit the IK's pull is scaled to (the paper's v_max)
+PACE_M_S = 0.2   # a pace for the IK's pull [m/s] (a peak tool speed: the paper's speed limit)
 
 
 def rest_to_rest(a, b, n: int) -> np.ndarray:
