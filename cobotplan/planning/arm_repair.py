@@ -89,7 +89,8 @@ def repair_for_arm(move: Move, starts: list[Verified], problem: MoveProblem, bou
     found, nfev = [], 0
     for route in starts[:ARM_REPAIR_STARTS]:
         base, x = _start(move, route, problem, check_points)
-        pace, pad, budget = peak_speed(route.trajectory.t, route.trajectory.xyz), SWEEP_PAD_M, evaluations
+        route_pace = peak_speed(route.trajectory.t, route.trajectory.xyz)
+        pace, pad, budget = route_pace, SWEEP_PAD_M, evaluations
         for _ in range(ARM_REPAIR_PASSES):
             sweep = ArmSweep(move.arm, move.keepouts.shapes, pace, pad)
             aware = ArmAwareProblem(base.padded(check_points, LOCAL_CHECK_PAD_M), sweep)
@@ -105,7 +106,7 @@ def repair_for_arm(move: Move, starts: list[Verified], problem: MoveProblem, bou
             slowing = try_slowing(move, candidate, Outcome.ARM_REPAIRED, bounds, motion, follow_move)
             if slowing.slowed is not None or not link_blocked(slowing.last.report):
                 break
-            pace, x, budget = pace / slowing.stretch, result.x, evaluations // 2
+            pace, x, budget = route_pace / slowing.stretch, result.x, evaluations // 2
             pad += max(-slowing.last.report.min_link_clearance_m, 0.0) + SWEEP_PAD_M
     return ArmRepair(found, nfev)
 
