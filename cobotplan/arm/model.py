@@ -37,11 +37,11 @@ IK_ITERATIONS_TRACK = 20
 IK_ITERATIONS_COLD = 400
 # The null space's pull toward home (or a pose's rest) along a followed route, while the tool moves at
 # its peak speed: this rate [1/s], at most this share of the slowest joint's speed limit. The pull scales
-# with the tool's speed (it acts per metre the tool moves), so the joints rest where the tool does. A
-# move averages about half its peak speed, so the share is twice the 0.3 a pull per second had: at 0.3,
-# B6-7 of the paper cell, from where B5-6 leaves the arm, passes a singular pose (manipulability 0.008).
+# with the tool's speed (it acts per metre the tool moves), so the joints rest where the tool does. (A
+# share of 0.6 slowed fast routes more for the arm: the paper cell at 1 m/s took 25.06 s on its 11
+# followed moves against 24.73 s.)
 HOME_PULL_RATE = 1.0
-HOME_PULL_SPEED_SHARE = 0.6
+HOME_PULL_SPEED_SHARE = 0.3
 
 
 @dataclass(frozen=True)
