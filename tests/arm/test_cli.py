@@ -212,7 +212,6 @@ def test_profile_with_an_arm_passes_a_post_through_a_pose_along_the_path(tmp_pat
     get past the post: the joints written start in a pose IK backward from one along the path arrives in."""
     from cobotplan.arm.checks import SAME_POSE_RAD, check_joints, other_start_poses, pose_jump, start_pose
     from cobotplan.model.cell import load_cell
-    from cobotplan.planning.start_poses import OTHER_START_POSES
 
     cell_file, path, out = tmp_path / "posts.yaml", tmp_path / "route.csv", tmp_path / "prof.csv"
     cell_file.write_text(yaml.safe_dump(POSTS))
@@ -224,9 +223,8 @@ def test_profile_with_an_arm_passes_a_post_through_a_pose_along_the_path(tmp_pat
     joints = read_table(tmp_path / "prof.joints.csv", ("t",) + arm.joint_names)
     q = np.column_stack([joints[n] for n in arm.joint_names])
     start = POSTS_ROUTE[0]
-    # none of the start poses profile tries (one scattered pose it does not try, the 19th, is the via's own)
-    tried = (start_pose(arm, start, shapes),) + other_start_poses(arm, start, shapes)[:OTHER_START_POSES]
-    assert all(pose_jump(arm, s.joints, q[0]).rad >= SAME_POSE_RAD for s in tried)
+    starts = (start_pose(arm, start, shapes),) + other_start_poses(arm, start, shapes)
+    assert all(pose_jump(arm, s.joints, q[0]).rad >= SAME_POSE_RAD for s in starts)
     traj = read_table(out, ("t", "x", "y", "z"))
     xyz = np.column_stack([traj["x"], traj["y"], traj["z"]])
     assert check_joints(arm, traj["t"], q, xyz, shapes).ok   # the file, re-checked
