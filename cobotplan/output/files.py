@@ -1,5 +1,6 @@
 """File input and output: atomic writes and setpoint/point CSVs."""
 import csv
+import fnmatch
 import io
 import json
 import os
@@ -126,6 +127,14 @@ def _alive(pid: int) -> bool:
     return True
 
 
+def _files_under(root: Path, pattern: str):
+    """The files below root whose names match pattern. os.walk skips a folder that another process
+    removes meanwhile (Path.rglob raised FileNotFoundError: `-o /tmp` while other programs use /tmp)."""
+    for folder, _, names in os.walk(root):
+        for name in fnmatch.filter(names, pattern):
+            yield Path(folder) / name
+
+
 def sweep_temporaries(root: Path) -> int:
     """Delete what killed cobotplan writes left under root: only files with cobotplan's marker whose
     writing process is gone (another run's in-flight files and the user's own files stay)."""
@@ -133,7 +142,7 @@ def sweep_temporaries(root: Path) -> int:
     if not root.is_dir():
         return 0
     swept = 0
-    for p in root.rglob(f".*{TEMP_MARKER}*{TEMP_SUFFIX}"):
+    for p in _files_under(root, f".*{TEMP_MARKER}*{TEMP_SUFFIX}"):
         pid = p.name.rsplit(TEMP_MARKER, 1)[1].split("-", 1)[0]
         if p.is_file() and pid.isdigit() and int(pid) != os.getpid() and not _alive(int(pid)):
             p.unlink(missing_ok=True)
