@@ -37,3 +37,24 @@ def test_a_write_leaves_no_temporary_and_the_lock_sweeps_on_entry(tmp_path):
     with results_lock(tmp_path):
         assert not dead.exists()
     assert (tmp_path / "a.csv").read_text() == "x\n" and os.getpid()
+
+
+def test_a_folder_removed_during_the_sweep_is_skipped(tmp_path, monkeypatch):
+    """`-o /tmp`: other programs remove their folders while the sweep walks. Staged here: the walk lists
+    `gone`, which another process then removes before the walk reads it."""
+    import shutil
+
+    for name in ("gone", "kept"):
+        (tmp_path / name).mkdir()
+        (tmp_path / name / f".a.csv{TEMP_MARKER}{_dead_pid()}-r{TEMP_SUFFIX}").write_text("half")
+    real_scandir = os.scandir
+
+    def scandir(path="."):
+        if isinstance(path, (str, os.PathLike)) and os.path.basename(os.fspath(path)) == "gone":
+            monkeypatch.setattr(os, "scandir", real_scandir)   # rmtree lists folders too
+            shutil.rmtree(path)
+        return real_scandir(path)
+
+    monkeypatch.setattr(os, "scandir", scandir)
+    assert sweep_temporaries(tmp_path) == 1
+    assert not (tmp_path / "gone").exists() and list((tmp_path / "kept").iterdir()) == []
