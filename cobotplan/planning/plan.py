@@ -13,9 +13,9 @@ from cobotplan.model.cell import Move
 from cobotplan.optimize.abc import ABCSettings
 from cobotplan.optimize.termination import Termination
 from cobotplan.planning.problem import MoveProblem
-from cobotplan.planning.arm_repair import ARM_REPAIR_EVALUATIONS, link_blocked, repair_for_arm
+from cobotplan.planning.arm_choice import choose_for_arm
+from cobotplan.planning.arm_repair import ARM_REPAIR_EVALUATIONS
 from cobotplan.planning.stages import (
-    Candidate,
     Outcome,
     SearchSettings,
     Stage,
@@ -26,13 +26,11 @@ from cobotplan.planning.stages import (
     follow_move,
     refine_locally,
     search,
-    start_pose_blocked,
     timed,
     verify_move,
 )
-from cobotplan.planning.retime import try_slowing, why_not_followed
 from cobotplan.planning.roadmap import Route, distinct_routes
-from cobotplan.planning.start_poses import OTHER_START_POSES, from_other_poses, no_other_pose
+from cobotplan.planning.start_poses import OTHER_START_POSES
 from cobotplan.profile.setpoints import Trajectory
 from cobotplan.verification.checks import VerifyReport
 
@@ -172,27 +170,10 @@ def plan_move(move: Move, bounds: np.ndarray, settings: PlanSettings, seed: np.r
                        settings, local_rng, lower_bound)
     candidates = candidate_routes(searched.problem, manual, manual_report, routes, known_routes)
     route_length, estimate = _route_estimate(searched.problem, routes, candidates)
-    arm = _follow_fastest(move, searched, candidates, bounds)
-    nfev = searched.nfev
-    # a link already inside a margin at the start pose: no route helps, and the failure says so
-    blocked_at_start = start_pose_blocked(move) if move.arm is not None and (arm.blocked or arm.best is None) else None
-    if arm.blocked and settings.arm_repair_evaluations > 0 and blocked_at_start is None:
-        repair = repair_for_arm(move, list(arm.blocked), searched.problem, bounds,
-                                np.random.default_rng(_stream(seed, ARM_STREAM)), settings.dense_check_points,
-                                settings.arm_repair_evaluations)
-        nfev += repair.nfev
-        if repair.found:
-            candidates += [Candidate(Outcome.ARM_REPAIRED, found) for found in repair.found]
-            arm = _follow_fastest(move, searched, candidates, bounds)
-    if arm.blocked and blocked_at_start is None and settings.other_start_poses > 0:
-        # a link meets a shape on a faster route from the start pose: the elbow may pass the other side
-        other = _follow_from_other_poses(move, searched, candidates, arm.blocked, bounds, settings.other_start_poses)
-        if other is not None and (arm.best is None or other.best.trajectory.duration < arm.best.trajectory.duration):
-            arm = other
-        elif arm.best is None and arm.failure is not None:
-            arm = replace(arm, failure=arm.failure + no_other_pose(move, arm.blocked[0]))
-    if arm.best is None and arm.failure is not None and blocked_at_start is not None:
-        arm = replace(arm, failure=f"{arm.failure}; {blocked_at_start}")
+    arm = choose_for_arm(move, searched, candidates, bounds, repair_evaluations=settings.arm_repair_evaluations,
+                         dense_check_points=settings.dense_check_points, other_start_poses=settings.other_start_poses,
+                         repair_rng=np.random.default_rng(_stream(seed, ARM_STREAM)))
+    nfev = searched.nfev + arm.nfev
     best, outcome, level = arm.best, arm.outcome, arm.level
     unbent = searched.problem.straight_time_of_length(float(best.trajectory.s[-1])) if best else float("nan")
     manual_arm = follow_move(move, manual) if move.arm is not None else None
@@ -207,92 +188,6 @@ def plan_move(move: Move, bounds: np.ndarray, settings: PlanSettings, seed: np.r
                     manual_verification=manual_report, history=searched.history, n_control_points=level,
                     lower_bound_s=lower_bound, route_estimate_s=estimate, route_length_m=route_length,
                     unslowed_straight_of_path_s=unbent)
-
-
-@dataclass(frozen=True)
-class ArmChoice:
-    """The fastest verified result the arm can follow (without an arm: the fastest verified result)."""
-
-    best: Verified | None
-    outcome: Outcome
-    level: int
-    joints: np.ndarray | None = None
-    report: "ArmReport | None" = None
-    failure: str | None = None      # why the arm follows none (the fastest's first failure)
-    stretch: float = 1.0            # best was slowed by this time stretch so that the arm can follow it
-    blocked: tuple = ()             # the routes faster than best on which a link blocks the arm, fastest first
-
-
-def _ranked(searched: "Escalation", candidates) -> list[tuple[Verified, Outcome, int]]:
-    """(route, outcome, control-point level) of the search's best and every candidate, fastest first."""
-    ranked = ([(searched.best, searched.outcome, searched.level)] if searched.best is not None else [])
-    ranked += [(c.found, c.outcome, c.level) for c in candidates]
-    return sorted(ranked, key=lambda r: r[0].trajectory.duration)
-
-
-# link-blocked routes tried from other start poses: the fastest few, and every route a baseline takes (so
-# that compare's baselines, which get other poses too, never beat the optimum by them)
-OTHER_POSE_ROUTES = 3
-BASELINE_ROUTE_OUTCOMES = (Outcome.FALLBACK_MANUAL, Outcome.FALLBACK_KNOWN)
-
-
-def _follow_from_other_poses(move: Move, searched: "Escalation", candidates, blocked, bounds: np.ndarray,
-                             poses: int) -> ArmChoice | None:
-    """The fastest of the blocked routes (the OTHER_POSE_ROUTES fastest, and the baselines' routes) as the
-    arm follows it from one of `poses` other start poses (planning.start_poses), slowed where need be;
-    None where it follows none of them so."""
-    tried = [r for r in _ranked(searched, candidates) if any(r[0] is b for b in blocked)]
-    tried = tried[:OTHER_POSE_ROUTES] + [r for r in tried[OTHER_POSE_ROUTES:] if r[1] in BASELINE_ROUTE_OUTCOMES]
-    best = None
-    for found, outcome, level in tried:
-        slowed = from_other_poses(move, found, outcome, bounds, poses)
-        if slowed is not None and (best is None or slowed.found.trajectory.duration < best.best.trajectory.duration):
-            beat_search = searched.best is not None and found is not searched.best
-            best = ArmChoice(slowed.found, outcome.faster if beat_search else outcome, level,
-                             joints=slowed.motion.joints, report=slowed.motion.report, stretch=slowed.stretch)
-    return best
-
-
-def _follow_fastest(move: Move, searched: "Escalation", candidates, bounds: np.ndarray) -> ArmChoice:
-    """The search's best and every candidate route, fastest first; with an arm, the fastest it can follow,
-    where a route on which a joint moves too fast counts slowed until the arm can follow it (retime).
-    A path the tool can take but the arm cannot never wins."""
-    ranked = _ranked(searched, candidates)
-
-    def named(found, outcome, level) -> ArmChoice:
-        beat_search = searched.best is not None and found is not searched.best and \
-            found.trajectory.duration < searched.best.trajectory.duration
-        return ArmChoice(found, outcome.faster if beat_search else outcome, level)
-
-    if move.arm is None:
-        return named(*ranked[0]) if ranked else ArmChoice(None, searched.outcome, 0)
-    failure, fastest_slowed, blocked = None, None, []
-    for found, outcome, level in ranked:
-        if fastest_slowed is not None and found.trajectory.duration >= fastest_slowed[0].found.trajectory.duration:
-            break  # no route this slow can beat the fastest slowed one
-        motion = follow_move(move, found.trajectory)
-        if motion.report.ok:
-            return replace(named(found, outcome, level), joints=motion.joints, report=motion.report,
-                           blocked=tuple(blocked))
-        slowing = try_slowing(move, found, outcome, bounds, motion, follow_move)
-        slowed, last = slowing.slowed, slowing.last
-        if failure is None:
-            failure = f"the arm cannot follow the fastest route ({outcome.value}): {why_not_followed(motion, slowing)}"
-        # a link in a margin, as it is or once slowed (the IK's pull then moves the links): another path can help
-        if (link_blocked(motion.report) or link_blocked(last.report)) and outcome is not Outcome.ARM_REPAIRED:
-            blocked.append(found)
-        if slowed is not None and (fastest_slowed is None or
-                                   slowed.found.trajectory.duration < fastest_slowed[0].found.trajectory.duration):
-            fastest_slowed = (slowed, found, outcome, level)
-    if fastest_slowed is not None:
-        slowed, found, outcome, level = fastest_slowed
-        # a fallback route that won here beat every followable version of a verified search result
-        beat_search = searched.best is not None and found is not searched.best
-        return ArmChoice(slowed.found, outcome.faster if beat_search else outcome, level, joints=slowed.motion.joints,
-                         report=slowed.motion.report, stretch=slowed.stretch,
-                         blocked=tuple(b for b in blocked if b.trajectory.duration < slowed.found.trajectory.duration))
-    return ArmChoice(None, Outcome.ARM_INFEASIBLE if ranked else searched.outcome, 0, failure=failure,
-                     blocked=tuple(blocked))
 
 
 @dataclass(frozen=True)

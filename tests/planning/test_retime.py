@@ -146,10 +146,10 @@ def test_a_baseline_the_arm_cannot_follow_says_what_slowing_and_the_other_poses_
 
 
 def test_a_plan_the_arm_follows_from_no_pose_says_the_other_poses_were_tried(monkeypatch):
-    from cobotplan.planning import plan as plan_module
+    from cobotplan.planning import arm_choice
 
     lit = _lamp_where_the_slowed_elbow_passes()
-    monkeypatch.setattr(plan_module, "from_other_poses", lambda *args, **kwargs: None)
+    monkeypatch.setattr(arm_choice, "from_other_poses", lambda *args, **kwargs: None)
     settings = replace(SMALL_SEARCH, arm_repair_evaluations=0, other_start_poses=12)
     plan = plan_move(lit.moves[0], lit.bounds, settings, np.random.SeedSequence(5))
     assert not plan.feasible and plan.failure.endswith("; nor from another start pose"), plan.failure

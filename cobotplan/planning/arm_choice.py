@@ -1,0 +1,138 @@
+"""Which of a move's routes the arm follows: the fastest it can, slowed, repaired or from another pose.
+
+The search's best and every candidate route (straight line, manual, roadmap, known routes) are ranked
+by time. Without an arm the fastest wins. With one, each is followed in turn (slowed where a joint is
+too fast, planning.retime); where a link blocks faster routes, a local search for a route it does not
+block runs (planning.arm_repair), then other start poses of the redundant joint (planning.start_poses).
+A path the tool can take but the arm cannot never wins.
+"""
+from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from cobotplan.model.cell import Move
+from cobotplan.planning.arm_repair import link_blocked, repair_for_arm
+from cobotplan.planning.retime import try_slowing, why_not_followed
+from cobotplan.planning.stages import Candidate, Outcome, Verified, follow_move, start_pose_blocked
+from cobotplan.planning.start_poses import from_other_poses, no_other_pose
+
+if TYPE_CHECKING:
+    from cobotplan.arm.checks import ArmReport
+    from cobotplan.planning.plan import Escalation
+
+
+@dataclass(frozen=True)
+class ArmChoice:
+    """The fastest verified result the arm can follow (without an arm: the fastest verified result)."""
+
+    best: Verified | None
+    outcome: Outcome
+    level: int
+    joints: np.ndarray | None = None
+    report: "ArmReport | None" = None
+    failure: str | None = None      # why the arm follows none (the fastest's first failure)
+    stretch: float = 1.0            # best was slowed by this time stretch so that the arm can follow it
+    blocked: tuple = ()             # the routes faster than best on which a link blocks the arm, fastest first
+    nfev: int = 0                   # objective evaluations the arm repair spent
+
+
+def ranked_routes(searched: "Escalation", candidates) -> list[tuple[Verified, Outcome, int]]:
+    """(route, outcome, control-point level) of the search's best and every candidate, fastest first."""
+    ranked = ([(searched.best, searched.outcome, searched.level)] if searched.best is not None else [])
+    ranked += [(c.found, c.outcome, c.level) for c in candidates]
+    return sorted(ranked, key=lambda r: r[0].trajectory.duration)
+
+
+# link-blocked routes tried from other start poses: the fastest few, and every route a baseline takes (so
+# that compare's baselines, which get other poses too, never beat the optimum by them)
+OTHER_POSE_ROUTES = 3
+BASELINE_ROUTE_OUTCOMES = (Outcome.FALLBACK_MANUAL, Outcome.FALLBACK_KNOWN)
+
+
+def follow_from_other_poses(move: Move, searched: "Escalation", candidates, blocked, bounds: np.ndarray,
+                             poses: int) -> ArmChoice | None:
+    """The fastest of the blocked routes (the OTHER_POSE_ROUTES fastest, and the baselines' routes) as the
+    arm follows it from one of `poses` other start poses (planning.start_poses), slowed where need be;
+    None where it follows none of them so."""
+    tried = [r for r in ranked_routes(searched, candidates) if any(r[0] is b for b in blocked)]
+    tried = tried[:OTHER_POSE_ROUTES] + [r for r in tried[OTHER_POSE_ROUTES:] if r[1] in BASELINE_ROUTE_OUTCOMES]
+    best = None
+    for found, outcome, level in tried:
+        slowed = from_other_poses(move, found, outcome, bounds, poses)
+        if slowed is not None and (best is None or slowed.found.trajectory.duration < best.best.trajectory.duration):
+            beat_search = searched.best is not None and found is not searched.best
+            best = ArmChoice(slowed.found, outcome.faster if beat_search else outcome, level,
+                             joints=slowed.motion.joints, report=slowed.motion.report, stretch=slowed.stretch)
+    return best
+
+
+def follow_fastest(move: Move, searched: "Escalation", candidates, bounds: np.ndarray) -> ArmChoice:
+    """The search's best and every candidate route, fastest first; with an arm, the fastest it can follow,
+    where a route on which a joint moves too fast counts slowed until the arm can follow it (retime).
+    A path the tool can take but the arm cannot never wins."""
+    ranked = ranked_routes(searched, candidates)
+
+    def named(found, outcome, level) -> ArmChoice:
+        beat_search = searched.best is not None and found is not searched.best and \
+            found.trajectory.duration < searched.best.trajectory.duration
+        return ArmChoice(found, outcome.faster if beat_search else outcome, level)
+
+    if move.arm is None:
+        return named(*ranked[0]) if ranked else ArmChoice(None, searched.outcome, 0)
+    failure, fastest_slowed, blocked = None, None, []
+    for found, outcome, level in ranked:
+        if fastest_slowed is not None and found.trajectory.duration >= fastest_slowed[0].found.trajectory.duration:
+            break  # no route this slow can beat the fastest slowed one
+        motion = follow_move(move, found.trajectory)
+        if motion.report.ok:
+            return replace(named(found, outcome, level), joints=motion.joints, report=motion.report,
+                           blocked=tuple(blocked))
+        slowing = try_slowing(move, found, outcome, bounds, motion, follow_move)
+        slowed, last = slowing.slowed, slowing.last
+        if failure is None:
+            failure = f"the arm cannot follow the fastest route ({outcome.value}): {why_not_followed(motion, slowing)}"
+        # a link in a margin, as it is or once slowed (the IK's pull then moves the links): another path can help
+        if (link_blocked(motion.report) or link_blocked(last.report)) and outcome is not Outcome.ARM_REPAIRED:
+            blocked.append(found)
+        if slowed is not None and (fastest_slowed is None or
+                                   slowed.found.trajectory.duration < fastest_slowed[0].found.trajectory.duration):
+            fastest_slowed = (slowed, found, outcome, level)
+    if fastest_slowed is not None:
+        slowed, found, outcome, level = fastest_slowed
+        # a fallback route that won here beat every followable version of a verified search result
+        beat_search = searched.best is not None and found is not searched.best
+        return ArmChoice(slowed.found, outcome.faster if beat_search else outcome, level, joints=slowed.motion.joints,
+                         report=slowed.motion.report, stretch=slowed.stretch,
+                         blocked=tuple(b for b in blocked if b.trajectory.duration < slowed.found.trajectory.duration))
+    return ArmChoice(None, Outcome.ARM_INFEASIBLE if ranked else searched.outcome, 0, failure=failure,
+                     blocked=tuple(blocked))
+
+
+def choose_for_arm(move: Move, searched: "Escalation", candidates: list[Candidate], bounds: np.ndarray, *,
+                   repair_evaluations: int, dense_check_points: int, other_start_poses: int,
+                   repair_rng: np.random.Generator) -> ArmChoice:
+    """The fastest route the arm follows (follow_fastest); where a link blocks faster ones, also the arm
+    repair's routes (repair_evaluations per start, 0: none; they join candidates) and the blocked routes
+    from other start poses (other_start_poses of them, 0: none). A failure says why none serves."""
+    arm = follow_fastest(move, searched, candidates, bounds)
+    nfev = 0
+    # a link already inside a margin at the start pose: no route helps, and the failure says so
+    blocked_at_start = start_pose_blocked(move) if move.arm is not None and (arm.blocked or arm.best is None) else None
+    if arm.blocked and repair_evaluations > 0 and blocked_at_start is None:
+        repair = repair_for_arm(move, list(arm.blocked), searched.problem, bounds, repair_rng, dense_check_points,
+                                repair_evaluations)
+        nfev = repair.nfev
+        if repair.found:
+            candidates += [Candidate(Outcome.ARM_REPAIRED, found) for found in repair.found]
+            arm = follow_fastest(move, searched, candidates, bounds)
+    if arm.blocked and blocked_at_start is None and other_start_poses > 0:
+        # a link meets a shape on a faster route from the start pose: the elbow may pass the other side
+        other = follow_from_other_poses(move, searched, candidates, arm.blocked, bounds, other_start_poses)
+        if other is not None and (arm.best is None or other.best.trajectory.duration < arm.best.trajectory.duration):
+            arm = other
+        elif arm.best is None and arm.failure is not None:
+            arm = replace(arm, failure=arm.failure + no_other_pose(move, arm.blocked[0]))
+    if arm.best is None and arm.failure is not None and blocked_at_start is not None:
+        arm = replace(arm, failure=f"{arm.failure}; {blocked_at_start}")
+    return replace(arm, nfev=nfev)
