@@ -13,7 +13,7 @@ import numpy as np
 
 from cobotplan.model.cell import Move
 from cobotplan.planning.arm_repair import link_blocked, repair_for_arm
-from cobotplan.planning.retime import try_slowing, why_not_followed
+from cobotplan.planning.retime import too_fast, try_slowing, why_not_followed
 from cobotplan.planning.stages import Candidate, Outcome, Verified, follow_move, start_pose_blocked
 from cobotplan.planning.start_poses import from_other_poses, no_other_pose
 
@@ -34,7 +34,8 @@ class ArmChoice:
     failure: str | None = None      # why the arm follows none (the fastest's first failure)
     stretch: float = 1.0            # best was slowed by this time stretch so that the arm can follow it
     blocked: tuple = ()             # the routes faster than best on which a link blocks the arm, fastest first
-    nfev: int = 0                   # objective evaluations the arm repair spent
+    too_fast: tuple = ()            # the routes (best's own too) on which a joint moved too fast, fastest first
+    nfev: int = 0                   # objective evaluations the arm repairs spent
 
 
 def ranked_routes(searched: "Escalation", candidates) -> list[tuple[Verified, Outcome, int]]:
@@ -80,7 +81,7 @@ def follow_fastest(move: Move, searched: "Escalation", candidates, bounds: np.nd
 
     if move.arm is None:
         return named(*ranked[0]) if ranked else ArmChoice(None, searched.outcome, 0)
-    failure, fastest_slowed, blocked = None, None, []
+    failure, fastest_slowed, blocked, fast = None, None, [], []
     for found, outcome, level in ranked:
         if fastest_slowed is not None and found.trajectory.duration >= fastest_slowed[0].found.trajectory.duration:
             break  # no route this slow can beat the fastest slowed one
@@ -95,6 +96,8 @@ def follow_fastest(move: Move, searched: "Escalation", candidates, bounds: np.nd
         # a link in a margin, as it is or once slowed (the IK's pull then moves the links): another path can help
         if (link_blocked(motion.report) or link_blocked(last.report)) and outcome is not Outcome.ARM_REPAIRED:
             blocked.append(found)
+        if too_fast(motion.report) and outcome is not Outcome.ARM_REPAIRED:
+            fast.append(found)
         if slowed is not None and (fastest_slowed is None or
                                    slowed.found.trajectory.duration < fastest_slowed[0].found.trajectory.duration):
             fastest_slowed = (slowed, found, outcome, level)
@@ -104,25 +107,37 @@ def follow_fastest(move: Move, searched: "Escalation", candidates, bounds: np.nd
         beat_search = searched.best is not None and found is not searched.best
         return ArmChoice(slowed.found, outcome.faster if beat_search else outcome, level, joints=slowed.motion.joints,
                          report=slowed.motion.report, stretch=slowed.stretch,
-                         blocked=tuple(b for b in blocked if b.trajectory.duration < slowed.found.trajectory.duration))
+                         blocked=tuple(b for b in blocked if b.trajectory.duration < slowed.found.trajectory.duration),
+                         too_fast=tuple(fast))
     return ArmChoice(None, Outcome.ARM_INFEASIBLE if ranked else searched.outcome, 0, failure=failure,
-                     blocked=tuple(blocked))
+                     blocked=tuple(blocked), too_fast=tuple(fast))
 
 
 def choose_for_arm(move: Move, searched: "Escalation", candidates: list[Candidate], bounds: np.ndarray, *,
-                   repair_evaluations: int, dense_check_points: int, other_start_poses: int,
-                   repair_rng: np.random.Generator) -> ArmChoice:
-    """The fastest route the arm follows (follow_fastest); where a link blocks faster ones, also the arm
-    repair's routes (repair_evaluations per start, 0: none; they join candidates) and the blocked routes
-    from other start poses (other_start_poses of them, 0: none). A failure says why none serves."""
+                   repair_evaluations: int, pace_evaluations: int, dense_check_points: int, other_start_poses: int,
+                   repair_rng: np.random.Generator, pace_rng: np.random.Generator) -> ArmChoice:
+    """The fastest route the arm follows (follow_fastest); where it is slowed by more than PACE_REPAIR_ABOVE
+    or none serves and a joint was too fast, also the routes that need less slowing (planning.arm_pace,
+    pace_evaluations per start, 0: none); where a link blocks faster ones, also the arm repair's routes
+    (repair_evaluations per start, 0: none; both join candidates) and the blocked routes from other start
+    poses (other_start_poses of them, 0: none). A failure says why none serves."""
+    from cobotplan.planning.arm_pace import PACE_REPAIR_ABOVE, repair_for_pace
+
     arm = follow_fastest(move, searched, candidates, bounds)
     nfev = 0
+    if arm.too_fast and pace_evaluations > 0 and (arm.best is None or arm.stretch > PACE_REPAIR_ABOVE):
+        paced = repair_for_pace(move, list(arm.too_fast), searched.problem, pace_rng, dense_check_points,
+                                pace_evaluations)
+        nfev += paced.nfev
+        if paced.found:
+            candidates += [Candidate(Outcome.ARM_REPAIRED, found) for found in paced.found]
+            arm = follow_fastest(move, searched, candidates, bounds)
     # a link already inside a margin at the start pose: no route helps, and the failure says so
     blocked_at_start = start_pose_blocked(move) if move.arm is not None and (arm.blocked or arm.best is None) else None
     if arm.blocked and repair_evaluations > 0 and blocked_at_start is None:
         repair = repair_for_arm(move, list(arm.blocked), searched.problem, bounds, repair_rng, dense_check_points,
                                 repair_evaluations)
-        nfev = repair.nfev
+        nfev += repair.nfev
         if repair.found:
             candidates += [Candidate(Outcome.ARM_REPAIRED, found) for found in repair.found]
             arm = follow_fastest(move, searched, candidates, bounds)

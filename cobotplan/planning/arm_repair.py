@@ -88,7 +88,7 @@ def repair_for_arm(move: Move, starts: list[Verified], problem: MoveProblem, bou
 
     found, nfev = [], 0
     for route in starts[:ARM_REPAIR_STARTS]:
-        base, x = _start(move, route, problem, check_points)
+        base, x = repair_start(move, route, problem, check_points)
         route_pace = peak_speed(route.trajectory.t, route.trajectory.xyz)
         pace, pad, budget = route_pace, SWEEP_PAD_M, evaluations
         for _ in range(ARM_REPAIR_PASSES):
@@ -111,7 +111,7 @@ def repair_for_arm(move: Move, starts: list[Verified], problem: MoveProblem, bou
     return ArmRepair(found, nfev)
 
 
-def _start(move: Move, route: Verified, problem: MoveProblem, check_points: int):
+def repair_start(move: Move, route: Verified, problem: MoveProblem, check_points: int):
     """The problem a route is repaired in and the route in it: a B-spline as it is, a polyline fitted."""
     if route.knots is not None:
         base = MoveProblem(move, len(route.control_points), problem.order, problem.bounds, check_points, problem.grid.settings,

@@ -7,11 +7,12 @@ sequence is followed again in order, every move from the previous move's last jo
 tool at rest), the IK pulled toward home or, where that fails, toward the pose it arrived in. A route
 the arm then follows too fast is slowed (retime), further than it was where needed.
 
-Where the arm cannot follow a move from there, the moves before it are followed backward instead,
-the last of them from this move's own start pose: IK from the end of each path to its start, so that
-each move ends exactly in the pose the next one starts in. That is kept only if every one of them
-passes. Else the move keeps its own-pose joints, and the report names the pose change the arm would
-have to make at rest (output.report.pose_jumps).
+Where the arm cannot follow a move from there, or only slowed more than from its own start pose, the
+moves before it are followed backward instead, the last of them from this move's own start pose: IK
+from the end of each path to its start, so that each move ends exactly in the pose the next one starts
+in. That is kept only if every one of them passes, and (where the chain forward served, slowed) only if
+it makes those moves faster in all. Else the move keeps its own-pose joints, and the report names the
+pose change the arm would have to make at rest (output.report.pose_jumps).
 
 A baseline's routes (compare) go through the same: each followed from its start pose, slowed where a
 joint is too fast, from other start poses where a link blocks it (as the plan does), then chained
@@ -47,12 +48,23 @@ def chain_sequences(moves: tuple[Move, ...], plans: list[MovePlan], bounds: np.n
             if move.arm is None or not continues(before, plan):
                 continue
             chained = _either_pull(move, plan, bounds, q_start=before.joints[-1])
-            if chained is not None:
+            if chained is not None and chained.time_s <= plan.time_s:
                 out[order[pos]] = chained
                 continue
-            for i, back in _backward(by_name, out, order[:pos], plan.joints[0], bounds).items():
-                out[i] = back
+            # no chain forward, or one slowed more than the move's own pose needs: the moves before may
+            # end in its own pose instead, where that makes the sequence faster
+            back = _backward(by_name, out, order[:pos], plan.joints[0], bounds)
+            if chained is not None and (not back or _total(back.values()) + plan.time_s >=
+                                        _total(out[i] for i in back) + chained.time_s):
+                out[order[pos]] = chained
+                continue
+            for i, moved in back.items():
+                out[i] = moved
     return out
+
+
+def _total(plans) -> float:
+    return float(sum(p.time_s for p in plans))
 
 
 def follow_routes(moves: tuple[Move, ...], routes: dict[str, Candidate], bounds: np.ndarray) -> dict[str, MovePlan]:

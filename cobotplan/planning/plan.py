@@ -14,6 +14,7 @@ from cobotplan.optimize.abc import ABCSettings
 from cobotplan.optimize.termination import Termination
 from cobotplan.planning.problem import MoveProblem
 from cobotplan.planning.arm_choice import choose_for_arm
+from cobotplan.planning.arm_pace import PACE_REPAIR_EVALUATIONS
 from cobotplan.planning.arm_repair import ARM_REPAIR_EVALUATIONS
 from cobotplan.planning.stages import (
     Outcome,
@@ -57,6 +58,7 @@ ROUTE_PERTURBATIONS, ROUTE_PERTURBATION_M = 6, 0.01  # seeds scattered around th
 ROUTE_STREAM = 7  # the roadmap's Generator: its own child of the move's seed, apart from the search's
 LOCAL_STREAM = 8  # the repair's and the polish's: adding them leaves the colony's stream as it was
 ARM_STREAM = 9    # the search for a route a link does not block (arm_repair)
+PACE_STREAM = 10  # the search for a route the joints need slowed less (arm_pace)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -76,6 +78,7 @@ class PlanSettings:
     stall_iterations: int | None = None  # cycles without improvement that end a search (None: the full budget)
     arm_repair_evaluations: int = ARM_REPAIR_EVALUATIONS  # per start, where a link blocks the arm (0: no repair)
     other_start_poses: int = OTHER_START_POSES  # where a link blocks a faster route from the start pose (0: none)
+    pace_repair_evaluations: int = PACE_REPAIR_EVALUATIONS  # per start, where the arm needs a route slowed (0: none)
 
     @property
     def dense_check_points(self) -> int:
@@ -171,8 +174,10 @@ def plan_move(move: Move, bounds: np.ndarray, settings: PlanSettings, seed: np.r
     candidates = candidate_routes(searched.problem, manual, manual_report, routes, known_routes)
     route_length, estimate = _route_estimate(searched.problem, routes, candidates)
     arm = choose_for_arm(move, searched, candidates, bounds, repair_evaluations=settings.arm_repair_evaluations,
+                         pace_evaluations=settings.pace_repair_evaluations,
                          dense_check_points=settings.dense_check_points, other_start_poses=settings.other_start_poses,
-                         repair_rng=np.random.default_rng(_stream(seed, ARM_STREAM)))
+                         repair_rng=np.random.default_rng(_stream(seed, ARM_STREAM)),
+                         pace_rng=np.random.default_rng(_stream(seed, PACE_STREAM)))
     nfev = searched.nfev + arm.nfev
     best, outcome, level = arm.best, arm.outcome, arm.level
     unbent = searched.problem.straight_time_of_length(float(best.trajectory.s[-1])) if best else float("nan")

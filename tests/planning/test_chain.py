@@ -128,3 +128,40 @@ def test_a_baseline_the_elbow_blocks_from_its_start_pose_is_followed_from_anothe
     assert pose_jump(first.arm, own, arms[first.name].joints[0]).rad > 0.1
     joined = pose_jump(first.arm, arms[first.name].joints[-1], arms[cell.moves[1].name].joints[0])
     assert joined.rad <= first.arm.max_joint_step_rad
+
+
+def _slowed(plan, k):
+    """plan as if the arm needed it slowed by k (its setpoints' times stretched)."""
+    return replace(plan, trajectory=replace(plan.trajectory, t=plan.trajectory.t * k), arm_stretch=k)
+
+
+@pytest.mark.parametrize("forward_k, before_k, backward_wins", [(1.5, 1.2, True), (1.1, 1.5, False)])
+def test_a_chain_forward_slower_than_the_move_s_own_pose_gives_way_to_a_faster_backward_chain(
+        planned, monkeypatch, forward_k, before_k, backward_wins):
+    """Chained from where the move before left the arm, the move needs forward_k; the move before, followed
+    backward to end in the move's own start pose, needs before_k: the faster sequence is kept."""
+    from cobotplan.planning import chain
+
+    cell, plans = planned
+    forward, backward = _slowed(plans[1], forward_k), _slowed(plans[0], before_k)
+    monkeypatch.setattr(chain, "_either_pull", lambda *args, **kwargs: forward)
+    monkeypatch.setattr(chain, "_backward", lambda by_name, out, earlier, q_end, bounds: {earlier[-1]: backward})
+    chained = chain_sequences(cell.moves, list(plans), cell.bounds)
+    assert (before_k * plans[0].time_s + plans[1].time_s < plans[0].time_s + forward_k * plans[1].time_s) \
+        is backward_wins   # the premise of each case
+    assert (chained[0] is backward and chained[1] is plans[1]) is backward_wins
+    assert (chained[0] is plans[0] and chained[1] is forward) is not backward_wins
+
+
+def test_a_chain_forward_no_slower_than_the_move_s_own_pose_is_kept_without_a_backward_try(planned, monkeypatch):
+    from cobotplan.planning import chain
+
+    cell, plans = planned
+    monkeypatch.setattr(chain, "_either_pull", lambda *args, **kwargs: plans[1])
+
+    def no_backward(*args):
+        raise AssertionError("the backward chain was tried")
+
+    monkeypatch.setattr(chain, "_backward", no_backward)
+    chained = chain_sequences(cell.moves, list(plans), cell.bounds)
+    assert chained[0] is plans[0] and chained[1] is plans[1]

@@ -1,0 +1,116 @@
+"""Routes the arm follows only slowed, reshaped so that its joints need less slowing.
+
+Slowing (planning.retime) keeps the path the tool's search chose and stretches its time until no joint
+is too fast. At fast limits that can cost more than a longer path would: near a singular pose the
+joints turn fast for a small motion of the tool, however straight it is. Where the fastest route
+the arm follows is slowed by more than PACE_REPAIR_ABOVE, or where no route serves and a joint was
+too fast on one, a local search runs from the fastest such routes with an objective that sees the
+joints: the path's time times the stretch its joints would need, estimated from IK at PACE_SAMPLES
+points (the rate of each joint per metre of tool path, times the tool's speed limit, against the joint
+speed limits; the same for acceleration). The links' sweep and the manipulability threshold are
+constraints. What it finds is verified, followed and slowed exactly like every other route, and wins
+only if it is the fastest the arm follows.
+"""
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from cobotplan.model.cell import Move
+from cobotplan.optimize.problem import Evaluation
+from cobotplan.path._kernels import eval_grid, grid_basis
+from cobotplan.planning.arm_repair import ARM_ES, repair_start
+from cobotplan.planning.problem import MoveProblem
+from cobotplan.planning.stages import LOCAL_CHECK_PAD_M, Verified, timed
+
+if TYPE_CHECKING:
+    from cobotplan.arm.sweep import ArmSweep
+
+PACE_SAMPLES = 64                  # path points the IK tracks per candidate (a spike between them is missed)
+PACE_REPAIR_ABOVE = 1.05           # a stretch above this is worth a search for a route that needs less
+PACE_REPAIR_EVALUATIONS = 4000     # per start
+PACE_REPAIR_STARTS = 2             # the fastest routes on which a joint was too fast
+
+
+def joint_stretch(points: np.ndarray, joints: np.ndarray, speed_limit: np.ndarray, acceleration_limit: np.ndarray,
+                  v_max: float, a_max: float) -> float:
+    """The time stretch (>= 1) the joints would need along points if the tool ran at v_max and a_max:
+    |dq/ds| v_max against the speed limits, |d2q/ds2| v_max^2 + |dq/ds| a_max against the acceleration
+    limits (k^2 divides the latter). Finite differences over the points' own spacing."""
+    ds = np.linalg.norm(np.diff(points, axis=0), axis=1)
+    keep = ds > 1e-9
+    if keep.sum() < 2:
+        return 1.0
+    dq = np.diff(joints, axis=0)[keep] / ds[keep, None]             # per segment
+    mid = np.cumsum(ds)[keep] - 0.5 * ds[keep]
+    d2q = np.diff(dq, axis=0) / np.maximum(np.diff(mid), 1e-9)[:, None]
+    rate = np.abs(dq)
+    speed = float(np.max(rate * v_max / speed_limit))
+    curving = np.abs(d2q) * v_max**2 + np.maximum(rate[1:], rate[:-1]) * a_max
+    acceleration = float(np.sqrt(np.max(curving / acceleration_limit)))
+    return max(1.0, speed, acceleration)
+
+
+class JointPacedProblem:
+    """A move's problem whose time is multiplied by the joints' estimated stretch (joint_stretch) and whose
+    violation [m] adds the links' sweep depth, the tool's reach shortfall and the manipulability shortfall
+    [m^3] at the samples."""
+
+    def __init__(self, base: MoveProblem, sweep: "ArmSweep", samples: int = PACE_SAMPLES):
+        self.base, self.sweep = base, sweep
+        self.dim, self.lower, self.upper = base.dim, base.lower, base.upper
+        self.spans, self.basis = grid_basis(base.grid.knots, base.order, base.n_ctrl, np.linspace(0.0, 1.0, samples), 0)
+        limits = base.move.limits
+        self.v_max, self.a_max = limits.v_max, limits.a_max
+
+    def points(self, x: np.ndarray) -> np.ndarray:
+        out = np.empty((self.spans.shape[0], 1, 3))
+        eval_grid(np.ascontiguousarray(self.base.control_points(x)), self.spans, self.basis, out)
+        return out[:, 0, :]
+
+    def evaluate(self, X: np.ndarray) -> Evaluation:
+        from cobotplan.arm import _kinematics
+
+        X = np.atleast_2d(X)
+        e = self.base.evaluate(X)
+        times, violations = e.times.copy(), e.violations.copy()
+        arm = self.sweep.arm
+        for r in range(len(X)):
+            points = self.points(X[r])
+            joints, residuals = self.sweep.joints(points)
+            v = self.sweep.depth(joints, residuals).violation
+            manip = _kinematics.manipulabilities(joints, arm.placements, arm.axes, arm.tool, arm.fixed_yaw)
+            v += float(np.sum(np.maximum(arm.min_manipulability - manip, 0.0)))
+            if v > 0:
+                times[r], violations[r] = np.inf, violations[r] + v
+            elif np.isfinite(times[r]):
+                times[r] *= joint_stretch(points, joints, arm.speed_limit, arm.acceleration_limit, self.v_max,
+                                          self.a_max)
+        return Evaluation(times, violations)
+
+
+@dataclass(frozen=True)
+class PaceRepair:
+    found: list[Verified]    # verified for the tool; the caller follows them
+    nfev: int
+
+
+def repair_for_pace(move: Move, starts: list[Verified], problem: MoveProblem, rng: np.random.Generator,
+                    check_points: int, evaluations: int = PACE_REPAIR_EVALUATIONS) -> PaceRepair:
+    """From each start (a verified route on which a joint was too fast), a local search for a route whose
+    time, stretched as its joints need, is shorter; the results that verify for the tool."""
+    from cobotplan.arm.checks import peak_speed
+    from cobotplan.arm.sweep import ArmSweep
+    from cobotplan.optimize.local_es import local_es
+
+    found, nfev = [], 0
+    for route in starts[:PACE_REPAIR_STARTS]:
+        base, x = repair_start(move, route, problem, check_points)
+        sweep = ArmSweep(move.arm, move.keepouts.shapes, peak_speed(route.trajectory.t, route.trajectory.xyz))
+        paced = JointPacedProblem(base.padded(check_points, LOCAL_CHECK_PAD_M), sweep)
+        result = local_es(paced, x, evaluations, rng, ARM_ES)
+        nfev += result.nfev
+        candidate = timed(base, result.x) if result.feasible else None
+        if candidate is not None and candidate.report.ok:
+            found.append(candidate)
+    return PaceRepair(found, nfev)
