@@ -122,7 +122,7 @@ def test_a_route_too_fast_for_the_joints_whose_slowed_motion_meets_a_lamp_says_s
     lit = _lamp_where_the_slowed_elbow_passes()
     settings = PlanSettings(control_points=(8,), order=4, check_points=50, iterations=20,
                             abc=ABCSettings(food_sources=8), restarts=1, nelder_mead_evaluations=20,
-                            arm_repair_evaluations=0, other_start_poses=0)
+                            arm_repair_evaluations=0, other_start_poses=0, pace_repair_evaluations=0)
     plan = plan_move(lit.moves[0], lit.bounds, settings, np.random.SeedSequence(5))
     assert not plan.feasible and plan.outcome is Outcome.ARM_INFEASIBLE
     assert "; slowed x" in plan.failure and "lamp" in plan.failure.split("; slowed x")[1], plan.failure
@@ -150,6 +150,6 @@ def test_a_plan_the_arm_follows_from_no_pose_says_the_other_poses_were_tried(mon
 
     lit = _lamp_where_the_slowed_elbow_passes()
     monkeypatch.setattr(arm_choice, "from_other_poses", lambda *args, **kwargs: None)
-    settings = replace(SMALL_SEARCH, arm_repair_evaluations=0, other_start_poses=12)
+    settings = replace(SMALL_SEARCH, arm_repair_evaluations=0, other_start_poses=12, pace_repair_evaluations=0)
     plan = plan_move(lit.moves[0], lit.bounds, settings, np.random.SeedSequence(5))
     assert not plan.feasible and plan.failure.endswith("; nor from another start pose"), plan.failure
