@@ -18,8 +18,7 @@ import numpy as np
 
 from cobotplan.model.cell import Move
 from cobotplan.optimize.problem import Evaluation
-from cobotplan.path._kernels import eval_grid, grid_basis
-from cobotplan.planning.arm_repair import ARM_ES, repair_start
+from cobotplan.planning.arm_repair import ARM_ES, ArmAwareProblem, repair_start
 from cobotplan.planning.problem import MoveProblem
 from cobotplan.planning.stages import LOCAL_CHECK_PAD_M, Verified, timed
 
@@ -53,22 +52,14 @@ def joint_stretch(points: np.ndarray, joints: np.ndarray, speed_limit: np.ndarra
     return max(1.0, speed, acceleration)
 
 
-class JointPacedProblem:
-    """A move's problem whose time is multiplied by the joints' estimated stretch (joint_stretch) and whose
-    violation [m] adds the links' sweep depth, the tool's reach shortfall and the manipulability shortfall
-    [m^3] at the samples."""
+class JointPacedProblem(ArmAwareProblem):
+    """The arm-aware problem (its samples and links' sweep) whose time is multiplied by the joints'
+    estimated stretch (joint_stretch) and whose violation also adds the manipulability shortfall [m^3]
+    at the samples."""
 
     def __init__(self, base: MoveProblem, sweep: "ArmSweep", samples: int = PACE_SAMPLES):
-        self.base, self.sweep = base, sweep
-        self.dim, self.lower, self.upper = base.dim, base.lower, base.upper
-        self.spans, self.basis = grid_basis(base.grid.knots, base.order, base.n_ctrl, np.linspace(0.0, 1.0, samples), 0)
-        limits = base.move.limits
-        self.v_max, self.a_max = limits.v_max, limits.a_max
-
-    def points(self, x: np.ndarray) -> np.ndarray:
-        out = np.empty((self.spans.shape[0], 1, 3))
-        eval_grid(np.ascontiguousarray(self.base.control_points(x)), self.spans, self.basis, out)
-        return out[:, 0, :]
+        super().__init__(base, sweep, samples)
+        self.v_max, self.a_max = base.move.limits.v_max, base.move.limits.a_max
 
     def evaluate(self, X: np.ndarray) -> Evaluation:
         from cobotplan.arm import _kinematics
