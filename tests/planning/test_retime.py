@@ -56,8 +56,10 @@ def test_stretched_limits_are_a_uniform_time_stretch():
     assert (slow.chord_error, slow.dt) == (limits.chord_error, limits.dt)
 
 
+# the slowing alone: the pace search that reshapes a slowed route has its own tests (test_arm_pace.py)
 SMALL_SEARCH = PlanSettings(control_points=(8,), order=4, check_points=50, iterations=20,
-                            abc=ABCSettings(food_sources=8), restarts=1, nelder_mead_evaluations=20)
+                            abc=ABCSettings(food_sources=8), restarts=1, nelder_mead_evaluations=20,
+                            pace_repair_evaluations=0)
 
 
 @pytest.fixture(scope="module")
@@ -150,6 +152,6 @@ def test_a_plan_the_arm_follows_from_no_pose_says_the_other_poses_were_tried(mon
 
     lit = _lamp_where_the_slowed_elbow_passes()
     monkeypatch.setattr(arm_choice, "from_other_poses", lambda *args, **kwargs: None)
-    settings = replace(SMALL_SEARCH, arm_repair_evaluations=0, other_start_poses=12, pace_repair_evaluations=0)
+    settings = replace(SMALL_SEARCH, arm_repair_evaluations=0, other_start_poses=12)
     plan = plan_move(lit.moves[0], lit.bounds, settings, np.random.SeedSequence(5))
     assert not plan.feasible and plan.failure.endswith("; nor from another start pose"), plan.failure
