@@ -314,7 +314,8 @@ def _markdown(cell: Cell, rows: list[ReportRow], totals, summary: CellSummary, f
     if cell.arm is not None:
         big = {m: j for m, j in (jumps or {}).items() if j.rad > cell.arm.max_joint_step_rad}
         lines += ["", "Every move is followed from where the move before it left the arm, or, where the arm cannot "
-                      "follow it from there, the moves before it are followed backward so that they end in its own "
+                      "follow it from there (or only slowed more than from its own start pose, and the sequence is "
+                      "faster so), the moves before it are followed backward so that they end in its own "
                       "start pose. Where neither works, the two poses differ by "
                       f"more than one setpoint's step ({cell.arm.max_joint_step_rad:g} rad): the arm must reconfigure "
                       "at rest there, a motion no trajectory here covers or checks: "
