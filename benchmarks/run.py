@@ -74,13 +74,12 @@ def evaluation_rates(problem: MoveProblem, iters: int, repeats: int) -> list[flo
 def arm_sweep_line(arm, traj, shapes) -> str:
     """The arm repair's constraint per candidate (IK at ARM_SAMPLES points, the links' hull surface
     points against the shapes), beside coal's exact clearance of the links at the same poses."""
-    from cobotplan.arm.checks import peak_speed
     from cobotplan.arm.clearance import link_clearance
     from cobotplan.arm.sweep import ArmSweep
     from cobotplan.planning.arm_repair import ARM_SAMPLES
 
     points = traj.xyz[np.linspace(0, len(traj.xyz) - 1, ARM_SAMPLES).astype(int)]
-    sweep = ArmSweep(arm, shapes, peak_speed(traj.t, traj.xyz))
+    sweep = ArmSweep.along(arm, shapes, traj.t, traj.xyz)
     joints, _ = sweep.joints(points)
     sweep.sweep(points)   # compiled before timing
     proxy, exact = [], []

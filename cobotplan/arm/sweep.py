@@ -49,6 +49,14 @@ class ArmSweep:
         self.kinds, self.params, self.margins = keep.kinds, keep.params, keep.margins + pad_m
         self.clouds = link_clouds(arm)
 
+    @classmethod
+    def along(cls, arm: Arm, shapes: tuple[Shape, ...], t: np.ndarray, xyz: np.ndarray,
+              pad_m: float = SWEEP_PAD_M) -> "ArmSweep":
+        """The sweep for a trajectory's setpoints (t, xyz): paced by its peak speed, as `follow` paces them."""
+        from cobotplan.arm.checks import peak_speed
+
+        return cls(arm, shapes, peak_speed(t, xyz), pad_m)
+
     def start_pose(self, point: np.ndarray) -> "StartPose":
         """The pose at the path's first point, as follow starts it (every candidate of a move starts there)."""
         from cobotplan.arm.checks import start_pose

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from cobotplan.arm.checks import clear_poses, peak_speed
+from cobotplan.arm.checks import clear_poses
 from cobotplan.arm.model import IK_TOLERANCE, Arm
 from cobotplan.arm.sweep import ArmSweep
 from cobotplan.geometry.shapes import Shape
@@ -36,7 +36,7 @@ def via_poses(arm: Arm, t: np.ndarray, xyz: np.ndarray, s: np.ndarray, shapes: t
         -> tuple[ViaPose, ...]:
     """The clear poses at VIA_FRACTIONS of the route (setpoints t, xyz at arc length s), with their start
     poses and screened depths, the shallowest first; those deeper than SCREEN_BLOCKED_M left out."""
-    sweep = ArmSweep(arm, shapes, peak_speed(t, xyz))
+    sweep = ArmSweep.along(arm, shapes, t, xyz)
     found = []
     for fraction in VIA_FRACTIONS:
         via = setpoint_at(s, fraction)

@@ -126,7 +126,9 @@ def choose_for_arm(move: Move, searched: "Escalation", candidates: list[Candidat
 
     arm = follow_fastest(move, searched, candidates, bounds)
     nfev = 0
-    if arm.too_fast and pace_evaluations > 0 and (arm.best is None or arm.stretch > PACE_REPAIR_ABOVE):
+    # (from a start pose with a link already in a margin no route is followed, whatever its pace)
+    if arm.too_fast and pace_evaluations > 0 and (arm.best is not None and arm.stretch > PACE_REPAIR_ABOVE or
+                                                  arm.best is None and start_pose_blocked(move) is None):
         paced = repair_for_pace(move, list(arm.too_fast), searched.problem, pace_rng, dense_check_points,
                                 pace_evaluations)
         nfev += paced.nfev

@@ -92,14 +92,13 @@ def repair_for_pace(move: Move, starts: list[Verified], problem: MoveProblem, rn
                     check_points: int, evaluations: int = PACE_REPAIR_EVALUATIONS) -> PaceRepair:
     """From each start (a verified route on which a joint was too fast), a local search for a route whose
     time, stretched as its joints need, is shorter; the results that verify for the tool."""
-    from cobotplan.arm.checks import peak_speed
     from cobotplan.arm.sweep import ArmSweep
     from cobotplan.optimize.local_es import local_es
 
     found, nfev = [], 0
     for route in starts[:PACE_REPAIR_STARTS]:
         base, x = repair_start(move, route, problem, check_points)
-        sweep = ArmSweep(move.arm, move.keepouts.shapes, peak_speed(route.trajectory.t, route.trajectory.xyz))
+        sweep = ArmSweep.along(move.arm, move.keepouts.shapes, route.trajectory.t, route.trajectory.xyz)
         paced = JointPacedProblem(base.padded(check_points, LOCAL_CHECK_PAD_M), sweep)
         result = local_es(paced, x, evaluations, rng, ARM_ES)
         nfev += result.nfev

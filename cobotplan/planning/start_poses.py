@@ -46,12 +46,12 @@ def from_other_poses(move: Move, found: Verified, outcome: Outcome, bounds: np.n
     """The fastest of found as the arm follows it from each of `poses` other start poses (slowed where need
     be; those the arm sweep's screen finds blocked are not followed), else through a pose along it; None
     where it follows it from none."""
-    from cobotplan.arm.checks import other_start_poses, peak_speed
+    from cobotplan.arm.checks import other_start_poses
     from cobotplan.arm.sweep import ArmSweep
     from cobotplan.arm.via import SCREEN_BLOCKED_M, screened_depth
 
     traj, best = found.trajectory, None
-    sweep = ArmSweep(move.arm, move.keepouts.shapes, peak_speed(traj.t, traj.xyz))
+    sweep = ArmSweep.along(move.arm, move.keepouts.shapes, traj.t, traj.xyz)
     for pose in other_start_poses(move.arm, move.start, move.keepouts.shapes)[:poses]:
         if screened_depth(sweep, traj.xyz, pose.joints, pose.joints) > SCREEN_BLOCKED_M:
             continue   # a link is deep in a margin on the way: slowing will not clear it
