@@ -15,7 +15,7 @@ import numpy as np
 from cobotplan.model.cell import Move
 from cobotplan.planning.arm_repair import link_blocked, repair_for_arm
 from cobotplan.planning.retime import too_fast, try_slowing, why_not_followed
-from cobotplan.planning.stages import Candidate, Outcome, Verified, follow_move, start_pose_blocked
+from cobotplan.planning.stages import Candidate, Outcome, Verified, follow_move
 from cobotplan.planning.start_poses import from_other_poses, no_other_pose
 
 if TYPE_CHECKING:
@@ -121,36 +121,31 @@ def choose_for_arm(move: Move, searched: "Escalation", candidates: list[Candidat
     or none serves and a joint was too fast, also the routes that need less slowing (planning.arm_pace,
     pace_evaluations per start, 0: none); where a link blocks faster ones, also the arm repair's routes
     (repair_evaluations per start, 0: none; both join candidates) and the blocked routes from other start
-    poses (other_start_poses of them, 0: none). A failure says why none serves."""
+    poses (other_start_poses of them, 0: none). A failure says why none serves. The move's start pose
+    is clear (plan_move searches no move whose start pose has a link in a margin)."""
     from cobotplan.planning.arm_pace import PACE_REPAIR_ABOVE, repair_for_pace
 
     arm = follow_fastest(move, searched, candidates, bounds)
     nfev = 0
-    # (from a start pose with a link already in a margin no route is followed, whatever its pace)
-    if arm.too_fast and pace_evaluations > 0 and (arm.best is not None and arm.stretch > PACE_REPAIR_ABOVE or
-                                                  arm.best is None and start_pose_blocked(move) is None):
+    if arm.too_fast and pace_evaluations > 0 and (arm.best is None or arm.stretch > PACE_REPAIR_ABOVE):
         paced = repair_for_pace(move, list(arm.too_fast), searched.problem, pace_rng, dense_check_points,
                                 pace_evaluations)
         nfev += paced.nfev
         if paced.found:
             candidates += [Candidate(Outcome.ARM_REPAIRED, found) for found in paced.found]
             arm = follow_fastest(move, searched, candidates, bounds)
-    # a link already inside a margin at the start pose: no route helps, and the failure says so
-    blocked_at_start = start_pose_blocked(move) if move.arm is not None and (arm.blocked or arm.best is None) else None
-    if arm.blocked and repair_evaluations > 0 and blocked_at_start is None:
+    if arm.blocked and repair_evaluations > 0:
         repair = repair_for_arm(move, list(arm.blocked), searched.problem, bounds, repair_rng, dense_check_points,
                                 repair_evaluations)
         nfev += repair.nfev
         if repair.found:
             candidates += [Candidate(Outcome.ARM_REPAIRED, found) for found in repair.found]
             arm = follow_fastest(move, searched, candidates, bounds)
-    if arm.blocked and blocked_at_start is None and other_start_poses > 0:
+    if arm.blocked and other_start_poses > 0:
         # a link meets a shape on a faster route from the start pose: the elbow may pass the other side
         other = follow_from_other_poses(move, searched, candidates, arm.blocked, bounds, other_start_poses)
         if other is not None and (arm.best is None or other.best.trajectory.duration < arm.best.trajectory.duration):
             arm = other
         elif arm.best is None and arm.failure is not None:
             arm = replace(arm, failure=arm.failure + no_other_pose(move, arm.blocked[0]))
-    if arm.best is None and arm.failure is not None and blocked_at_start is not None:
-        arm = replace(arm, failure=f"{arm.failure}; {blocked_at_start}")
     return replace(arm, nfev=nfev)

@@ -27,6 +27,7 @@ from cobotplan.planning.stages import (
     follow_move,
     refine_locally,
     search,
+    start_pose_blocked,
     timed,
     verify_move,
 )
@@ -165,6 +166,11 @@ def plan_move(move: Move, bounds: np.ndarray, settings: PlanSettings, seed: np.r
     routes = distinct_routes(move.start, move.end, bounds, move.keepouts,
                              np.random.default_rng(_stream(seed, ROUTE_STREAM)))
 
+    if move.arm is not None and (blocked := start_pose_blocked(move)) is not None:
+        # every pose the arm can start in has a link in a margin: no route helps, so none is searched
+        return _not_searched(move, f"not searched: {blocked}", manual, manual_report, problem, routes, seed,
+                             start_time)
+
     def reporter(stage: Stage, total: int):
         return (lambda nit, best, ok: progress(move.name, stage.value, nit, total, best, ok)) if progress else None
 
@@ -193,6 +199,19 @@ def plan_move(move: Move, bounds: np.ndarray, settings: PlanSettings, seed: np.r
                     manual_verification=manual_report, history=searched.history, n_control_points=level,
                     lower_bound_s=lower_bound, route_estimate_s=estimate, route_length_m=route_length,
                     unslowed_straight_of_path_s=unbent)
+
+
+def _not_searched(move: Move, failure: str, manual: Trajectory, manual_report: VerifyReport, problem: MoveProblem,
+                  routes: tuple[Route, ...], seed: np.random.SeedSequence, start_time: float) -> MovePlan:
+    """The plan of a move no route of which the arm can follow: its bounds and manual route, no trajectory."""
+    route_length, estimate = _route_estimate(problem, routes, [])
+    manual_arm = follow_move(move, manual)
+    return MovePlan(move=move.name, feasible=False, outcome=Outcome.ARM_INFEASIBLE, failure=failure,
+                    trajectory=None, control_points=None, verification=None, evaluations=0, iterations=0,
+                    wall_s=time.perf_counter() - start_time, seed=seed_words(seed), manual=manual,
+                    manual_verification=manual_report, manual_joints=manual_arm.joints,
+                    manual_arm_report=manual_arm.report, lower_bound_s=problem.straight_time(),
+                    route_estimate_s=estimate, route_length_m=route_length)
 
 
 @dataclass(frozen=True)

@@ -11,12 +11,16 @@ SETTINGS = PlanSettings(control_points=(8,), order=4, check_points=50, iteration
                         restarts=1, nelder_mead_evaluations=20)
 
 
-def test_a_start_pose_with_a_link_in_an_obstacle_is_named_as_why_no_route_helps():
+def test_a_start_pose_with_a_link_in_an_obstacle_is_named_as_why_no_route_helps_and_nothing_is_searched():
     lamp = over_wrist_lamp(ARM_MINI["points"]["P"])
     cell = build_cell(CellConfig.model_validate({**ARM_MINI, "obstacles": ARM_MINI["obstacles"] + [lamp]}))
     plan = plan_move(cell.moves[0], cell.bounds, SETTINGS, np.random.SeedSequence(2))
-    assert plan.outcome is Outcome.ARM_INFEASIBLE and not plan.feasible
-    assert "setpoint 0 " in plan.failure and "at the start pose" in plan.failure and "lamp" in plan.failure
+    assert plan.outcome is Outcome.ARM_INFEASIBLE and not plan.feasible and plan.trajectory is None
+    assert plan.failure.startswith("not searched: at the start pose") and "lamp" in plan.failure
+    assert plan.evaluations == 0 and plan.iterations == 0
+    # the report still has the move's bounds and its manual route, followed by the arm (and failing alike)
+    assert plan.lower_bound_s > 0 and plan.route_estimate_s >= plan.lower_bound_s
+    assert plan.manual_arm_report is not None and not plan.manual_arm_report.ok and plan.manual_ok is False
     clear = plan_move(build_cell(CellConfig.model_validate(ARM_MINI)).moves[0], cell.bounds, SETTINGS,
                       np.random.SeedSequence(2))
     assert clear.feasible and clear.failure is None
