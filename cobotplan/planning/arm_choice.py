@@ -89,7 +89,7 @@ def follow_fastest(move: Move, searched: "Escalation", candidates, bounds: np.nd
         motion = follow_move(move, found.trajectory)
         if motion.report.ok:
             return replace(named(found, outcome, level), joints=motion.joints, report=motion.report,
-                           blocked=tuple(blocked))
+                           blocked=tuple(blocked), too_fast=tuple(fast))
         slowing = try_slowing(move, found, outcome, bounds, motion, follow_move)
         slowed, last = slowing.slowed, slowing.last
         if failure is None:
@@ -117,8 +117,9 @@ def follow_fastest(move: Move, searched: "Escalation", candidates, bounds: np.nd
 def choose_for_arm(move: Move, searched: "Escalation", candidates: list[Candidate], bounds: np.ndarray, *,
                    repair_evaluations: int, pace_evaluations: int, dense_check_points: int, other_start_poses: int,
                    repair_rng: np.random.Generator, pace_rng: np.random.Generator) -> ArmChoice:
-    """The fastest route the arm follows (follow_fastest); where it is slowed by more than PACE_REPAIR_ABOVE
-    or none serves and a joint was too fast, also the routes that need less slowing (planning.arm_pace,
+    """The fastest route the arm follows (follow_fastest); where it takes more than PACE_REPAIR_ABOVE times
+    the fastest route on which a joint was too fast (it is that route slowed, or a slower one), or none
+    serves and a joint was too fast, also the routes that need less slowing (planning.arm_pace,
     pace_evaluations per start, 0: none); where a link blocks faster ones, also the arm repair's routes
     (repair_evaluations per start, 0: none; both join candidates) and the blocked routes from other start
     poses (other_start_poses of them, 0: none). A failure says why none serves. The move's start pose
@@ -127,7 +128,9 @@ def choose_for_arm(move: Move, searched: "Escalation", candidates: list[Candidat
 
     arm = follow_fastest(move, searched, candidates, bounds)
     nfev = 0
-    if arm.too_fast and pace_evaluations > 0 and (arm.best is None or arm.stretch > PACE_REPAIR_ABOVE):
+    # the joints cost the move time: it is slowed, or a slower route won (one the arm follows as timed)
+    if arm.too_fast and pace_evaluations > 0 and (
+            arm.best is None or arm.best.trajectory.duration > PACE_REPAIR_ABOVE * arm.too_fast[0].trajectory.duration):
         paced = repair_for_pace(move, list(arm.too_fast), searched.problem, pace_rng, dense_check_points,
                                 pace_evaluations)
         nfev += paced.nfev

@@ -3,8 +3,9 @@
 Slowing (planning.retime) keeps the path the tool's search chose and stretches its time until no joint
 is too fast. At fast limits that can cost more than a longer path would: near a singular pose the
 joints turn fast for a small motion of the tool, however straight it is. Where the fastest route
-the arm follows is slowed by more than PACE_REPAIR_ABOVE, or where no route serves and a joint was
-too fast on one, a local search runs from the fastest such route with an objective that sees the
+the arm follows takes more than PACE_REPAIR_ABOVE times the fastest route on which a joint was too fast
+(that route slowed, or a slower route the arm follows as timed), or where no route serves and a joint
+was too fast on one, a local search runs from the fastest such route with an objective that sees the
 joints: the path's time times the stretch its joints would need, estimated from IK at PACE_SAMPLES
 points (the rate of each joint per metre of tool path, times the tool's speed limit, against the joint
 speed limits; the same for acceleration). The links' sweep and the manipulability threshold are
@@ -26,7 +27,7 @@ if TYPE_CHECKING:
     from cobotplan.arm.sweep import ArmSweep
 
 PACE_SAMPLES = 64                  # path points the IK tracks per candidate (32 missed the test cell's gain)
-PACE_REPAIR_ABOVE = 1.05           # a stretch above this is worth a search for a route that needs less
+PACE_REPAIR_ABOVE = 1.05           # the joints costing more than this is worth a search for a route that needs less
 PACE_REPAIR_EVALUATIONS = 4000     # per start
 # from the fastest route on which a joint was too fast (a second start gave the same figures on the paper
 # cell at fast limits, in twice the time)
