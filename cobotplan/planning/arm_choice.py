@@ -114,6 +114,16 @@ def follow_fastest(move: Move, searched: "Escalation", candidates, bounds: np.nd
                      blocked=tuple(blocked), too_fast=tuple(fast))
 
 
+def joints_cost_time(arm: ArmChoice) -> bool:
+    """A joint was too fast on a route, and the route the arm follows (that one slowed, or a slower one
+    followed as timed) takes more than PACE_REPAIR_ABOVE times it, or none serves: worth the pace search."""
+    from cobotplan.planning.arm_pace import PACE_REPAIR_ABOVE
+
+    if not arm.too_fast:
+        return False
+    return arm.best is None or arm.best.trajectory.duration > PACE_REPAIR_ABOVE * arm.too_fast[0].trajectory.duration
+
+
 def choose_for_arm(move: Move, searched: "Escalation", candidates: list[Candidate], bounds: np.ndarray, *,
                    repair_evaluations: int, pace_evaluations: int, dense_check_points: int, other_start_poses: int,
                    repair_rng: np.random.Generator, pace_rng: np.random.Generator) -> ArmChoice:
@@ -124,13 +134,11 @@ def choose_for_arm(move: Move, searched: "Escalation", candidates: list[Candidat
     (repair_evaluations per start, 0: none; both join candidates) and the blocked routes from other start
     poses (other_start_poses of them, 0: none). A failure says why none serves. The move's start pose
     is clear (plan_move searches no move whose start pose has a link in a margin)."""
-    from cobotplan.planning.arm_pace import PACE_REPAIR_ABOVE, repair_for_pace
+    from cobotplan.planning.arm_pace import repair_for_pace
 
     arm = follow_fastest(move, searched, candidates, bounds)
     nfev = 0
-    # the joints cost the move time: it is slowed, or a slower route won (one the arm follows as timed)
-    if arm.too_fast and pace_evaluations > 0 and (
-            arm.best is None or arm.best.trajectory.duration > PACE_REPAIR_ABOVE * arm.too_fast[0].trajectory.duration):
+    if pace_evaluations > 0 and joints_cost_time(arm):
         paced = repair_for_pace(move, list(arm.too_fast), searched.problem, pace_rng, dense_check_points,
                                 pace_evaluations)
         nfev += paced.nfev
