@@ -24,16 +24,27 @@ from cobotplan.baselines.manual import manual_trajectory
 from cobotplan.model.cell import Move
 from cobotplan.path.bspline import BSpline
 from cobotplan.planning.stages import Outcome, Verified, verify_move
-from cobotplan.profile.limits import Limits
+from cobotplan.profile.limits import Limits, SpeedCaps
 from cobotplan.profile.profiler import profile_path
+from cobotplan.profile.types import ProfilerSettings
 from cobotplan.profile.setpoints import Trajectory, interpolate
 
 if TYPE_CHECKING:
     from cobotplan.arm.checks import ArmReport, JointMotion
+    from cobotplan.arm.model import Arm
 
 MAX_STRETCHES = 4        # re-profiles tried before the route is given up
 MAX_STRETCH = 20.0       # a route slower than this many times its profile is given up too (a jump, not a speed)
 STRETCH_MARGIN = 1.01    # aim 1 % under the joint limits: a new profile is not an exact stretch
+# the joints' speed caps (joint_caps): sampled every CAP_STEP_M of path (at least CAP_MIN_POINTS), CAP_MARGIN
+# under the limits; the tool's speed along the path bends the joints too, so a share of each joint's
+# acceleration limit is left for it
+CAP_STEP_M, CAP_MIN_POINTS = 0.01, 16
+CAP_MARGIN = 1.02
+CAP_ACCELERATION_SHARE = 0.7
+CAP_FLOOR_M_S = 1e-3     # a cap no lower than this: a near-singular pose crawls, it does not stop
+# a capped path has as many critical points as the caps' dips
+CAPPED_PROFILER = ProfilerSettings(max_nodes=8192, max_critical=4096)
 
 
 @dataclass(frozen=True)
@@ -42,7 +53,8 @@ class Slowed:
 
     found: Verified
     motion: "JointMotion"
-    stretch: float           # k: the tool's limits were v_max / k, a_max / k^2, j_max / k^3
+    stretch: float           # its time over the route's as found (a uniform stretch: the k of the limits)
+    capped: bool = False     # slowed only where the joints need it (joint_caps), not all along
 
 
 def too_fast(report: "ArmReport") -> bool:
@@ -79,7 +91,19 @@ def try_slowing(move: Move, found: Verified, outcome: Outcome, bounds: np.ndarra
                 follow: Callable[[Move, Trajectory], "JointMotion"], start_stretch: float = 1.0) -> Slowing:
     """found, which the arm followed as `motion` and could not, slowed until the arm can (Slowing.slowed; None
     when no joint is too fast and the arm still fails, or MAX_STRETCHES are not enough), with the last
-    motion tried; start_stretch: found is already slowed by it."""
+    motion tried; start_stretch: found is already slowed by it. Two ways, the faster wins: a uniform
+    stretch, and (a B-spline) the joints' speed caps along the path (slowed only where they bind)."""
+    uniform = _stretched(move, found, outcome, bounds, motion, follow, start_stretch)
+    capped = _capped(move, found, bounds, motion, follow, start_stretch) if found.knots is not None else None
+    if capped is not None and (uniform.slowed is None or
+                               capped.found.trajectory.duration < uniform.slowed.found.trajectory.duration):
+        return replace(uniform, slowed=capped)
+    return uniform
+
+
+def _stretched(move: Move, found: Verified, outcome: Outcome, bounds: np.ndarray, motion: "JointMotion",
+               follow: Callable[[Move, Trajectory], "JointMotion"], start_stretch: float) -> Slowing:
+    """found slowed as a uniform time stretch, further while a joint is still too fast."""
     k = start_stretch
     for _ in range(MAX_STRETCHES):
         following = k * stretch_needed(motion.report)
@@ -98,7 +122,65 @@ def try_slowing(move: Move, found: Verified, outcome: Outcome, bounds: np.ndarra
     return Slowing(None, motion, k)
 
 
-def _profiled(move: Move, found: Verified, outcome: Outcome, limits: Limits, bounds: np.ndarray) -> Trajectory | None:
+def joint_caps(arm: "Arm", traj: Trajectory, joints: np.ndarray) -> SpeedCaps | None:
+    """The tool speeds along traj's path [m/s] at which every joint keeps its limits, from the joints the
+    arm took along it (a time stretch does not change them much: they are geometry): each joint's speed
+    limit over its rate per metre of path, and the root of CAP_ACCELERATION_SHARE of its acceleration
+    limit over its curvature per metre squared (the rest is left for the tool's own acceleration along
+    the path), with CAP_MARGIN to spare; on a grid every CAP_STEP_M, each value the lowest of its
+    neighbours', so that the line between two grid points stays under both. None: no cap binds."""
+    keep = np.concatenate([[True], np.diff(traj.s) > 0])
+    s, u, q = traj.s[keep], traj.u[keep], joints[keep]
+    if s.size < 2 or s[-1] <= 0:
+        return None
+    grid = np.linspace(0.0, s[-1], max(CAP_MIN_POINTS, int(np.ceil(s[-1] / CAP_STEP_M)) + 1))
+    qg = np.column_stack([np.interp(grid, s, q[:, j]) for j in range(q.shape[1])])
+    rate = np.abs(np.gradient(qg, grid, axis=0))
+    bend = np.abs(np.gradient(np.gradient(qg, grid, axis=0), grid, axis=0))
+    with np.errstate(divide="ignore"):
+        speed = np.min(arm.speed_limit / rate, axis=1)
+        accel = np.min(np.sqrt(CAP_ACCELERATION_SHARE * arm.acceleration_limit / bend), axis=1)
+    cap = np.minimum(speed, accel) / CAP_MARGIN
+    cap = np.minimum(cap, np.minimum(np.roll(cap, 1), np.roll(cap, -1)))
+    cap[0], cap[-1] = min(cap[0], cap[1]), min(cap[-1], cap[-2])
+    v_max = float(np.max(traj.v))
+    if not np.any(cap < v_max):
+        return None
+    ug = np.interp(grid, s, u)
+    ug[0], ug[-1] = u[0], u[-1]
+    return SpeedCaps(ug, np.clip(cap, CAP_FLOOR_M_S, None)) if np.all(np.diff(ug) > 0) else None
+
+
+def _capped(move: Move, found: Verified, bounds: np.ndarray, motion: "JointMotion",
+            follow: Callable[[Move, Trajectory], "JointMotion"], start_stretch: float) -> Slowed | None:
+    """found profiled under the move's limits and the joints' speed caps (joint_caps), stretched uniformly
+    on top while a joint is still too fast; None where that fails a check or needs MAX_STRETCHES."""
+    caps = joint_caps(move.arm, found.trajectory, motion.joints) if too_fast(motion.report) else None
+    if caps is None:
+        return None
+    as_found = found.trajectory.duration / start_stretch   # the route's own time, unslowed
+    k = 1.0
+    for _ in range(MAX_STRETCHES):
+        traj = _profiled(move, found, Outcome.VERIFIED, move.limits.stretched(k), bounds, caps.scaled(1.0 / k))
+        if traj is None:
+            return None
+        report = verify_move(move, traj)
+        if not report.ok:
+            return None
+        motion = follow(move, traj)
+        if motion.report.ok:
+            return Slowed(Verified(traj, found.control_points, report, found.knots), motion,
+                          traj.duration / as_found, capped=True)
+        if not too_fast(motion.report):
+            return None
+        k *= stretch_needed(motion.report)
+        if k > MAX_STRETCH:
+            return None
+    return None
+
+
+def _profiled(move: Move, found: Verified, outcome: Outcome, limits: Limits, bounds: np.ndarray,
+              caps: SpeedCaps | None = None) -> Trajectory | None:
     """found's path timed under limits: a B-spline by the profiler, the manual route segment by segment,
     a polyline as the baselines time it."""
     if outcome in (Outcome.FALLBACK_MANUAL, Outcome.MANUAL_FASTER):  # a rest at every waypoint
@@ -108,4 +190,7 @@ def _profiled(move: Move, found: Verified, outcome: Outcome, limits: Limits, bou
         return run.trajectory if run.feasible else None
     ctrl = np.asarray(found.control_points, dtype=float)
     path = BSpline(ctrl, len(found.knots) - len(ctrl), found.knots)
-    return interpolate(path, profile_path(path, limits))
+    if caps is None:
+        return interpolate(path, profile_path(path, limits))
+    profile = profile_path(path, limits, CAPPED_PROFILER, caps)
+    return interpolate(path, profile) if profile.status.trusted else None

@@ -16,10 +16,20 @@ _GOLD = 0.3819660112501051
 
 
 @njit(cache=True)
+def speed_cap(u, lim):
+    """The extra speed cap at u that lim may carry after its five limits (profile.limits.SpeedCaps:
+    the count, then the parameters, then the caps [m/s]; linear between them); inf when it carries none."""
+    if lim.shape[0] <= 5:
+        return math.inf
+    n = int(lim[5])
+    return np.interp(u, lim[6:6 + n], lim[6 + n:6 + 2 * n])
+
+
+@njit(cache=True)
 def _vlim_at(knots, order, ctrl, u, lim, buf, b, ws):
     eval_ders_ws(knots, order, ctrl, u, 2, buf, b, ws)
     k = curvature(buf[1, 0], buf[1, 1], buf[1, 2], buf[2, 0], buf[2, 1], buf[2, 2])
-    return vlim(k, lim[0], lim[1], lim[2], lim[3], lim[4])
+    return min(vlim(k, lim[0], lim[1], lim[2], lim[3], lim[4]), speed_cap(u, lim))
 
 
 @njit(cache=True)
@@ -134,6 +144,8 @@ def sample_path(knots, order, ctrl, u_grid, g_spans, g_basis, gl_x, gl_w, lim,
         k = curvature(d1[0], d1[1], d1[2], d2[0], d2[1], d2[2])
         kappa_out[i] = k
         vlim_out[i] = lim[0] if k < k_free else vlim(k, lim[0], lim[1], lim[2], lim[3], lim[4])
+        if lim.shape[0] > 5:
+            vlim_out[i] = min(vlim_out[i], speed_cap(u_grid[i], lim))
     # Coarse critical points: a sample strictly lower than both neighbours.
     n_crit = 0
     for i in range(1, m - 1):

@@ -39,3 +39,34 @@ class Limits:
     def stretched(self, k: float) -> "Limits":
         """The limits of the same motion slowed as a uniform time stretch by k: v / k, a / k^2, j / k^3."""
         return self.replace(v_max=self.v_max / k, a_max=self.a_max / k**2, j_max=self.j_max / k**3)
+
+
+@dataclass(frozen=True)
+class SpeedCaps:
+    """A speed cap along a path besides the tool's limits (a constraint turned into a cap per sample, as
+    toppra does): v_m_s [m/s] at the path parameters u (increasing), linear between; the profiler's
+    V_lim is the lower of the two."""
+
+    u: np.ndarray
+    v_m_s: np.ndarray
+
+    def __post_init__(self):
+        u, v = np.asarray(self.u, dtype=float), np.asarray(self.v_m_s, dtype=float)
+        if u.ndim != 1 or u.shape != v.shape or u.size < 2:
+            raise ValueError(f"caps need as many speeds as parameters, at least 2; got {u.shape} and {v.shape}")
+        if not (np.all(np.isfinite(u)) and np.all(np.diff(u) > 0)):
+            raise ValueError("cap parameters must be finite and increasing")
+        if not (np.all(np.isfinite(v)) and np.all(v > 0)):
+            raise ValueError(f"caps must be finite speeds > 0 m/s, got a smallest of {v.min()!r}")
+        object.__setattr__(self, "u", u)
+        object.__setattr__(self, "v_m_s", v)
+
+    def scaled(self, factor: float) -> "SpeedCaps":
+        return SpeedCaps(self.u, self.v_m_s * factor)
+
+
+def kernel_limits(limits: Limits, caps: SpeedCaps | None = None) -> np.ndarray:
+    """The array the compiled kernels take: the five limits, then (with caps) their count, parameters and speeds."""
+    if caps is None:
+        return limits.as_array()
+    return np.concatenate([limits.as_array(), [float(caps.u.size)], caps.u, caps.v_m_s])

@@ -9,7 +9,7 @@ from functools import cached_property
 
 import numpy as np
 
-from cobotplan.profile.limits import Limits
+from cobotplan.profile.limits import Limits, SpeedCaps, kernel_limits
 from cobotplan.path.bspline import BSpline, span_grid
 from cobotplan.path._kernels import grid_basis
 from cobotplan.path.quadrature import gauss_legendre
@@ -142,14 +142,14 @@ class PathGrid:
     def for_path(cls, path: BSpline, settings: ProfilerSettings = ProfilerSettings()) -> "PathGrid":
         return cls(path.knots, path.order, path.ctrl.shape[0], settings)
 
-    def sample(self, ctrl: np.ndarray, limits: Limits) -> PathSamples:
+    def sample(self, ctrl: np.ndarray, limits: Limits, caps: SpeedCaps | None = None) -> PathSamples:
         m = self.u.size
         s, kappa, vl = np.empty(m), np.empty(m), np.empty(m)
         nc = self.settings.max_critical
         cu, cs, cv = np.empty(nc), np.empty(nc), np.empty(nc)
         n = sample_path(self.knots, self.order, np.ascontiguousarray(ctrl, dtype=float), self.u,
                         self.g_spans, self.g_basis, _GL_X, _GL_W,
-                        limits.as_array(), s, kappa, vl, cu, cs, cv)
+                        kernel_limits(limits, caps), s, kappa, vl, cu, cs, cv)
         # The hot path's 4th-order lengths are enough to rank candidates; a profile that is reported
         # gets exact ones (adaptive quadrature: near-cusps defeat any fixed rule).
         path = BSpline(np.asarray(ctrl, dtype=float), self.order, self.knots)
@@ -157,9 +157,10 @@ class PathGrid:
         cs = path.arc_length(cu[:n]) if n else cs[:0]
         return PathSamples(self.u, s, kappa, vl, cu[:n].copy(), np.atleast_1d(cs).copy(), cv[:n].copy())
 
-    def profile(self, ctrl: np.ndarray, limits: Limits) -> Profile:
-        samples = self.sample(ctrl, limits)
-        p = plan_profile(self.knots, self.order, np.ascontiguousarray(ctrl, dtype=float), limits.as_array(),
+    def profile(self, ctrl: np.ndarray, limits: Limits, caps: SpeedCaps | None = None) -> Profile:
+        """The profile under limits and, where given, an extra speed cap along the path."""
+        samples = self.sample(ctrl, limits, caps)
+        p = plan_profile(self.knots, self.order, np.ascontiguousarray(ctrl, dtype=float), kernel_limits(limits, caps),
                          samples.u, samples.s, samples.vlim, samples.crit_u, samples.crit_s, samples.crit_v,
                          samples.crit_s.size, self.settings.kernel_tuple)
         n, m = p.n, p.n - 1
@@ -179,8 +180,9 @@ class PathGrid:
         return (self.knots, self.order, self.u, self.g_spans, self.g_basis, _GL_X, _GL_W)
 
 
-def profile_path(path: BSpline, limits: Limits, settings: ProfilerSettings = ProfilerSettings()) -> Profile:
-    return PathGrid.for_path(path, settings).profile(path.ctrl, limits)
+def profile_path(path: BSpline, limits: Limits, settings: ProfilerSettings = ProfilerSettings(),
+                 caps: SpeedCaps | None = None) -> Profile:
+    return PathGrid.for_path(path, settings).profile(path.ctrl, limits, caps)
 
 
 def profile_any_path(path: BSpline, limits: Limits, attempts: int = 4) -> Profile:
