@@ -37,7 +37,7 @@ from cobotplan.output.report import (
     write_joints,
 )
 from cobotplan.planning.chain import follow_routes
-from cobotplan.planning.plan import MovePlan
+from cobotplan.planning.plan import MovePlan, slowed_text
 from cobotplan.planning.stages import Candidate, Outcome, Verified
 from cobotplan.output.summary import CompareSummary, ReportRow
 from cobotplan.profile.setpoints import COLUMNS
@@ -166,7 +166,7 @@ def _baselines(cell: Cell, plans, rrt_runs: dict) -> dict[str, dict[str, Baselin
 
 def _arm_notes(cell: Cell, arm, jump) -> str:
     """What the arm adds to a baseline's outcome: the slowing, and a pose change the chain could not avoid."""
-    notes = f", slowed x{arm.arm_stretch:.4f} for the arm's joint limits" if arm.arm_stretch > 1.0 else ""
+    notes = f", {slowed_text(arm.arm_stretch, arm.arm_capped)}" if arm.arm_stretch > 1.0 else ""
     if jump is not None and jump.rad > cell.arm.max_joint_step_rad:
         notes += f"; the arm reconfigures {jump.joint} by {jump.rad:.3f} rad at rest before it"
     return notes

@@ -77,14 +77,16 @@ def with_arm(row: ReportRow, report) -> ReportRow:
     return row
 
 
-def arm_figures(report, time_stretch: float = 1.0, jump=None) -> dict | None:
-    """The arm's figures; time_stretch: how much the route was slowed so that the arm follows it; jump: the
-    pose change from the previous move's end (arm.checks.PoseJump; None: the first move or no joints)."""
+def arm_figures(report, time_stretch: float = 1.0, jump=None, speed_capped: bool = False) -> dict | None:
+    """The arm's figures; time_stretch: how much longer the route takes so that the arm follows it (and
+    speed_capped: slowed only where the joints bind, else all along); jump: the pose change from the
+    previous move's end (arm.checks.PoseJump; None: the first move or no joints)."""
     if report is None:
         return None
     figures = {"peak_joint_speed_pct": report.peak_speed_pct, "peak_joint_acc_pct": report.peak_acceleration_pct,
                "min_manipulability": report.min_manipulability, "min_link_clearance_m": report.min_link_clearance_m,
-               "ok": report.ok, "failures": report.failures(), "time_stretch": time_stretch}
+               "ok": report.ok, "failures": report.failures(), "time_stretch": time_stretch,
+               "slowed_where_joints_bind": speed_capped}
     if jump is not None:
         figures |= {"pose_jump_from_previous_rad": jump.rad, "pose_jump_joint": jump.joint}
     return figures
@@ -263,7 +265,8 @@ def write_reports(out: Path, cell: Cell, plans: list[MovePlan], settings: RunSet
                                    gap_to_bound_pct=gap_pct(p.time_s, p.lower_bound_s),
                                    gap_to_estimate_pct=gap_pct(p.time_s, p.route_estimate_s),
                                    bend_cost_pct=gap_pct(p.time_s, p.straight_of_path_s),
-                                   arm=arm_figures(p.arm_report, p.arm_stretch, jumps.get(p.move))) for p in plans},
+                                   arm=arm_figures(p.arm_report, p.arm_stretch, jumps.get(p.move), p.arm_capped))
+                 for p in plans},
         sequences=totals.get("optimal", {}),
         cycle_time_s=cycle.get("optimal", float("nan")),
         manual_cycle_time_s=cycle.get("manual", float("nan")),

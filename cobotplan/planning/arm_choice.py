@@ -34,6 +34,7 @@ class ArmChoice:
     report: "ArmReport | None" = None
     failure: str | None = None      # why the arm follows none (the fastest's first failure)
     stretch: float = 1.0            # best was slowed by this time stretch so that the arm can follow it
+    capped: bool = False            # ... only where the joints need it (retime.joint_caps)
     blocked: tuple = ()             # the routes faster than best on which a link blocks the arm, fastest first
     too_fast: tuple = ()            # the routes (best's own too) on which a joint moved too fast, fastest first
     nfev: int = 0                   # objective evaluations the arm repairs spent
@@ -65,7 +66,8 @@ def follow_from_other_poses(move: Move, searched: "Escalation", candidates, bloc
         if slowed is not None and (best is None or slowed.found.trajectory.duration < best.best.trajectory.duration):
             beat_search = searched.best is not None and found is not searched.best
             best = ArmChoice(slowed.found, outcome.faster if beat_search else outcome, level,
-                             joints=slowed.motion.joints, report=slowed.motion.report, stretch=slowed.stretch)
+                             joints=slowed.motion.joints, report=slowed.motion.report, stretch=slowed.stretch,
+                             capped=slowed.capped)
     return best
 
 
@@ -107,7 +109,7 @@ def follow_fastest(move: Move, searched: "Escalation", candidates, bounds: np.nd
         # a fallback route that won here beat every followable version of a verified search result
         beat_search = searched.best is not None and found is not searched.best
         return ArmChoice(slowed.found, outcome.faster if beat_search else outcome, level, joints=slowed.motion.joints,
-                         report=slowed.motion.report, stretch=slowed.stretch,
+                         report=slowed.motion.report, stretch=slowed.stretch, capped=slowed.capped,
                          blocked=tuple(b for b in blocked if b.trajectory.duration < slowed.found.trajectory.duration),
                          too_fast=tuple(fast))
     return ArmChoice(None, Outcome.ARM_INFEASIBLE if ranked else searched.outcome, 0, failure=failure,

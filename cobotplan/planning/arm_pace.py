@@ -53,10 +53,30 @@ def joint_stretch(points: np.ndarray, joints: np.ndarray, speed_limit: np.ndarra
     return max(1.0, speed, acceleration)
 
 
+def joint_delay(points: np.ndarray, joints: np.ndarray, speed_limit: np.ndarray, acceleration_limit: np.ndarray,
+                v_max: float) -> float:
+    """The time [s] the tool would lose along points slowed only where the joints bind (retime.joint_caps):
+    each segment crossed at the joints' bound speed (retime.joint_bound_speed) instead of v_max, where
+    that is lower. Finite differences over the points' own spacing."""
+    from cobotplan.planning.retime import joint_bound_speed
+
+    ds = np.linalg.norm(np.diff(points, axis=0), axis=1)
+    keep = ds > 1e-9
+    if keep.sum() < 2:
+        return 0.0
+    dq = np.diff(joints, axis=0)[keep] / ds[keep, None]             # per segment
+    mid = np.cumsum(ds)[keep] - 0.5 * ds[keep]
+    d2q = np.diff(dq, axis=0) / np.maximum(np.diff(mid), 1e-9)[:, None]
+    bend = np.vstack([np.abs(d2q[:1]), np.maximum(np.abs(d2q[1:]), np.abs(d2q[:-1])), np.abs(d2q[-1:])])
+    bound = joint_bound_speed(np.abs(dq), bend, speed_limit, acceleration_limit)
+    return float(np.sum(ds[keep] * np.maximum(1.0 / bound - 1.0 / v_max, 0.0)))
+
+
 class JointPacedProblem(ArmAwareProblem):
-    """The arm-aware problem (its samples and links' sweep) whose time is multiplied by the joints'
-    estimated stretch (joint_stretch) and whose violation also adds the manipulability shortfall [m^3]
-    at the samples."""
+    """The arm-aware problem (its samples and links' sweep) whose time is what the joints would make it:
+    the lower of the time stretched as they need (joint_stretch) and the time plus what slowing only
+    where they bind would cost (joint_delay), as slowing takes the faster of the two; its violation also
+    adds the manipulability shortfall [m^3] at the samples."""
 
     def __init__(self, base: MoveProblem, sweep: "ArmSweep", samples: int = PACE_SAMPLES):
         super().__init__(base, sweep, samples)
@@ -78,8 +98,10 @@ class JointPacedProblem(ArmAwareProblem):
             if v > 0:
                 times[r], violations[r] = np.inf, violations[r] + v
             elif np.isfinite(times[r]):
-                times[r] *= joint_stretch(points, joints, arm.speed_limit, arm.acceleration_limit, self.v_max,
-                                          self.a_max)
+                stretched = times[r] * joint_stretch(points, joints, arm.speed_limit, arm.acceleration_limit,
+                                                     self.v_max, self.a_max)
+                delayed = times[r] + joint_delay(points, joints, arm.speed_limit, arm.acceleration_limit, self.v_max)
+                times[r] = min(stretched, delayed)
         return Evaluation(times, violations)
 
 

@@ -77,7 +77,7 @@ def follow_routes(moves: tuple[Move, ...], routes: dict[str, Candidate], bounds:
         route = routes.get(move.name)
         if route is None:
             continue
-        found, motion, stretch = route.found, follow_move(move, route.found.trajectory), 1.0
+        found, motion, stretch, capped = route.found, follow_move(move, route.found.trajectory), 1.0, False
         failure = None
         if not motion.report.ok:   # slowed, else (a link blocked) from another start pose, as the plan does
             slowing = try_slowing(move, found, route.outcome, bounds, motion, follow_move)
@@ -86,12 +86,12 @@ def follow_routes(moves: tuple[Move, ...], routes: dict[str, Candidate], bounds:
                 slowed = from_other_poses(move, found, route.outcome, bounds)
                 failure += no_other_pose(move, found)
             if slowed is not None:
-                found, motion, stretch, failure = slowed.found, slowed.motion, slowed.stretch, None
+                found, motion, stretch, capped, failure = slowed.found, slowed.motion, slowed.stretch, slowed.capped, None
         ok = motion.report.ok
         plans.append(MovePlan(move=move.name, feasible=ok, outcome=route.outcome if ok else Outcome.ARM_INFEASIBLE,
                               trajectory=found.trajectory if ok else None, control_points=found.control_points,
                               knots=found.knots, verification=found.report, evaluations=0, iterations=0, wall_s=0.0,
-                              joints=motion.joints, arm_report=motion.report, arm_stretch=stretch,
+                              joints=motion.joints, arm_report=motion.report, arm_stretch=stretch, arm_capped=capped,
                               failure=failure))
     return {p.move: p for p in chain_sequences(moves, plans, bounds)}
 
@@ -149,7 +149,7 @@ def _followed(move: Move, plan: MovePlan, bounds: np.ndarray, q_start: np.ndarra
     slowed = slowing.slowed
     return _joined(move, replace(plan, trajectory=slowed.found.trajectory, verification=slowed.found.report,
                                  joints=slowed.motion.joints, arm_report=slowed.motion.report,
-                                 arm_stretch=slowed.stretch), q_start, q_end)
+                                 arm_stretch=slowed.stretch, arm_capped=slowed.capped), q_start, q_end)
 
 
 def _joined(move: Move, plan: MovePlan, q_start: np.ndarray | None, q_end: np.ndarray | None) -> MovePlan | None:

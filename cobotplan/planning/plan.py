@@ -96,6 +96,12 @@ class PlanSettings:
 ProgressFn = Callable[[str, str, int, int, float, bool], None]
 
 
+def slowed_text(stretch: float, capped: bool) -> str:
+    """How a route was slowed so that the arm follows it, as the outcome says."""
+    where = " (where they bind)" if capped else ""
+    return f"slowed x{stretch:.4f} for the arm's joint limits{where}"
+
+
 @dataclass(frozen=True, kw_only=True)
 class MovePlan:
     move: str
@@ -123,6 +129,7 @@ class MovePlan:
     manual_joints: np.ndarray | None = None
     manual_arm_report: "ArmReport | None" = None
     arm_stretch: float = 1.0                # the time stretch that let the arm follow (1: none; see retime)
+    arm_capped: bool = False                # ... slowed only where the joints need it (retime.joint_caps)
 
     @property
     def straight_of_path_s(self) -> float:
@@ -148,7 +155,7 @@ class MovePlan:
         if failed:
             return f"{self.outcome.value}: {self.failure}"
         if self.arm_stretch > 1.0:
-            return f"{self.outcome.value}, slowed x{self.arm_stretch:.4f} for the arm's joint limits"
+            return f"{self.outcome.value}, {slowed_text(self.arm_stretch, self.arm_capped)}"
         return self.outcome.value
 
 
@@ -189,7 +196,7 @@ def plan_move(move: Move, bounds: np.ndarray, settings: PlanSettings, seed: np.r
     unbent = searched.problem.straight_time_of_length(float(best.trajectory.s[-1])) if best else float("nan")
     manual_arm = follow_move(move, manual) if move.arm is not None else None
     return MovePlan(move=move.name, feasible=best is not None, outcome=outcome, failure=arm.failure,
-                    joints=arm.joints, arm_report=arm.report, arm_stretch=arm.stretch,
+                    joints=arm.joints, arm_report=arm.report, arm_stretch=arm.stretch, arm_capped=arm.capped,
                     manual_joints=manual_arm.joints if manual_arm else None,
                     manual_arm_report=manual_arm.report if manual_arm else None,
                     trajectory=best.trajectory if best else None,

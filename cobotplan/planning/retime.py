@@ -88,13 +88,15 @@ def why_not_followed(motion: "JointMotion", slowing: Slowing) -> str:
 
 
 def try_slowing(move: Move, found: Verified, outcome: Outcome, bounds: np.ndarray, motion: "JointMotion",
-                follow: Callable[[Move, Trajectory], "JointMotion"], start_stretch: float = 1.0) -> Slowing:
+                follow: Callable[[Move, Trajectory], "JointMotion"], start_stretch: float = 1.0,
+                caps: bool = True) -> Slowing:
     """found, which the arm followed as `motion` and could not, slowed until the arm can (Slowing.slowed; None
     when no joint is too fast and the arm still fails, or MAX_STRETCHES are not enough), with the last
     motion tried; start_stretch: found is already slowed by it. Two ways, the faster wins: a uniform
-    stretch, and (a B-spline) the joints' speed caps along the path (slowed only where they bind)."""
+    stretch, and (a B-spline, unless caps is False) the joints' speed caps along the path (slowed only
+    where they bind)."""
     uniform = _stretched(move, found, outcome, bounds, motion, follow, start_stretch)
-    capped = _capped(move, found, bounds, motion, follow, start_stretch) if found.knots is not None else None
+    capped = _capped(move, found, bounds, motion, follow, start_stretch) if caps and found.knots is not None else None
     if capped is not None and (uniform.slowed is None or
                                capped.found.trajectory.duration < uniform.slowed.found.trajectory.duration):
         return replace(uniform, slowed=capped)
@@ -122,6 +124,16 @@ def _stretched(move: Move, found: Verified, outcome: Outcome, bounds: np.ndarray
     return Slowing(None, motion, k)
 
 
+def joint_bound_speed(rate: np.ndarray, bend: np.ndarray, speed_limit: np.ndarray,
+                      acceleration_limit: np.ndarray) -> np.ndarray:
+    """Per sample, the tool speed [m/s] at which every joint keeps its speed limit and CAP_ACCELERATION_SHARE
+    of its acceleration limit, from each joint's |dq/ds| (rate, rad/m) and |d2q/ds2| (bend, rad/m^2)."""
+    with np.errstate(divide="ignore"):
+        speed = np.min(speed_limit / rate, axis=1)
+        accel = np.min(np.sqrt(CAP_ACCELERATION_SHARE * acceleration_limit / bend), axis=1)
+    return np.minimum(speed, accel)
+
+
 def joint_caps(arm: "Arm", traj: Trajectory, joints: np.ndarray) -> SpeedCaps | None:
     """The tool speeds along traj's path [m/s] at which every joint keeps its limits, from the joints the
     arm took along it (a time stretch does not change them much: they are geometry): each joint's speed
@@ -137,10 +149,7 @@ def joint_caps(arm: "Arm", traj: Trajectory, joints: np.ndarray) -> SpeedCaps | 
     qg = np.column_stack([np.interp(grid, s, q[:, j]) for j in range(q.shape[1])])
     rate = np.abs(np.gradient(qg, grid, axis=0))
     bend = np.abs(np.gradient(np.gradient(qg, grid, axis=0), grid, axis=0))
-    with np.errstate(divide="ignore"):
-        speed = np.min(arm.speed_limit / rate, axis=1)
-        accel = np.min(np.sqrt(CAP_ACCELERATION_SHARE * arm.acceleration_limit / bend), axis=1)
-    cap = np.minimum(speed, accel) / CAP_MARGIN
+    cap = joint_bound_speed(rate, bend, arm.speed_limit, arm.acceleration_limit) / CAP_MARGIN
     cap = np.minimum(cap, np.minimum(np.roll(cap, 1), np.roll(cap, -1)))
     cap[0], cap[-1] = min(cap[0], cap[1]), min(cap[-1], cap[-2])
     v_max = float(np.max(traj.v))

@@ -128,19 +128,26 @@ class PathGrid:
     control points through it.
     """
 
-    def __init__(self, knots: np.ndarray, order: int, n_ctrl: int, settings: ProfilerSettings = ProfilerSettings()):
+    def __init__(self, knots: np.ndarray, order: int, n_ctrl: int, settings: ProfilerSettings = ProfilerSettings(),
+                 extra_u: np.ndarray | None = None):
+        """extra_u: parameters sampled besides the grid's (a speed cap's breakpoints: V_lim then bends
+        only at samples, where the planner sees it)."""
         self.knots = np.ascontiguousarray(knots, dtype=float)
         self.order = int(order)
         self.n_ctrl = int(n_ctrl)
         self.settings = settings
         spans = max(int(np.count_nonzero(np.diff(np.unique(self.knots)) > 0)), 1)
         cells = max(settings.cells_per_span, -(-settings.min_cells // spans))  # short splines get more per span
-        self.u = np.ascontiguousarray(span_grid(self.knots, self.order, cells))
+        u = span_grid(self.knots, self.order, cells)
+        if extra_u is not None:
+            u = np.unique(np.concatenate([u, np.clip(extra_u, u[0], u[-1])]))
+        self.u = np.ascontiguousarray(u)
         self.g_spans, self.g_basis = grid_basis(self.knots, self.order, self.n_ctrl, self.u, 2)
 
     @classmethod
-    def for_path(cls, path: BSpline, settings: ProfilerSettings = ProfilerSettings()) -> "PathGrid":
-        return cls(path.knots, path.order, path.ctrl.shape[0], settings)
+    def for_path(cls, path: BSpline, settings: ProfilerSettings = ProfilerSettings(),
+                 extra_u: np.ndarray | None = None) -> "PathGrid":
+        return cls(path.knots, path.order, path.ctrl.shape[0], settings, extra_u)
 
     def sample(self, ctrl: np.ndarray, limits: Limits, caps: SpeedCaps | None = None) -> PathSamples:
         m = self.u.size
@@ -182,7 +189,7 @@ class PathGrid:
 
 def profile_path(path: BSpline, limits: Limits, settings: ProfilerSettings = ProfilerSettings(),
                  caps: SpeedCaps | None = None) -> Profile:
-    return PathGrid.for_path(path, settings).profile(path.ctrl, limits, caps)
+    return PathGrid.for_path(path, settings, None if caps is None else caps.u).profile(path.ctrl, limits, caps)
 
 
 def profile_any_path(path: BSpline, limits: Limits, attempts: int = 4) -> Profile:

@@ -155,3 +155,51 @@ def test_a_plan_the_arm_follows_from_no_pose_says_the_other_poses_were_tried(mon
     settings = replace(SMALL_SEARCH, arm_repair_evaluations=0, other_start_poses=12)
     plan = plan_move(lit.moves[0], lit.bounds, settings, np.random.SeedSequence(5))
     assert not plan.feasible and plan.failure.endswith("; nor from another start pose"), plan.failure
+
+
+def _straight_spline_route(move, bounds):
+    """The move's straight line as a B-spline route, timed and verified like the search's results."""
+    from cobotplan.planning.problem import MoveProblem
+    from cobotplan.planning.stages import timed
+
+    problem = MoveProblem(move, 8, 4, bounds, 50)
+    return timed(problem, problem.straight_seed())
+
+
+def test_joint_caps_keep_every_joint_under_its_speed_limit_at_the_setpoints_where_they_would_bind():
+    from cobotplan.planning.retime import CAP_MARGIN, joint_caps
+
+    cell = _fast_cell()
+    move = cell.moves[0]
+    route = _straight_spline_route(move, cell.bounds)
+    motion = follow_move(move, route.trajectory)
+    assert too_fast(motion.report)
+    caps = joint_caps(move.arm, route.trajectory, motion.joints)
+    assert caps is not None and caps.v_m_s.min() < move.limits.v_max
+    # an independent look: each joint's rate per metre from the setpoints themselves, times the cap there
+    traj = route.trajectory
+    moving = np.flatnonzero(np.diff(traj.s) > 1e-4)   # away from the ends, where the steps are tiny
+    rate = np.abs(np.diff(motion.joints, axis=0)[moving]) / np.diff(traj.s)[moving, None]
+    cap = np.interp(traj.u[moving], caps.u, caps.v_m_s)
+    ratio = np.max(rate * cap[:, None] / move.arm.speed_limit, axis=1)
+    assert ratio.max() <= 1.0 / CAP_MARGIN * 1.03      # within the grid's 1 cm resolution
+    assert ratio.max() >= 0.8 / CAP_MARGIN             # and binding somewhere, not needlessly low
+    # a move the joints follow at the paper's slow limits needs no cap
+    slow = build_cell(CellConfig.model_validate(ARM_MINI)).moves[0]
+    slow_route = _straight_spline_route(slow, cell.bounds)
+    assert joint_caps(slow.arm, slow_route.trajectory, follow_move(slow, slow_route.trajectory).joints) is None
+
+
+def test_a_spline_route_slowed_only_where_its_joints_bind_is_faster_than_one_slowed_all_along():
+    cell = _fast_cell()
+    move = cell.moves[0]
+    route = _straight_spline_route(move, cell.bounds)
+    motion = follow_move(move, route.trajectory)
+    capped = try_slowing(move, route, Outcome.VERIFIED, cell.bounds, motion, follow_move).slowed
+    uniform = try_slowing(move, route, Outcome.VERIFIED, cell.bounds, motion, follow_move, caps=False).slowed
+    assert uniform is not None and not uniform.capped
+    assert capped is not None and capped.capped
+    assert capped.found.trajectory.duration < uniform.found.trajectory.duration
+    assert capped.motion.report.ok and verify_move(move, capped.found.trajectory).ok
+    assert capped.stretch == pytest.approx(capped.found.trajectory.duration / route.trajectory.duration)
+    assert 1.0 < capped.stretch < uniform.stretch
