@@ -12,6 +12,11 @@ fails. The slowed route must still pass every check: the joints along the same p
 with time, but they do change (the IK's pull toward home runs at the pace of the tool's peak speed, so
 a slower motion pulls further per metre and moves the links a little), and a link that cleared a shape
 at speed can touch its margin when slowed.
+
+A B-spline route is also slowed only where its joints need it: the joints the arm took along it turn,
+every centimetre of path, into the tool speed at which each keeps its limits (joint_caps), a cap the
+profiler keeps under along with its own V_lim (profile.limits.SpeedCaps), stretched on top while a
+joint is still too fast. The faster of the two ways wins.
 """
 import math
 from dataclasses import dataclass, replace
@@ -134,13 +139,13 @@ def joint_bound_speed(rate: np.ndarray, bend: np.ndarray, speed_limit: np.ndarra
     return np.minimum(speed, accel)
 
 
-def joint_caps(arm: "Arm", traj: Trajectory, joints: np.ndarray) -> SpeedCaps | None:
+def joint_caps(arm: "Arm", traj: Trajectory, joints: np.ndarray, v_max: float) -> SpeedCaps | None:
     """The tool speeds along traj's path [m/s] at which every joint keeps its limits, from the joints the
     arm took along it (a time stretch does not change them much: they are geometry): each joint's speed
     limit over its rate per metre of path, and the root of CAP_ACCELERATION_SHARE of its acceleration
     limit over its curvature per metre squared (the rest is left for the tool's own acceleration along
     the path), with CAP_MARGIN to spare; on a grid every CAP_STEP_M, each value the lowest of its
-    neighbours', so that the line between two grid points stays under both. None: no cap binds."""
+    neighbours', so that the line between two grid points stays under both. None: no cap is under v_max."""
     keep = np.concatenate([[True], np.diff(traj.s) > 0])
     s, u, q = traj.s[keep], traj.u[keep], joints[keep]
     if s.size < 2 or s[-1] <= 0:
@@ -150,9 +155,7 @@ def joint_caps(arm: "Arm", traj: Trajectory, joints: np.ndarray) -> SpeedCaps | 
     rate = np.abs(np.gradient(qg, grid, axis=0))
     bend = np.abs(np.gradient(np.gradient(qg, grid, axis=0), grid, axis=0))
     cap = joint_bound_speed(rate, bend, arm.speed_limit, arm.acceleration_limit) / CAP_MARGIN
-    cap = np.minimum(cap, np.minimum(np.roll(cap, 1), np.roll(cap, -1)))
-    cap[0], cap[-1] = min(cap[0], cap[1]), min(cap[-1], cap[-2])
-    v_max = float(np.max(traj.v))
+    cap = np.minimum.reduce([cap, np.r_[cap[0], cap[:-1]], np.r_[cap[1:], cap[-1]]])
     if not np.any(cap < v_max):
         return None
     ug = np.interp(grid, s, u)
@@ -164,7 +167,7 @@ def _capped(move: Move, found: Verified, bounds: np.ndarray, motion: "JointMotio
             follow: Callable[[Move, Trajectory], "JointMotion"], start_stretch: float) -> Slowed | None:
     """found profiled under the move's limits and the joints' speed caps (joint_caps), stretched uniformly
     on top while a joint is still too fast; None where that fails a check or needs MAX_STRETCHES."""
-    caps = joint_caps(move.arm, found.trajectory, motion.joints) if too_fast(motion.report) else None
+    caps = joint_caps(move.arm, found.trajectory, motion.joints, move.limits.v_max) if too_fast(motion.report) else None
     if caps is None:
         return None
     as_found = found.trajectory.duration / start_stretch   # the route's own time, unslowed
