@@ -6,10 +6,11 @@ joints turn fast for a small motion of the tool, however straight it is. Where t
 the arm follows takes more than PACE_REPAIR_ABOVE times the fastest route on which a joint was too fast
 (that route slowed, or a slower route the arm follows as timed), or where no route serves and a joint
 was too fast on one, a local search runs from the fastest such route with an objective that sees the
-joints: the path's time times the stretch its joints would need, estimated from IK at PACE_SAMPLES
-points (the rate of each joint per metre of tool path, times the tool's speed limit, against the joint
-speed limits; the same for acceleration). The links' sweep and the manipulability threshold are
-constraints. What it finds is verified, followed and slowed exactly like every other route, and wins
+joints, estimated from IK at PACE_SAMPLES points: the lower of the path's time times the stretch its
+joints would need (the rate of each joint per metre of tool path, times the tool's speed limit, against
+the joint speed limits; the same for acceleration) and its time plus what slowing only where they bind
+would add (joint_delay), as slowing (planning.retime) takes the faster of those two ways. The links'
+sweep and the manipulability threshold are constraints. What it finds is verified, followed and slowed exactly like every other route, and wins
 only if it is the fastest the arm follows.
 """
 from dataclasses import dataclass
