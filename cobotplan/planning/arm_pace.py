@@ -35,18 +35,38 @@ PACE_REPAIR_EVALUATIONS = 4000     # per start
 PACE_REPAIR_STARTS = 1
 
 
+@dataclass(frozen=True)
+class _JointRates:
+    """Over the segments of a path that move: their lengths [m], dq/ds per segment [rad/m] and d2q/ds2
+    between segments [rad/m^2]."""
+
+    ds: np.ndarray
+    dq: np.ndarray
+    d2q: np.ndarray
+
+
+def _joint_rates(points: np.ndarray, joints: np.ndarray) -> _JointRates | None:
+    """The joints' rates along points (finite differences over their own spacing); None where fewer than
+    two segments move."""
+    ds = np.linalg.norm(np.diff(points, axis=0), axis=1)
+    keep = ds > 1e-9
+    if keep.sum() < 2:
+        return None
+    dq = np.diff(joints, axis=0)[keep] / ds[keep, None]
+    mid = np.cumsum(ds)[keep] - 0.5 * ds[keep]
+    d2q = np.diff(dq, axis=0) / np.maximum(np.diff(mid), 1e-9)[:, None]
+    return _JointRates(ds[keep], dq, d2q)
+
+
 def joint_stretch(points: np.ndarray, joints: np.ndarray, speed_limit: np.ndarray, acceleration_limit: np.ndarray,
                   v_max: float, a_max: float) -> float:
     """The time stretch (>= 1) the joints would need along points if the tool ran at v_max and a_max:
     |dq/ds| v_max against the speed limits, |d2q/ds2| v_max^2 + |dq/ds| a_max against the acceleration
     limits (k^2 divides the latter). Finite differences over the points' own spacing."""
-    ds = np.linalg.norm(np.diff(points, axis=0), axis=1)
-    keep = ds > 1e-9
-    if keep.sum() < 2:
+    along = _joint_rates(points, joints)
+    if along is None:
         return 1.0
-    dq = np.diff(joints, axis=0)[keep] / ds[keep, None]             # per segment
-    mid = np.cumsum(ds)[keep] - 0.5 * ds[keep]
-    d2q = np.diff(dq, axis=0) / np.maximum(np.diff(mid), 1e-9)[:, None]
+    dq, d2q = along.dq, along.d2q
     rate = np.abs(dq)
     speed = float(np.max(rate * v_max / speed_limit))
     curving = np.abs(d2q) * v_max**2 + np.maximum(rate[1:], rate[:-1]) * a_max
@@ -61,16 +81,13 @@ def joint_delay(points: np.ndarray, joints: np.ndarray, speed_limit: np.ndarray,
     that is lower. Finite differences over the points' own spacing."""
     from cobotplan.planning.retime import joint_bound_speed
 
-    ds = np.linalg.norm(np.diff(points, axis=0), axis=1)
-    keep = ds > 1e-9
-    if keep.sum() < 2:
+    along = _joint_rates(points, joints)
+    if along is None:
         return 0.0
-    dq = np.diff(joints, axis=0)[keep] / ds[keep, None]             # per segment
-    mid = np.cumsum(ds)[keep] - 0.5 * ds[keep]
-    d2q = np.diff(dq, axis=0) / np.maximum(np.diff(mid), 1e-9)[:, None]
+    ds, dq, d2q = along.ds, along.dq, along.d2q
     bend = np.vstack([np.abs(d2q[:1]), np.maximum(np.abs(d2q[1:]), np.abs(d2q[:-1])), np.abs(d2q[-1:])])
     bound = joint_bound_speed(np.abs(dq), bend, speed_limit, acceleration_limit)
-    return float(np.sum(ds[keep] * np.maximum(1.0 / bound - 1.0 / v_max, 0.0)))
+    return float(np.sum(ds * np.maximum(1.0 / bound - 1.0 / v_max, 0.0)))
 
 
 class JointPacedProblem(ArmAwareProblem):
