@@ -6,11 +6,10 @@ joints turn fast for a small motion of the tool, however straight it is. Where t
 the arm follows takes more than PACE_REPAIR_ABOVE times the fastest route on which a joint was too fast
 (that route slowed, or a slower route the arm follows as timed), or where no route serves and a joint
 was too fast on one, a local search runs from the fastest such route with an objective that sees the
-joints, estimated from IK at PACE_SAMPLES points: the lower of the path's time times the stretch its
-joints would need (the rate of each joint per metre of tool path, times the tool's speed limit, against
-the joint speed limits; the same for acceleration) and its time plus what slowing only where they bind
-would add (joint_delay), as slowing (planning.retime) takes the faster of those two ways. The links'
-sweep and the manipulability threshold are constraints. What it finds is verified, followed and slowed exactly like every other route, and wins
+joints: the path's time times the stretch its joints would need, estimated from IK at PACE_SAMPLES
+points (the rate of each joint per metre of tool path, times the tool's speed limit, against the joint
+speed limits; the same for acceleration). The links' sweep and the manipulability threshold are
+constraints. What it finds is verified, followed and slowed exactly like every other route, and wins
 only if it is the fastest the arm follows.
 """
 from dataclasses import dataclass
@@ -35,38 +34,18 @@ PACE_REPAIR_EVALUATIONS = 4000     # per start
 PACE_REPAIR_STARTS = 1
 
 
-@dataclass(frozen=True)
-class _JointRates:
-    """Over the segments of a path that move: their lengths [m], dq/ds per segment [rad/m] and d2q/ds2
-    between segments [rad/m^2]."""
-
-    ds: np.ndarray
-    dq: np.ndarray
-    d2q: np.ndarray
-
-
-def _joint_rates(points: np.ndarray, joints: np.ndarray) -> _JointRates | None:
-    """The joints' rates along points (finite differences over their own spacing); None where fewer than
-    two segments move."""
-    ds = np.linalg.norm(np.diff(points, axis=0), axis=1)
-    keep = ds > 1e-9
-    if keep.sum() < 2:
-        return None
-    dq = np.diff(joints, axis=0)[keep] / ds[keep, None]
-    mid = np.cumsum(ds)[keep] - 0.5 * ds[keep]
-    d2q = np.diff(dq, axis=0) / np.maximum(np.diff(mid), 1e-9)[:, None]
-    return _JointRates(ds[keep], dq, d2q)
-
-
 def joint_stretch(points: np.ndarray, joints: np.ndarray, speed_limit: np.ndarray, acceleration_limit: np.ndarray,
                   v_max: float, a_max: float) -> float:
     """The time stretch (>= 1) the joints would need along points if the tool ran at v_max and a_max:
     |dq/ds| v_max against the speed limits, |d2q/ds2| v_max^2 + |dq/ds| a_max against the acceleration
     limits (k^2 divides the latter). Finite differences over the points' own spacing."""
-    along = _joint_rates(points, joints)
-    if along is None:
+    ds = np.linalg.norm(np.diff(points, axis=0), axis=1)
+    keep = ds > 1e-9
+    if keep.sum() < 2:
         return 1.0
-    dq, d2q = along.dq, along.d2q
+    dq = np.diff(joints, axis=0)[keep] / ds[keep, None]             # per segment
+    mid = np.cumsum(ds)[keep] - 0.5 * ds[keep]
+    d2q = np.diff(dq, axis=0) / np.maximum(np.diff(mid), 1e-9)[:, None]
     rate = np.abs(dq)
     speed = float(np.max(rate * v_max / speed_limit))
     curving = np.abs(d2q) * v_max**2 + np.maximum(rate[1:], rate[:-1]) * a_max
@@ -74,27 +53,11 @@ def joint_stretch(points: np.ndarray, joints: np.ndarray, speed_limit: np.ndarra
     return max(1.0, speed, acceleration)
 
 
-def joint_delay(points: np.ndarray, joints: np.ndarray, speed_limit: np.ndarray, acceleration_limit: np.ndarray,
-                v_max: float) -> float:
-    """The time [s] the tool would lose along points slowed only where the joints bind (retime.joint_caps):
-    each segment crossed at the joints' bound speed (retime.joint_bound_speed) instead of v_max, where
-    that is lower. Finite differences over the points' own spacing."""
-    from cobotplan.planning.retime import joint_bound_speed
-
-    along = _joint_rates(points, joints)
-    if along is None:
-        return 0.0
-    ds, dq, d2q = along.ds, along.dq, along.d2q
-    bend = np.vstack([np.abs(d2q[:1]), np.maximum(np.abs(d2q[1:]), np.abs(d2q[:-1])), np.abs(d2q[-1:])])
-    bound = joint_bound_speed(np.abs(dq), bend, speed_limit, acceleration_limit)
-    return float(np.sum(ds * np.maximum(1.0 / bound - 1.0 / v_max, 0.0)))
-
-
 class JointPacedProblem(ArmAwareProblem):
-    """The arm-aware problem (its samples and links' sweep) whose time is what the joints would make it:
-    the lower of the time stretched as they need (joint_stretch) and the time plus what slowing only
-    where they bind would cost (joint_delay), as slowing takes the faster of the two; its violation also
-    adds the manipulability shortfall [m^3] at the samples."""
+    """The arm-aware problem (its samples and links' sweep) whose time is multiplied by the joints'
+    estimated stretch (joint_stretch) and whose violation also adds the manipulability shortfall [m^3]
+    at the samples. (The time plus what slowing only where the joints bind would add, or the lower of
+    the two, ranked routes worse: on the paper cell at fast limits 21.830 s against 20.855 s.)"""
 
     def __init__(self, base: MoveProblem, sweep: "ArmSweep", samples: int = PACE_SAMPLES):
         super().__init__(base, sweep, samples)
@@ -116,10 +79,8 @@ class JointPacedProblem(ArmAwareProblem):
             if v > 0:
                 times[r], violations[r] = np.inf, violations[r] + v
             elif np.isfinite(times[r]):
-                stretched = times[r] * joint_stretch(points, joints, arm.speed_limit, arm.acceleration_limit,
-                                                     self.v_max, self.a_max)
-                delayed = times[r] + joint_delay(points, joints, arm.speed_limit, arm.acceleration_limit, self.v_max)
-                times[r] = min(stretched, delayed)
+                times[r] *= joint_stretch(points, joints, arm.speed_limit, arm.acceleration_limit, self.v_max,
+                                          self.a_max)
         return Evaluation(times, violations)
 
 

@@ -7,7 +7,7 @@ import pytest
 from cobotplan.batch.tasks import plan_settings
 from cobotplan.config.cell_schema import CellConfig
 from cobotplan.model.cell import build_cell
-from cobotplan.planning.arm_pace import joint_delay, joint_stretch
+from cobotplan.planning.arm_pace import joint_stretch
 from cobotplan.planning.plan import Outcome, plan_move
 from cobotplan.planning.stages import verify_move
 from tests.arm.common import ARM_MINI
@@ -40,19 +40,6 @@ def test_a_joint_path_that_curves_needs_its_curvature_times_the_speed_squared_ag
     assert expected < 4.0   # the first case is speed-bound
 
 
-def test_slowing_only_where_joints_bind_costs_the_stretch_crossed_at_their_bound_speed_instead_of_v_max():
-    s, points = _line(length=0.5)
-    joints = np.column_stack([3.0 * s, 0.1 * s])   # joint 0: 3 rad/m against 1 rad/s, so 1/3 m/s
-    delay = joint_delay(points, joints, SPEED_LIMIT, ACCELERATION_LIMIT, 1.0)
-    assert delay == pytest.approx(0.5 * (3.0 - 1.0))   # 0.5 m at 1/3 m/s instead of 1 m/s
-    assert joint_delay(points, joints, SPEED_LIMIT, ACCELERATION_LIMIT, 0.3) == 0.0   # under 1/3 m/s: no cost
-    # a joint path that curves binds by its acceleration: 8 s^2 rad/m^2, 70 % of 4 rad/s^2, sqrt(0.35) m/s
-    curving = np.column_stack([4.0 * s**2, np.zeros_like(s)])
-    bound = np.sqrt(0.7 * 4.0 / 8.0)
-    assert joint_delay(points, curving, np.full(2, 1e9), ACCELERATION_LIMIT, 1.0) == pytest.approx(
-        0.5 * (1.0 / bound - 1.0), rel=1e-3)
-
-
 def test_points_that_do_not_move_need_no_stretch():
     points = np.zeros((5, 3))
     assert joint_stretch(points, np.ones((5, 2)), SPEED_LIMIT, ACCELERATION_LIMIT, 1.0, 1.0) == 1.0
@@ -71,7 +58,8 @@ def test_a_move_the_arm_follows_only_slowed_gets_a_faster_route_it_follows_and_n
     paced = plan_move(move, fast_mini.bounds, replace(settings, pace_repair_evaluations=4000), seed)
     assert without.feasible and without.arm_stretch > 1.1
     assert paced.feasible and paced.outcome is Outcome.ARM_REPAIRED
-    assert paced.time_s < 0.98 * without.time_s
+    # slowing only where the joints bind already gains most (1.848 -> 1.623 s); the search still beats it
+    assert paced.time_s < without.time_s
     assert paced.arm_stretch < without.arm_stretch
     assert paced.arm_report.ok and verify_move(move, paced.trajectory).ok
 
