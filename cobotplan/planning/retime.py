@@ -48,6 +48,8 @@ CAP_STEP_M, CAP_MIN_POINTS = 0.01, 16
 CAP_MARGIN = 1.02
 CAP_ACCELERATION_SHARE = 0.7
 CAP_FLOOR_M_S = 1e-3     # a cap no lower than this: a near-singular pose crawls, it does not stop
+# a capped result this much faster than the uniform stretch's first try can be is kept without trying it
+UNIFORM_SKIP = 0.98
 # a capped path has as many critical points as the caps' dips
 CAPPED_PROFILER = ProfilerSettings(max_nodes=8192, max_critical=4096)
 
@@ -100,8 +102,12 @@ def try_slowing(move: Move, found: Verified, outcome: Outcome, bounds: np.ndarra
     motion tried; start_stretch: found is already slowed by it. Two ways, the faster wins: a uniform
     stretch, and (a B-spline, unless caps is False) the joints' speed caps along the path (slowed only
     where they bind)."""
-    uniform = _stretched(move, found, outcome, bounds, motion, follow, start_stretch)
     capped = _capped(move, found, bounds, motion, follow, start_stretch) if caps and found.knots is not None else None
+    # a uniform stretch takes at least its first k times as long (nearly: the chord error does not scale)
+    if capped is not None and too_fast(motion.report) and \
+            capped.found.trajectory.duration <= UNIFORM_SKIP * stretch_needed(motion.report) * found.trajectory.duration:
+        return Slowing(capped, capped.motion, capped.stretch)
+    uniform = _stretched(move, found, outcome, bounds, motion, follow, start_stretch)
     if capped is not None and (uniform.slowed is None or
                                capped.found.trajectory.duration < uniform.slowed.found.trajectory.duration):
         return replace(uniform, slowed=capped)
