@@ -13,6 +13,7 @@ import numpy as np
 
 from cobotplan.model.cell import Move
 from cobotplan.path.bspline import BSpline
+from cobotplan.profile.limits import SpeedCaps
 from cobotplan.profile.profiler import profile_path
 from cobotplan.profile.setpoints import Trajectory, interpolate
 from cobotplan.profile.types import ProfilerSettings
@@ -62,14 +63,14 @@ def collision_free_spline(move: Move, waypoints: np.ndarray, bounds: np.ndarray)
 
 
 def baseline_run(method: str, move: Move, waypoints: np.ndarray | None, bounds: np.ndarray,
-                 iterations: int = 0, wall_s: float = 0.0, failure: str = "") -> BaselineRun:
-    """Fit, profile with the same profiler, interpolate, verify at every setpoint."""
+                 iterations: int = 0, wall_s: float = 0.0, failure: str = "", caps: SpeedCaps | None = None) -> BaselineRun:
+    """Fit, profile with the same profiler (under caps too, where given), interpolate, verify at every setpoint."""
     if waypoints is None:
         return BaselineRun(method, move.name, False, failure or "no path", None, None, None, iterations, wall_s)
     path, note = collision_free_spline(move, waypoints, bounds)
     if path is None:
         return BaselineRun(method, move.name, False, note, None, None, waypoints, iterations, wall_s)
-    traj = interpolate(path, profile_path(path, move.limits, BASELINE_PROFILER))
+    traj = interpolate(path, profile_path(path, move.limits, BASELINE_PROFILER, caps))
     report = verify_trajectory(traj, move.limits, move.keepouts, move.start, move.end)
     outcome = note if report.ok else f"fails verification: {'; '.join(report.failures())}"
     return BaselineRun(method, move.name, report.ok, outcome, traj, report, waypoints, iterations, wall_s)

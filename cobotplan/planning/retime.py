@@ -13,7 +13,7 @@ with time, but they do change (the IK's pull toward home runs at the pace of the
 a slower motion pulls further per metre and moves the links a little), and a link that cleared a shape
 at speed can touch its margin when slowed.
 
-A B-spline route is also slowed only where its joints need it: the joints the arm took along it turn,
+A route other than the manual one is also slowed only where its joints need it: the joints the arm took along it turn,
 every centimetre of path, into the tool speed at which each keeps its limits (joint_caps), a cap the
 profiler keeps under along with its own V_lim (profile.limits.SpeedCaps), stretched on top while a
 joint is still too fast. The faster of the two ways wins.
@@ -48,6 +48,8 @@ CAP_STEP_M, CAP_MIN_POINTS = 0.01, 16
 CAP_MARGIN = 1.02
 CAP_ACCELERATION_SHARE = 0.7
 CAP_FLOOR_M_S = 1e-3     # a cap no lower than this: a near-singular pose crawls, it does not stop
+# the manual route is timed segment by segment, with a rest at every waypoint: it is only stretched
+MANUAL = (Outcome.FALLBACK_MANUAL, Outcome.MANUAL_FASTER)
 # a capped result this much faster than the uniform stretch's first try can be is kept without trying it
 UNIFORM_SKIP = 0.98
 # a capped path has as many critical points as the caps' dips
@@ -100,9 +102,9 @@ def try_slowing(move: Move, found: Verified, outcome: Outcome, bounds: np.ndarra
     """found, which the arm followed as `motion` and could not, slowed until the arm can (Slowing.slowed; None
     when no joint is too fast and the arm still fails, or MAX_STRETCHES are not enough), with the last
     motion tried; start_stretch: found is already slowed by it. Two ways, the faster wins: a uniform
-    stretch, and (a B-spline, unless caps is False) the joints' speed caps along the path (slowed only
-    where they bind)."""
-    capped = _capped(move, found, bounds, motion, follow, start_stretch) if caps and found.knots is not None else None
+    stretch, and (unless caps is False, or it is the manual route, timed segment by segment) the joints'
+    speed caps along the path (slowed only where they bind)."""
+    capped = _capped(move, found, outcome, bounds, motion, follow, start_stretch) if caps and outcome not in MANUAL else None
     # a uniform stretch takes at least its first k times as long (nearly: the chord error does not scale)
     if capped is not None and too_fast(motion.report) and \
             capped.found.trajectory.duration <= UNIFORM_SKIP * stretch_needed(motion.report) * found.trajectory.duration:
@@ -169,7 +171,7 @@ def joint_caps(arm: "Arm", traj: Trajectory, joints: np.ndarray, v_max: float) -
     return SpeedCaps(ug, np.clip(cap, CAP_FLOOR_M_S, None)) if np.all(np.diff(ug) > 0) else None
 
 
-def _capped(move: Move, found: Verified, bounds: np.ndarray, motion: "JointMotion",
+def _capped(move: Move, found: Verified, outcome: Outcome, bounds: np.ndarray, motion: "JointMotion",
             follow: Callable[[Move, Trajectory], "JointMotion"], start_stretch: float) -> Slowed | None:
     """found profiled under the move's limits and the joints' speed caps (joint_caps), stretched uniformly
     on top while a joint is still too fast; None where that fails a check or needs MAX_STRETCHES."""
@@ -179,7 +181,7 @@ def _capped(move: Move, found: Verified, bounds: np.ndarray, motion: "JointMotio
     as_found = found.trajectory.duration / start_stretch   # the route's own time, unslowed
     k = 1.0
     for _ in range(MAX_STRETCHES):
-        traj = _profiled(move, found, Outcome.VERIFIED, move.limits.stretched(k), bounds, caps.scaled(1.0 / k))
+        traj = _profiled(move, found, outcome, move.limits.stretched(k), bounds, caps.scaled(1.0 / k))
         if traj is None:
             return None
         report = verify_move(move, traj)
@@ -201,10 +203,10 @@ def _profiled(move: Move, found: Verified, outcome: Outcome, limits: Limits, bou
               caps: SpeedCaps | None = None) -> Trajectory | None:
     """found's path timed under limits: a B-spline by the profiler, the manual route segment by segment,
     a polyline as the baselines time it."""
-    if outcome in (Outcome.FALLBACK_MANUAL, Outcome.MANUAL_FASTER):  # a rest at every waypoint
+    if outcome in MANUAL:                   # a rest at every waypoint
         return manual_trajectory(move.route, limits)
     if found.knots is None:                 # a polyline route: the interpolating cubic through it
-        run = baseline_run(outcome.value, replace(move, limits=limits), found.control_points, bounds)
+        run = baseline_run(outcome.value, replace(move, limits=limits), found.control_points, bounds, caps=caps)
         return run.trajectory if run.feasible else None
     ctrl = np.asarray(found.control_points, dtype=float)
     path = BSpline(ctrl, len(found.knots) - len(ctrl), found.knots)

@@ -204,3 +204,23 @@ def test_a_spline_route_slowed_only_where_its_joints_bind_is_faster_than_one_slo
     assert capped.motion.report.ok and verify_move(move, capped.found.trajectory).ok
     assert capped.stretch == pytest.approx(capped.found.trajectory.duration / route.trajectory.duration)
     assert 1.0 < capped.stretch < uniform.stretch
+
+
+def test_a_polyline_route_is_capped_too_but_the_manual_route_with_its_rests_only_stretched():
+    from cobotplan.baselines.fit import baseline_run
+
+    cell = _fast_cell()
+    move = cell.moves[0]
+    run = baseline_run("roadmap", move, np.vstack([move.start, 0.5 * (move.start + move.end), move.end]), cell.bounds)
+    route = Verified(run.trajectory, run.waypoints, run.verification)   # knots None: a polyline
+    motion = follow_move(move, route.trajectory)
+    assert too_fast(motion.report)
+    capped = try_slowing(move, route, Outcome.FALLBACK_ROADMAP, cell.bounds, motion, follow_move).slowed
+    uniform = try_slowing(move, route, Outcome.FALLBACK_ROADMAP, cell.bounds, motion, follow_move, caps=False).slowed
+    assert capped.capped and capped.found.trajectory.duration < uniform.found.trajectory.duration
+    assert capped.motion.report.ok and verify_move(move, capped.found.trajectory).ok
+    manual = manual_trajectory(move.route, move.limits)
+    as_manual = Verified(manual, move.route, verify_move(move, manual))
+    slowed = try_slowing(move, as_manual, Outcome.FALLBACK_MANUAL, cell.bounds, follow_move(move, manual),
+                         follow_move).slowed
+    assert slowed is not None and not slowed.capped
