@@ -57,7 +57,8 @@ class JointPacedProblem(ArmAwareProblem):
     """The arm-aware problem (its samples and links' sweep) whose time is multiplied by the joints'
     estimated stretch (joint_stretch) and whose violation also adds the manipulability shortfall [m^3]
     at the samples. (The time plus what slowing only where the joints bind would add, or the lower of
-    the two, ranked routes worse: on the paper cell at fast limits 21.830 s against 20.855 s.)"""
+    the two, ranked routes worse: on the paper cell at fast limits 21.830 s against 20.855 s, measured
+    before polyline routes were capped too.)"""
 
     def __init__(self, base: MoveProblem, sweep: "ArmSweep", samples: int = PACE_SAMPLES):
         super().__init__(base, sweep, samples)
