@@ -2,10 +2,11 @@
 
 The search's best and every candidate route (straight line, manual, roadmap, known routes) are ranked
 by time. Without an arm the fastest wins. With one, each is followed in turn (slowed where a joint is
-too fast, planning.retime); where that slows the fastest the arm follows by more than 5 %, a local search
-for a route the joints need slowed less runs (planning.arm_pace); where a link blocks faster routes, a
-local search for a route it does not block (planning.arm_repair), then other start poses of the redundant
-joint (planning.start_poses). A path the tool can take but the arm cannot never wins.
+too fast, planning.retime); where the joints make the fastest the arm follows more than 5 % slower than
+a route they were too fast on, a local search for a route they need slowed less runs (planning.arm_pace);
+where a link blocks faster routes, a local search for a route it does not block (planning.arm_repair),
+then other start poses of the redundant joint (planning.start_poses). A path the tool can take but the
+arm cannot never wins.
 """
 from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING

@@ -119,22 +119,37 @@ def try_slowing(move: Move, found: Verified, outcome: Outcome, bounds: np.ndarra
 def _stretched(move: Move, found: Verified, outcome: Outcome, bounds: np.ndarray, motion: "JointMotion",
                follow: Callable[[Move, Trajectory], "JointMotion"], start_stretch: float) -> Slowing:
     """found slowed as a uniform time stretch, further while a joint is still too fast."""
-    k = start_stretch
+    if not too_fast(motion.report):
+        return Slowing(None, motion, start_stretch)
+    return _until_followed(move, found, outcome, bounds, motion, follow, start_stretch * stretch_needed(motion.report),
+                           start_stretch, None, None)
+
+
+def _until_followed(move: Move, found: Verified, outcome: Outcome, bounds: np.ndarray, motion: "JointMotion",
+                    follow: Callable[[Move, Trajectory], "JointMotion"], k: float, motion_k: float,
+                    caps: SpeedCaps | None, as_found: float | None) -> Slowing:
+    """found profiled under the move's limits stretched by k (and caps / k, where given), verified and
+    followed, k raised by what the joints still need while one is too fast; motion was followed at
+    motion_k. The stretch reported is k, or with caps the time over as_found (the route's unslowed)."""
     for _ in range(MAX_STRETCHES):
-        following = k * stretch_needed(motion.report)
-        if not too_fast(motion.report) or following > MAX_STRETCH:
+        if k > MAX_STRETCH:
             break
-        traj = _profiled(move, found, outcome, move.limits.stretched(following), bounds)
+        traj = _profiled(move, found, outcome, move.limits.stretched(k), bounds,
+                         None if caps is None else caps.scaled(1.0 / k))
         if traj is None:
             break
         report = verify_move(move, traj)  # against the move's own limits: a slower motion must still pass
         if not report.ok:
             break
-        k = following
-        motion = follow(move, traj)
+        motion, motion_k = follow(move, traj), k
         if motion.report.ok:
-            return Slowing(Slowed(Verified(traj, found.control_points, report, found.knots), motion, k), motion, k)
-    return Slowing(None, motion, k)
+            stretch = k if caps is None else traj.duration / as_found
+            return Slowing(Slowed(Verified(traj, found.control_points, report, found.knots), motion, stretch,
+                                  capped=caps is not None), motion, motion_k)
+        if not too_fast(motion.report):
+            break
+        k *= stretch_needed(motion.report)
+    return Slowing(None, motion, motion_k)
 
 
 def joint_bound_speed(rate: np.ndarray, bend: np.ndarray, speed_limit: np.ndarray,
@@ -179,24 +194,7 @@ def _capped(move: Move, found: Verified, outcome: Outcome, bounds: np.ndarray, m
     if caps is None:
         return None
     as_found = found.trajectory.duration / start_stretch   # the route's own time, unslowed
-    k = 1.0
-    for _ in range(MAX_STRETCHES):
-        traj = _profiled(move, found, outcome, move.limits.stretched(k), bounds, caps.scaled(1.0 / k))
-        if traj is None:
-            return None
-        report = verify_move(move, traj)
-        if not report.ok:
-            return None
-        motion = follow(move, traj)
-        if motion.report.ok:
-            return Slowed(Verified(traj, found.control_points, report, found.knots), motion,
-                          traj.duration / as_found, capped=True)
-        if not too_fast(motion.report):
-            return None
-        k *= stretch_needed(motion.report)
-        if k > MAX_STRETCH:
-            return None
-    return None
+    return _until_followed(move, found, outcome, bounds, motion, follow, 1.0, start_stretch, caps, as_found).slowed
 
 
 def _profiled(move: Move, found: Verified, outcome: Outcome, limits: Limits, bounds: np.ndarray,
