@@ -104,9 +104,11 @@ def profile(
                                                  "and safety areas keep the links out); with -o, the joints [rad] go "
                                                  "to <output>.joints.csv."),
 ):
-    """Profile one path: the fastest jerk-limited motion along it. A trajectory is written only if it
-    passes the setpoint checks (and, with --arm, the arm's joint-space checks); the motion stops at the
-    path's cusps."""
+    """Profile one path: the fastest jerk-limited motion along it.
+
+    A trajectory is written only if it passes the setpoint checks (with --arm, the arm's checks too).
+
+    The motion stops at the path's cusps."""
     try:
         from cobotplan.output.files import check_output, table_csv, write_atomic
         from cobotplan.profile.setpoints import COLUMNS
@@ -310,8 +312,11 @@ def verify(
     cell_yaml: Optional[Path] = typer.Option(None, "--cell", help="Cell config: clearance, endpoints and limits per move."),
     limits_file: Optional[Path] = typer.Option(None, "--limits", help="Limits YAML (only without --cell)."),
 ):
-    """Re-check written trajectories from their positions; exit 1 on any violation or any check that
-    could not run (no cell: give --cell, or verify a results directory whose summary.json names it)."""
+    """Re-check written trajectories from their positions; exit 1 on any violation.
+
+    A check that could not run counts as a failure; most checks need the cell (--cell).
+
+    A results directory whose summary.json names its cell needs no --cell."""
     try:
         from cobotplan.jobs.verify import verify_target
 
