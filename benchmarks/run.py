@@ -71,7 +71,7 @@ def evaluation_rates(problem: MoveProblem, iters: int, repeats: int) -> list[flo
     return rates
 
 
-def arm_sweep_line(arm, traj, shapes) -> str:
+def arm_sweep_line(arm, traj, shapes, pace_m_s: float) -> str:
     """The arm repair's constraint per candidate (IK at ARM_SAMPLES points, the links' hull surface
     points against the shapes), beside coal's exact clearance of the links at the same poses."""
     from cobotplan.arm.clearance import link_clearance
@@ -79,7 +79,7 @@ def arm_sweep_line(arm, traj, shapes) -> str:
     from cobotplan.planning.arm_repair import ARM_SAMPLES
 
     points = traj.xyz[np.linspace(0, len(traj.xyz) - 1, ARM_SAMPLES).astype(int)]
-    sweep = ArmSweep.along(arm, shapes, traj.t, traj.xyz)
+    sweep = ArmSweep(arm, shapes, pace_m_s)
     joints, _ = sweep.joints(points)
     sweep.sweep(points)   # compiled before timing
     proxy, exact = [], []
@@ -144,16 +144,16 @@ def main(quick: bool):
         print(f"    the same cell without its arm:    {statistics.median(bare_rates):12,.0f} (the arm adds "
               f"{len(move.keepouts.shapes) - len(bare_move.keepouts.shapes)} shapes: reach, axis, tool envelopes)")
         manual = manual_trajectory(move.route, move.limits)
-        follow(cell.arm, manual.t[:50], manual.xyz[:50], move.keepouts.shapes)   # compiled before timing
+        follow(cell.arm, manual.t[:50], manual.xyz[:50], move.keepouts.shapes, move.limits.v_max)   # compiled before timing
         walls = []
         for _ in range(3):
             t = time.perf_counter()
-            motion = follow(cell.arm, manual.t, manual.xyz, move.keepouts.shapes)
+            motion = follow(cell.arm, manual.t, manual.xyz, move.keepouts.shapes, move.limits.v_max)
             walls.append(time.perf_counter() - t)
         print(f"  arm: IK and every joint check at every setpoint: {statistics.median(walls) / len(manual.t) * 1e6:6.2f} "
               f"us per setpoint ({len(manual.t):,} setpoints of A2-3's manual route, "
               f"{'passed' if motion.report.ok else 'failed'})")
-        print(arm_sweep_line(cell.arm, manual, move.keepouts.shapes))
+        print(arm_sweep_line(cell.arm, manual, move.keepouts.shapes, move.limits.v_max))
     if not quick:
         walls = []
         for r in range(3):

@@ -133,7 +133,7 @@ def profile(
         if output and not run.verification.ok:
             raise InputError("-o", str(output), "the profiler could not make a trajectory that passes the checks "
                                                 f"({'; '.join(run.verification.failures())}): nothing written")
-        motion = follow_arm(cell_with_arm, run.trajectory) if cell_with_arm else None
+        motion = follow_arm(cell_with_arm, run.trajectory, limits.v_max) if cell_with_arm else None
         if motion is not None:
             data["arm"] = arm_figures(motion.report)
             if output and not motion.report.ok:

@@ -53,16 +53,17 @@ class JointMotion:
     report: ArmReport
 
 
-def follow(arm: Arm, t: np.ndarray, xyz: np.ndarray, shapes: tuple[Shape, ...],
+def follow(arm: Arm, t: np.ndarray, xyz: np.ndarray, shapes: tuple[Shape, ...], pace_m_s: float,
            q_start: np.ndarray | None = None, q_end: np.ndarray | None = None,
            rest: np.ndarray | None = None) -> JointMotion:
     """IK at every setpoint, each warm-started from the one before; the first from q_start (where the
     move before left the arm, at the same point) or else from the start point's pose (start_pose). With
     q_end, IK runs backward from the last setpoint instead, so the joints end exactly in q_end (where
     the next move starts); the checks judge them forward, as always. From q_start or q_end the null
-    space pulls toward rest (None: home); from the start point's pose, toward that pose's rest; at the
-    pace of the trajectory's peak speed (Arm.track), so not at all where the tool stands."""
-    pace = peak_speed(t, xyz)
+    space pulls toward rest (None: home); from the start point's pose, toward that pose's rest; per metre
+    at pace_m_s (Arm.track), so not at all where the tool stands. Give the move's speed limit as the pace:
+    the joints' path then follows from the tool's path alone, and a slowed motion takes the same one."""
+    pace = pace_m_s
     if q_end is not None:
         joints = np.ascontiguousarray(arm.track(xyz[::-1], np.asarray(q_end, float), pace, rest=rest)[0][::-1])
     elif q_start is not None:
@@ -71,17 +72,6 @@ def follow(arm: Arm, t: np.ndarray, xyz: np.ndarray, shapes: tuple[Shape, ...],
         pose = start_pose(arm, xyz[0], shapes)
         joints, _, _ = arm.track(xyz, pose.joints, pace, rest=pose.rest)
     return JointMotion(joints, check_joints(arm, t, joints, xyz, shapes))
-
-
-MIN_PACE_M_S = 1e-6   # a trajectory that never moves still gets a finite pace (and so no pull)
-
-
-def peak_speed(t: np.ndarray, xyz: np.ndarray) -> float:
-    """The tool's peak speed along setpoints [m/s]: the pace of the IK's pull as the arm follows them."""
-    if len(t) < 2:
-        return MIN_PACE_M_S
-    steps = np.linalg.norm(np.diff(xyz, axis=0), axis=1) / np.diff(t)
-    return max(float(steps.max()), MIN_PACE_M_S)
 
 
 def _first(mask: np.ndarray) -> int:

@@ -36,7 +36,7 @@ IK_TOLERANCE = 1e-10
 IK_ITERATIONS_TRACK = 20
 IK_ITERATIONS_COLD = 400
 # The null space's pull toward home (or a pose's rest) along a followed route, while the tool moves at
-# its peak speed: this rate [1/s], at most this share of the slowest joint's speed limit. The pull scales
+# the move's speed limit: this rate [1/s], at most this share of the slowest joint's speed limit. The pull scales
 # with the tool's speed (it acts per metre the tool moves), so the joints rest where the tool does. (A
 # share of 0.6 slowed fast routes more for the arm: the paper cell at 1 m/s took 25.06 s on its 11
 # followed moves against 24.73 s.)
@@ -147,8 +147,8 @@ class Arm:
               rest: np.ndarray | None = None):
         """IK at every target from q_start (at the first target), warm-started: (joints, residuals,
         manipulability). The null space pulls toward rest (None: home) per metre the tool moves: as
-        HOME_PULL_RATE per second where it moves at pace_m_s (the trajectory's peak speed), not at all
-        where it stands."""
+        HOME_PULL_RATE per second where it moves at pace_m_s (the move's speed limit: the joints' path then
+        depends on the tool's path alone, not on its timing), not at all where it stands."""
         targets = np.ascontiguousarray(targets, float)
         yaws = np.full(len(targets), self._yaw(None))
         pull_per_m = HOME_PULL_RATE / pace_m_s

@@ -41,21 +41,13 @@ class SweepResult:
 
 class ArmSweep:
     """The arm and the shapes its links keep clear of, each margin padded by pad_m; the IK pulls as it does
-    along a trajectory whose peak speed is pace_m_s (Arm.track)."""
+    per metre at pace_m_s, the move's speed limit, as `follow` pulls along the move's trajectories (Arm.track)."""
 
     def __init__(self, arm: Arm, shapes: tuple[Shape, ...], pace_m_s: float, pad_m: float = SWEEP_PAD_M):
         self.arm, self.shapes, self.pace_m_s = arm, shapes, pace_m_s
         keep = KeepOuts(link_shapes(shapes))
         self.kinds, self.params, self.margins = keep.kinds, keep.params, keep.margins + pad_m
         self.clouds = link_clouds(arm)
-
-    @classmethod
-    def along(cls, arm: Arm, shapes: tuple[Shape, ...], t: np.ndarray, xyz: np.ndarray,
-              pad_m: float = SWEEP_PAD_M) -> "ArmSweep":
-        """The sweep for a trajectory's setpoints (t, xyz): paced by its peak speed, as `follow` paces them."""
-        from cobotplan.arm.checks import peak_speed
-
-        return cls(arm, shapes, peak_speed(t, xyz), pad_m)
 
     def start_pose(self, point: np.ndarray) -> "StartPose":
         """The pose at the path's first point, as follow starts it (every candidate of a move starts there)."""

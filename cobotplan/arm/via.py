@@ -32,11 +32,12 @@ class ViaPose:
     depth_m: float         # the screen: how deep the links go into the margins, plus any reach shortfall
 
 
-def via_poses(arm: Arm, t: np.ndarray, xyz: np.ndarray, s: np.ndarray, shapes: tuple[Shape, ...]) \
+def via_poses(arm: Arm, xyz: np.ndarray, s: np.ndarray, shapes: tuple[Shape, ...], pace_m_s: float) \
         -> tuple[ViaPose, ...]:
-    """The clear poses at VIA_FRACTIONS of the route (setpoints t, xyz at arc length s), with their start
-    poses and screened depths, the shallowest first; those deeper than SCREEN_BLOCKED_M left out."""
-    sweep = ArmSweep.along(arm, shapes, t, xyz)
+    """The clear poses at VIA_FRACTIONS of the route (setpoints xyz at arc length s), with their start
+    poses and screened depths, the shallowest first; those deeper than SCREEN_BLOCKED_M left out. The IK
+    pulls at pace_m_s, the move's speed limit (Arm.track)."""
+    sweep = ArmSweep(arm, shapes, pace_m_s)
     found = []
     for fraction in VIA_FRACTIONS:
         via = setpoint_at(s, fraction)

@@ -85,11 +85,12 @@ def arm_for(cell_yaml: Path):
     return cell
 
 
-def follow_arm(cell, traj: Trajectory):
+def follow_arm(cell, traj: Trajectory, pace_m_s: float):
     """IK and every joint-space check at every setpoint (links against every obstacle and safety area),
     from the start point's pose, else from the first of the other start poses the arm follows it from,
     else through the first pose along the path it follows it through (planning.start_poses: the elbow
-    may pass the other side of a shape; a profile is never slowed); failing, the first motion."""
+    may pass the other side of a shape; a profile is never slowed); failing, the first motion. pace_m_s:
+    the speed limit the profile kept (Arm.track)."""
     from cobotplan.arm.checks import follow, other_start_poses
     from cobotplan.arm.via import via_poses
     from cobotplan.planning.start_poses import OTHER_START_POSES, VIA_FOLLOWED
@@ -99,13 +100,13 @@ def follow_arm(cell, traj: Trajectory):
     def poses():   # (start pose, pose the IK pulls toward); lazy: the poses along are screened only if needed
         for pose in other_start_poses(cell.arm, traj.xyz[0], shapes)[:OTHER_START_POSES]:
             yield pose.joints, pose.joints
-        for via in via_poses(cell.arm, traj.t, traj.xyz, traj.s, shapes)[:VIA_FOLLOWED]:
+        for via in via_poses(cell.arm, traj.xyz, traj.s, shapes, pace_m_s)[:VIA_FOLLOWED]:
             yield via.start, via.via
 
-    motion = follow(cell.arm, traj.t, traj.xyz, shapes)
+    motion = follow(cell.arm, traj.t, traj.xyz, shapes, pace_m_s)
     if not motion.report.ok:
         for start, rest in poses():
-            other = follow(cell.arm, traj.t, traj.xyz, shapes, q_start=start, rest=rest)
+            other = follow(cell.arm, traj.t, traj.xyz, shapes, pace_m_s, q_start=start, rest=rest)
             if other.report.ok:
                 return other
     return motion

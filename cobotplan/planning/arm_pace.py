@@ -101,7 +101,7 @@ def repair_for_pace(move: Move, starts: list[Verified], problem: MoveProblem, rn
     found, nfev = [], 0
     for route in starts[:PACE_REPAIR_STARTS]:
         base, x = repair_start(move, route, problem, check_points)
-        sweep = ArmSweep.along(move.arm, move.keepouts.shapes, route.trajectory.t, route.trajectory.xyz)
+        sweep = ArmSweep(move.arm, move.keepouts.shapes, move.limits.v_max)
         paced = JointPacedProblem(base.padded(check_points, LOCAL_CHECK_PAD_M), sweep)
         result = local_es(paced, x, evaluations, rng, ARM_ES)
         nfev += result.nfev

@@ -28,7 +28,7 @@ ARM_SAMPLES = 24                 # path points the arm's IK tracks per candidate
 ARM_REPAIR_EVALUATIONS = 8000    # per start (3000 left random1's R1-2 still blocked; 8000 cleared it)
 ARM_REPAIR_STARTS = 2            # the fastest routes a link keeps the arm from following
 ARM_REPAIR_LEVEL = 12            # control points of a polyline route's fit
-ARM_REPAIR_PASSES = 3            # each from the last's result, paced as slowed and padded by what it missed
+ARM_REPAIR_PASSES = 3            # each from the last's result, padded by what it missed
 # a link is centimetres off: bigger steps than the polish's nudges, more coordinates changed at once
 ARM_ES = LocalESSettings(initial_step=1e-2, max_step=5e-2, mutation_share=0.5)
 
@@ -44,8 +44,8 @@ class ArmAwareProblem:
     """A move's problem whose violation [m] adds the links' sweep depth and the tool's reach shortfall to
     the tool's. Every candidate is swept, the tool-infeasible too: were they not, a candidate barely
     off the tool's margins would look better than one a link blocks, and the search would drift there.
-    The IK's pull acts per metre of the tool's path at the pace of its peak speed (Arm.track): the sweep
-    takes the pace of the route repaired, slowed by the stretch the arm's joints will need (retime)."""
+    The sweep's IK pulls as the arm's does along the move's trajectories, at the pace of the move's speed
+    limit (Arm.track), so the joints it sees are those of the route however it is timed."""
 
     def __init__(self, base: MoveProblem, sweep: "ArmSweep", samples: int = ARM_SAMPLES):
         self.base, self.sweep = base, sweep
@@ -80,19 +80,16 @@ def repair_for_arm(move: Move, starts: list[Verified], problem: MoveProblem, bou
     """Each start (a verified route: a B-spline, or a polyline it fits first) pushed clear of the
     links' shapes and refined; the results that verify for the tool. Each result is followed exactly,
     slowed where a joint is too fast, as the plan will; where the arm still fails, the search runs again
-    from it: paced as slowed (a slower motion pulls the null space further per metre, which moves the
-    links a little) and with the margins padded further by what the proxy missed."""
-    from cobotplan.arm.checks import peak_speed
+    from it, with the margins padded further by what the proxy missed."""
     from cobotplan.arm.sweep import SWEEP_PAD_M, ArmSweep
     from cobotplan.planning.retime import try_slowing
 
     found, nfev = [], 0
     for route in starts[:ARM_REPAIR_STARTS]:
         base, x = repair_start(move, route, problem, check_points)
-        route_pace = peak_speed(route.trajectory.t, route.trajectory.xyz)
-        pace, pad, budget = route_pace, SWEEP_PAD_M, evaluations
+        pad, budget = SWEEP_PAD_M, evaluations
         for _ in range(ARM_REPAIR_PASSES):
-            sweep = ArmSweep(move.arm, move.keepouts.shapes, pace, pad)
+            sweep = ArmSweep(move.arm, move.keepouts.shapes, move.limits.v_max, pad)
             aware = ArmAwareProblem(base.padded(check_points, LOCAL_CHECK_PAD_M), sweep)
             result = local_es(aware, x, budget, rng, ARM_ES)
             nfev += result.nfev
@@ -106,7 +103,7 @@ def repair_for_arm(move: Move, starts: list[Verified], problem: MoveProblem, bou
             slowing = try_slowing(move, candidate, Outcome.ARM_REPAIRED, bounds, motion, follow_move)
             if slowing.slowed is not None or not link_blocked(slowing.last.report):
                 break
-            pace, x, budget = route_pace / slowing.stretch, result.x, evaluations // 2
+            x, budget = result.x, evaluations // 2
             pad += max(-slowing.last.report.min_link_clearance_m, 0.0) + SWEEP_PAD_M
     return ArmRepair(found, nfev)
 

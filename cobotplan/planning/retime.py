@@ -8,10 +8,9 @@ verified and followed again, and stretched further while a joint is still over i
 A route is slowed whenever a joint speed or acceleration fails, whatever else does: the IK tracker's
 steps shrink with a slower motion and can stay on a branch that a fast one jumps off (a manipulability
 or tool-axis failure that goes away). Slowing stops once no joint is over its limit, whatever else
-fails. The slowed route must still pass every check: the joints along the same path change little
-with time, but they do change (the IK's pull toward home runs at the pace of the tool's peak speed, so
-a slower motion pulls further per metre and moves the links a little), and a link that cleared a shape
-at speed can touch its margin when slowed.
+fails. The slowed route must still pass every check. The joints take the same path, whatever the
+timing (the IK's pull toward home acts per metre, at the pace of the move's speed limit), but not
+exactly: the setpoints they are solved at lie closer together.
 
 A route other than the manual one is also slowed only where its joints need it: the joints the arm took along it turn,
 every centimetre of path, into the tool speed at which each keeps its limits (joint_caps), a cap the

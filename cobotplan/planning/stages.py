@@ -156,10 +156,12 @@ def follow_move(move: Move, traj: Trajectory, q_start: np.ndarray | None = None,
                 rest: np.ndarray | None = None):
     """The arm's joints along a trajectory, checked at every setpoint (see arm.checks); the first from
     q_start (where the move before left the arm) or else from the start point's own pose; with q_end,
-    followed backward so that the last are q_end (where the next move starts); pulled toward rest."""
+    followed backward so that the last are q_end (where the next move starts); pulled toward rest at the
+    pace of the move's speed limit, whatever the trajectory's timing (a slowed route's joints take the
+    same path)."""
     from cobotplan.arm.checks import follow
 
-    return follow(move.arm, traj.t, traj.xyz, move.keepouts.shapes, q_start, q_end, rest)
+    return follow(move.arm, traj.t, traj.xyz, move.keepouts.shapes, move.limits.v_max, q_start, q_end, rest)
 
 
 def start_pose_blocked(move: Move) -> str | None:

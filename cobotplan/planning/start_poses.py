@@ -51,7 +51,7 @@ def from_other_poses(move: Move, found: Verified, outcome: Outcome, bounds: np.n
     from cobotplan.arm.via import SCREEN_BLOCKED_M, screened_depth
 
     traj, best = found.trajectory, None
-    sweep = ArmSweep.along(move.arm, move.keepouts.shapes, traj.t, traj.xyz)
+    sweep = ArmSweep(move.arm, move.keepouts.shapes, move.limits.v_max)
     for pose in other_start_poses(move.arm, move.start, move.keepouts.shapes)[:poses]:
         if screened_depth(sweep, traj.xyz, pose.joints, pose.joints) > SCREEN_BLOCKED_M:
             continue   # a link is deep in a margin on the way: slowing will not clear it
@@ -67,7 +67,7 @@ def through_poses_along(move: Move, found: Verified, outcome: Outcome, bounds: n
 
     traj = found.trajectory
     clear = []
-    for pose in via_poses(move.arm, traj.t, traj.xyz, traj.s, move.keepouts.shapes)[:VIA_FOLLOWED]:
+    for pose in via_poses(move.arm, traj.xyz, traj.s, move.keepouts.shapes, move.limits.v_max)[:VIA_FOLLOWED]:
         motion = follow_move(move, traj, q_start=pose.start, rest=pose.via)
         if motion.report.ok:
             return Slowed(found, motion, 1.0)

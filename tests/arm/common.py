@@ -22,7 +22,7 @@ ARM_MINI = {
 }
 
 
-PACE_M_S = 0.2   # a pace for the IK's pull [m/s] (a peak tool speed: the paper's speed limit)
+PACE_M_S = 0.2   # a pace for the IK's pull [m/s] (a move's speed limit)
 
 
 def rest_to_rest(a, b, n: int) -> np.ndarray:

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from arm.common import gen3, over_wrist_lamp, rest_to_rest
+from arm.common import PACE_M_S, gen3, over_wrist_lamp, rest_to_rest
 from cobotplan.arm.checks import (START_POSE_TRIES, _SCATTERED, _START_POSES, check_joints, follow, start_pose,
                                    start_pose_blocked)
 from cobotplan.arm.clearance import link_clearance
@@ -16,7 +16,7 @@ def _timed(points: np.ndarray, dt: float = 1e-3) -> np.ndarray:
 def test_a_clear_line_passes():
     arm = gen3()
     line = rest_to_rest([0.5, -0.2, 0.25], [0.2, 0.45, 0.3], 6000)
-    motion = follow(arm, _timed(line), line, ())
+    motion = follow(arm, _timed(line), line, (), PACE_M_S)
     assert motion.report.ok, motion.report.failures()
     assert 0 < motion.report.peak_speed_pct < 100
 
@@ -25,7 +25,7 @@ def test_a_path_through_a_singularity_is_caught():
     """Over the base's axis, tool down, joints 1 and 7 line up: the task loses rank."""
     arm = gen3()
     line = rest_to_rest([0.3, 0.02, 0.45], [-0.3, 0.02, 0.45], 6000)
-    report = follow(arm, _timed(line), line, ()).report
+    report = follow(arm, _timed(line), line, (), PACE_M_S).report
     assert not report.ok
     failed = {c.name for c in report.checks if not c.ok}
     assert failed & {"manipulability shortfall", "joint speed / limit", "joint acceleration / limit", "joint step",
@@ -36,7 +36,7 @@ def test_a_path_through_a_singularity_is_caught():
 def test_a_link_in_the_safety_area_is_caught_while_the_tool_stays_outside():
     arm = gen3()
     line = rest_to_rest([0.5, -0.2, 0.25], [0.5, 0.2, 0.25], 3000)
-    motion = follow(arm, _timed(line), line, ())
+    motion = follow(arm, _timed(line), line, (), PACE_M_S)
     frames = arm.frames(motion.joints)
     elbow = frames[len(frames) // 2, 3, :3, 3]      # joint_4's frame: the elbow, high above the tool
     area = Shape("coworker", ShapeKind.BOX, (*(elbow - 0.05), *(elbow + 0.05)), 0.05, Role.SAFETY_AREA)
@@ -51,7 +51,7 @@ def test_a_link_in_the_safety_area_is_caught_while_the_tool_stays_outside():
 def test_joints_that_leave_the_setpoints_are_caught():
     arm = gen3()
     line = rest_to_rest([0.5, -0.2, 0.25], [0.2, 0.45, 0.3], 2000)
-    motion = follow(arm, _timed(line), line, ())
+    motion = follow(arm, _timed(line), line, (), PACE_M_S)
     moved = motion.joints.copy()
     moved[700, 2] += 1e-4
     report = check_joints(arm, _timed(line), moved, line, ())
@@ -63,7 +63,7 @@ def test_joints_that_leave_the_setpoints_are_caught():
 def test_joint_speed_beyond_the_limit_is_caught():
     arm = gen3()
     line = rest_to_rest([0.5, -0.2, 0.25], [0.2, 0.45, 0.3], 6000)
-    motion = follow(arm, _timed(line), line, ())
+    motion = follow(arm, _timed(line), line, (), PACE_M_S)
     fast = _timed(line, 1e-3) / 20    # the same setpoints twenty times faster
     report = check_joints(arm, fast, motion.joints, line, ())
     assert not report.ok
@@ -77,7 +77,7 @@ def test_a_fixed_yaw_or_a_yaw_range_is_held_along_the_path(yaw):
 
     arm = cached_arm(ArmConfig(urdf="kinova_gen3", tool_yaw_rad=yaw), None)
     line = rest_to_rest([0.5, -0.2, 0.25], [0.2, 0.45, 0.3], 4000)
-    motion = follow(arm, _timed(line), line, ())
+    motion = follow(arm, _timed(line), line, (), PACE_M_S)
     assert motion.report.ok, motion.report.failures()
     _, _, x_axes = arm.tool_points(motion.joints)
     yaws = arm.tool_yaw(x_axes)
@@ -88,7 +88,7 @@ def test_a_fixed_yaw_or_a_yaw_range_is_held_along_the_path(yaw):
 def test_a_link_failure_names_the_first_setpoint_inside_a_margin_and_the_deepest():
     arm = gen3()
     line = rest_to_rest([0.5, -0.2, 0.25], [0.5, 0.2, 0.25], 3000)
-    motion = follow(arm, _timed(line), line, ())
+    motion = follow(arm, _timed(line), line, (), PACE_M_S)
     elbow = arm.frames(motion.joints)[2000, 3, :3, 3]
     area = Shape("coworker", ShapeKind.SPHERE, (*elbow, 0.02), 0.03, Role.SAFETY_AREA)
     report = check_joints(arm, _timed(line), motion.joints, line, (area,))
@@ -137,9 +137,9 @@ def test_a_path_followed_backward_ends_in_the_pose_given_and_passes_forward():
     arm = gen3()
     line = rest_to_rest([0.5, -0.2, 0.25], [0.2, 0.45, 0.3], 6000)
     q_end = arm.solve(line[-1], q0=arm.home + np.array([0.0, 0.0, 0.6, 0.0, 0.0, 0.0, 0.0]))[0]
-    forward = follow(arm, _timed(line), line, ())
+    forward = follow(arm, _timed(line), line, (), PACE_M_S)
     assert np.abs(forward.joints[-1] - q_end).max() > 0.1   # forward, the arm would end elsewhere
-    backward = follow(arm, _timed(line), line, (), q_end=q_end)
+    backward = follow(arm, _timed(line), line, (), PACE_M_S, q_end=q_end)
     assert np.abs(backward.joints[-1] - q_end).max() < 1e-3   # the IK from q_end: one pull step at most
     assert backward.report.ok, backward.report.failures()
     again = check_joints(arm, _timed(line), backward.joints, line, ())
@@ -156,8 +156,8 @@ def test_the_pull_acts_per_metre_so_a_motion_sampled_twice_as_finely_takes_the_s
     coarse = rest_to_rest(a, b, 3001)
     fine = rest_to_rest(a, b, 6001)
     assert np.allclose(fine[::2], coarse)
-    q_coarse = follow(arm, _timed(coarse), coarse, (), q_start=start).joints
-    q_fine = follow(arm, _timed(fine, 5e-4), fine, (), q_start=start).joints
+    q_coarse = follow(arm, _timed(coarse), coarse, (), PACE_M_S, q_start=start).joints
+    q_fine = follow(arm, _timed(fine, 5e-4), fine, (), PACE_M_S, q_start=start).joints
     assert np.abs(q_coarse[-1] - start).max() > 0.1     # the pull moved the arm
     assert np.abs(q_fine[::2] - q_coarse).max() < 1e-3
 
@@ -166,10 +166,10 @@ def test_the_arm_rests_where_the_tool_does_and_a_start_at_speed_is_caught():
     arm = gen3()
     line = rest_to_rest([0.5, -0.2, 0.25], [0.2, 0.45, 0.3], 4000)
     start = arm.solve(line[0], q0=arm.home + np.array([0.0, 0.0, 0.8, 0.0, 0.0, 0.0, 0.0]))[0]
-    motion = follow(arm, _timed(line), line, (), q_start=start)   # pulled toward home all the way
+    motion = follow(arm, _timed(line), line, (), PACE_M_S, q_start=start)   # pulled toward home all the way
     assert motion.report.ok, motion.report.failures()
     ends = np.abs(np.r_[motion.joints[1] - motion.joints[0], motion.joints[-1] - motion.joints[-2]]) / 1e-3
     assert ends.max() < 1e-4    # rad/s: no joint still turning when the tool stops
     at_speed = np.linspace([0.5, -0.2, 0.25], [0.2, 0.45, 0.3], 4000)   # the tool already moving at setpoint 0
-    report = follow(arm, _timed(at_speed), at_speed, ()).report
+    report = follow(arm, _timed(at_speed), at_speed, (), PACE_M_S).report
     assert not report.ok and report.first_failure.startswith("setpoint 0 ") and "acceleration" in report.first_failure

@@ -35,7 +35,7 @@ def test_the_sweep_depth_is_the_exact_link_depth_within_the_sampling():
     than the ball and its margin are wide). Vertices alone, or a capsule round each link, are
     centimetres off here (see arm.sweep)."""
     arm = gen3()
-    joints = follow(arm, np.arange(len(LINE)) * 1e-3, LINE, ()).joints
+    joints = follow(arm, np.arange(len(LINE)) * 1e-3, LINE, (), PACE_M_S).joints
     elbow = arm.frames(joints[750:751])[0, 3, :3, 3]
     compared = 0
     for direction in ((0.0, 0.0, 1.0), (-1.0, 0.0, 0.0)):
@@ -53,7 +53,7 @@ def test_the_sweep_depth_is_the_exact_link_depth_within_the_sampling():
 
 def test_a_clear_path_sweeps_nothing_and_a_blocked_one_more_the_more_it_is_padded():
     arm = gen3()
-    joints = follow(arm, np.arange(len(LINE)) * 1e-3, LINE, ()).joints
+    joints = follow(arm, np.arange(len(LINE)) * 1e-3, LINE, (), PACE_M_S).joints
     far = Shape("far", ShapeKind.SPHERE, (-0.5, -0.5, 0.2, 0.05), 0.02, Role.OBSTACLE)
     assert ArmSweep(arm, (far,), PACE_M_S).sweep(LINE[::60]).violation == 0.0
     area = _elbow_pillar(arm, joints, 750, 0.04, Role.SAFETY_AREA)

@@ -38,7 +38,7 @@ def test_via_poses_come_shallowest_first_and_none_the_screen_finds_blocked():
     xyz = np.vstack([np.linspace(a, b, 300, endpoint=False) for a, b in zip(POSTS_ROUTE[:-1], POSTS_ROUTE[1:])]
                     + [POSTS_ROUTE[-1:]])
     s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(xyz, axis=0), axis=1))])
-    poses = via_poses(move.arm, np.linspace(0.0, 3.0, len(xyz)), xyz, s, move.keepouts.shapes)
+    poses = via_poses(move.arm, xyz, s, move.keepouts.shapes, move.limits.v_max)
     depths = [p.depth_m for p in poses]
     assert poses and depths == sorted(depths) and max(depths) <= SCREEN_BLOCKED_M
     for p in poses[:3]:   # each start pose is the arm at the route's start point, tool down

@@ -58,12 +58,11 @@ def test_a_pose_the_screen_finds_blocked_is_blocked_at_every_setpoint(blocked_ro
     """The screen skips a start pose whose links it finds deeper than SCREEN_BLOCKED_M in a margin: followed
     at every setpoint, such a pose must be blocked too (else the skip would lose a route)."""
     from cobotplan.arm.sweep import SWEEP_PAD_M, ArmSweep
-    from cobotplan.arm.checks import peak_speed
     from cobotplan.arm.via import SCREEN_BLOCKED_M, screened_depth
 
     _, move, found = blocked_route
     traj = found.trajectory
-    sweep = ArmSweep(move.arm, move.keepouts.shapes, peak_speed(traj.t, traj.xyz))
+    sweep = ArmSweep(move.arm, move.keepouts.shapes, move.limits.v_max)
     skipped = [p for p in _starts(move)
                if screened_depth(sweep, traj.xyz, p.joints, p.joints) > SCREEN_BLOCKED_M]
     assert skipped   # the post blocks some start poses deeply
