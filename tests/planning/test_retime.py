@@ -42,6 +42,23 @@ def test_a_straight_move_too_fast_for_the_joints_is_slowed_until_the_arm_follows
     assert 80.0 < peak <= 101.0
 
 
+def test_a_slowed_route_keeps_the_joints_path_of_the_route_as_timed():
+    """The IK's pull acts per metre at the pace of the move's speed limit, whatever the timing: the route
+    twice as slow takes the same joints at the same arc length (a pull paced by the trajectory's own peak
+    speed would pull twice as far per metre here, about 0.01 rad apart)."""
+    move = _fast_cell().moves[0]
+    fast = manual_trajectory(move.route, move.limits)
+    slow = manual_trajectory(move.route, move.limits.stretched(2.0))
+    assert slow.duration > 1.9 * fast.duration
+    s = np.linspace(0.0, fast.s[-1], 200)
+
+    def joints_along(traj):
+        joints = follow_move(move, traj).joints
+        return np.column_stack([np.interp(s, traj.s, joints[:, j]) for j in range(joints.shape[1])])
+
+    assert np.abs(joints_along(fast) - joints_along(slow)).max() < 1e-3
+
+
 def test_a_route_whose_joints_are_within_their_limits_is_not_slowed():
     checks = [Check(JOINT_SPEED_CHECK, 0.9, 1.001, True, ""),
               Check("link clearance shortfall", 0.04, 1e-9, False, "m")]
