@@ -78,32 +78,47 @@ class ArmSweep:
     def depth(self, joints: np.ndarray, residuals: np.ndarray | None = None) -> SweepResult:
         frames = self.arm.frames(joints)
         c = self.clouds
-        total, worst = _links_depth(frames, c.joint, c.centre, c.radius, c.points, c.start, self.kinds, self.params,
-                                    self.margins)
+        total, worst = _links_depth(frames, c.joint, c.centre, c.radius, c.points, c.link_cluster, c.cluster_start,
+                                    c.cluster_centre, c.cluster_radius, self.kinds, self.params, self.margins)
         reach = 0.0 if residuals is None else float(np.sum(np.maximum(residuals - REACH_TOLERANCE, 0.0)))
         return SweepResult(float(total), float(worst), reach)
 
 
+# a cluster is skipped only where its sphere's bound is this far under the deepest found: float rounding
+# cannot then hide a deeper point (the distances are 1-Lipschitz)
+CLUSTER_SKIP_SLACK_M = 1e-12
+
+
 @njit(cache=True)
-def _links_depth(frames, link_joint, centre, bound, points, point_start, kinds, params, margins):
+def _apply(F, p):
+    return (F[0, 0] * p[0] + F[0, 1] * p[1] + F[0, 2] * p[2] + F[0, 3],
+            F[1, 0] * p[0] + F[1, 1] * p[1] + F[1, 2] * p[2] + F[1, 3],
+            F[2, 0] * p[0] + F[2, 1] * p[1] + F[2, 2] * p[2] + F[2, 3])
+
+
+@njit(cache=True)
+def _links_depth(frames, link_joint, centre, bound, points, link_cluster, cluster_start, cluster_centre,
+                 cluster_radius, kinds, params, margins):
     """Sum and max over frame rows, links and shapes of the deepest surface point's
-    (margin - signed distance), where positive."""
+    (margin - signed distance), where positive. A cluster whose sphere shows that none of its points
+    goes deeper than the deepest found so far is not looked into."""
     total, worst = 0.0, 0.0
     for i in range(frames.shape[0]):
         for k in range(link_joint.shape[0]):
             F = frames[i, link_joint[k]]
-            mx = F[0, 0] * centre[k, 0] + F[0, 1] * centre[k, 1] + F[0, 2] * centre[k, 2] + F[0, 3]
-            my = F[1, 0] * centre[k, 0] + F[1, 1] * centre[k, 1] + F[1, 2] * centre[k, 2] + F[1, 3]
-            mz = F[2, 0] * centre[k, 0] + F[2, 1] * centre[k, 1] + F[2, 2] * centre[k, 2] + F[2, 3]
+            mx, my, mz = _apply(F, centre[k])
             for s in range(kinds.shape[0]):
                 if signed_distance(kinds[s], params[s], mx, my, mz) - bound[k] > margins[s]:
                     continue
                 deepest = 0.0
-                for v in range(point_start[k], point_start[k + 1]):
-                    x = F[0, 0] * points[v, 0] + F[0, 1] * points[v, 1] + F[0, 2] * points[v, 2] + F[0, 3]
-                    y = F[1, 0] * points[v, 0] + F[1, 1] * points[v, 1] + F[1, 2] * points[v, 2] + F[1, 3]
-                    z = F[2, 0] * points[v, 0] + F[2, 1] * points[v, 1] + F[2, 2] * points[v, 2] + F[2, 3]
-                    deepest = max(deepest, margins[s] - signed_distance(kinds[s], params[s], x, y, z))
+                for g in range(link_cluster[k], link_cluster[k + 1]):
+                    cx, cy, cz = _apply(F, cluster_centre[g])
+                    reach = margins[s] - signed_distance(kinds[s], params[s], cx, cy, cz) + cluster_radius[g]
+                    if reach + CLUSTER_SKIP_SLACK_M <= deepest:
+                        continue
+                    for v in range(cluster_start[g], cluster_start[g + 1]):
+                        x, y, z = _apply(F, points[v])
+                        deepest = max(deepest, margins[s] - signed_distance(kinds[s], params[s], x, y, z))
                 total += deepest
                 worst = max(worst, deepest)
     return total, worst

@@ -1,12 +1,16 @@
 """The links' sweep proxy a search can afford, judged against the exact check (coal on the hulls)."""
+import os
+
 import numpy as np
+import pytest
 from scipy.spatial import ConvexHull
 
 from arm.common import PACE_M_S, gen3
 from cobotplan.arm.checks import follow
 from cobotplan.arm.clearance import link_clearance
-from cobotplan.arm.surface import SURFACE_SPACING_M, surface_points
+from cobotplan.arm.surface import CLUSTER_POINTS, SURFACE_SPACING_M, link_clouds, surface_points
 from cobotplan.arm.sweep import ArmSweep
+from cobotplan.geometry._sdf import signed_distance
 from cobotplan.geometry.shapes import Role, Shape, ShapeKind
 
 LINE = np.linspace([0.5, -0.2, 0.25], [0.5, 0.2, 0.25], 1500)
@@ -67,3 +71,42 @@ def test_a_point_out_of_reach_counts():
     points = np.linspace([0.5, 0.0, 0.3], [1.6, 0.0, 0.3], 12)   # the Gen3 reaches about 0.9 m
     far = Shape("far", ShapeKind.SPHERE, (-0.5, -0.5, 0.2, 0.05), 0.02, Role.OBSTACLE)
     assert ArmSweep(arm, (far,), PACE_M_S).sweep(points).reach_m > 0.1
+
+
+def test_each_links_clusters_hold_its_points_inside_their_spheres():
+    c = link_clouds(gen3())
+    for k in range(len(c.joint)):
+        first, last = c.link_cluster[k], c.link_cluster[k + 1]
+        assert c.cluster_start[first] == c.start[k] and c.cluster_start[last] == c.start[k + 1]
+        for g in range(first, last):
+            points = c.points[c.cluster_start[g]:c.cluster_start[g + 1]]
+            assert 0 < len(points) <= CLUSTER_POINTS
+            assert np.linalg.norm(points - c.cluster_centre[g], axis=1).max() <= c.cluster_radius[g] + 1e-15
+
+
+@pytest.mark.parametrize("seed", range(int(os.environ.get("COBOTPLAN_SWEEP_CASES", "6"))))
+def test_the_sweep_skipping_clusters_finds_what_every_point_finds(seed):
+    """Seeded random balls round the arm: the depth with clusters skipped is the depth over every surface
+    point, sum and max, to the last bit (COBOTPLAN_SWEEP_CASES sets how many cases)."""
+    arm = gen3()
+    rng = np.random.default_rng(seed)
+    joints = follow(arm, np.arange(len(LINE)) * 1e-3, LINE, (), PACE_M_S).joints[::150]
+    frames, c = arm.frames(joints), link_clouds(arm)
+    near = [frames[rng.integers(len(frames)), c.joint[k]] @ np.r_[c.centre[k], 1.0]
+            for k in rng.integers(len(c.joint), size=4)]   # balls round links, some touching
+    shapes = tuple(Shape(f"ball{j}", ShapeKind.SPHERE, (*(p[:3] + rng.uniform(-0.15, 0.15, 3)), rng.uniform(0.02, 0.1)),
+                         0.02, Role.OBSTACLE) for j, p in enumerate(near))
+    sweep = ArmSweep(arm, shapes, PACE_M_S, pad_m=0.0)
+    total = worst = 0.0
+    for i in range(len(frames)):
+        for k in range(len(c.joint)):
+            F = frames[i, c.joint[k]]
+            points = c.points[c.start[k]:c.start[k + 1]]
+            for s in range(len(shapes)):
+                world = [F[:3, :3] @ p + F[:3, 3] for p in points]
+                deepest = max([0.0] + [sweep.margins[s] - signed_distance(sweep.kinds[s], sweep.params[s], *w)
+                                       for w in world])
+                total, worst = total + deepest, max(worst, deepest)
+    result = sweep.depth(joints)
+    assert total > 0.0   # a case where something is found
+    assert result.penetration_m == pytest.approx(total, abs=1e-12) and result.worst_m == pytest.approx(worst, abs=1e-12)
