@@ -38,6 +38,7 @@ class ArmReport:
     min_manipulability: float
     min_link_clearance_m: float        # smallest link distance to a shape, less that shape's margin
     first_failure: str | None          # the setpoint, the joint and the limit of the earliest failure
+    link_failure: str | None = None    # where a link enters a margin, if one does (first_failure may be another)
 
     @property
     def ok(self) -> bool:
@@ -87,6 +88,7 @@ def check_joints(arm: Arm, t: np.ndarray, joints: np.ndarray, xyz: np.ndarray, s
     pos, zax, xax = arm.tool_points(joints)
     checks: list[Check] = []
     failures: list[tuple[int, str]] = []
+    link_failure = None
 
     def add(name, values, limit, unit, what, offset=0):
         """values per setpoint (or (setpoint, joint)); the worst judged against limit. Row k of a difference
@@ -143,11 +145,12 @@ def check_joints(arm: Arm, t: np.ndarray, joints: np.ndarray, xyz: np.ndarray, s
     if not ok:
         first = links.first_violation if links.first_violation >= 0 else links.setpoint
         deepest = "" if first == links.setpoint else f" (deepest at setpoint {links.setpoint})"
-        failures.append((first, f"setpoint {first} (t = {t[first]:.3f} s): link {links.link} within {links.shape}'s "
-                                f"margin by up to {-links.min_clearance_m:.4g} m{deepest}"))
+        link_failure = (f"setpoint {first} (t = {t[first]:.3f} s): link {links.link} within {links.shape}'s "
+                        f"margin by up to {-links.min_clearance_m:.4g} m{deepest}")
+        failures.append((first, link_failure))
     first = min(failures)[1] if failures else None
     return ArmReport(checks, peak_speed, peak_acc, float(manip.min()) if n else math.nan, links.min_clearance_m,
-                     first)
+                     first, link_failure)
 
 
 @dataclass(frozen=True)

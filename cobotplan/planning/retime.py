@@ -87,9 +87,11 @@ class Slowing:
 
 
 def why_not_followed(motion: "JointMotion", slowing: Slowing) -> str:
-    """Why the arm cannot follow a route: its first failure as timed, and where slowing it showed what
-    else blocks it (a link the slower motion moves into a margin), that too."""
+    """Why the arm cannot follow a route: its first failure as timed, and a link in a margin as timed where
+    that is not the first (no slowing clears it), and where slowing it showed what else blocks it, that too."""
     text = str(motion.report.first_failure)
+    if motion.report.link_failure not in (None, motion.report.first_failure):
+        text += f", and {motion.report.link_failure}"
     if slowing.slowed is None and slowing.last is not motion:
         text += f"; slowed x{slowing.stretch:.4f}, {slowing.last.report.first_failure}"
     return text

@@ -122,9 +122,10 @@ def test_a_joint_jump_is_not_slowed_into_an_endless_motion():
     assert slowed is None and calls == []
 
 
-def _lamp_where_the_slowed_elbow_passes():
-    """The fast cell with a lamp where the elbow passes halfway along P to Q once the move is slowed for
-    the joints: as timed a joint is too fast, and slowed the elbow meets the lamp."""
+def _lamp_where_the_elbow_passes():
+    """The fast cell with a lamp where the elbow passes halfway along P to Q (placed from the move slowed
+    for the joints: the joints take the same path however it is timed): as timed a joint is too fast, and
+    the elbow meets the lamp, slowed or not."""
     cell = _fast_cell()
     move = cell.moves[0]
     fast = manual_trajectory(move.route, move.limits)
@@ -137,22 +138,37 @@ def _lamp_where_the_slowed_elbow_passes():
                                                  "obstacles": ARM_MINI["obstacles"] + [lamp]}))
 
 
-def test_a_route_too_fast_for_the_joints_whose_slowed_motion_meets_a_lamp_says_so():
-    lit = _lamp_where_the_slowed_elbow_passes()
+def test_a_route_too_fast_for_the_joints_whose_elbow_meets_a_lamp_says_both():
+    lit = _lamp_where_the_elbow_passes()
     settings = PlanSettings(control_points=(8,), order=4, check_points=50, iterations=20,
                             abc=ABCSettings(food_sources=8), restarts=1, nelder_mead_evaluations=20,
                             arm_repair_evaluations=0, other_start_poses=0, pace_repair_evaluations=0)
     plan = plan_move(lit.moves[0], lit.bounds, settings, np.random.SeedSequence(5))
     assert not plan.feasible and plan.outcome is Outcome.ARM_INFEASIBLE
-    assert "; slowed x" in plan.failure and "lamp" in plan.failure.split("; slowed x")[1], plan.failure
+    as_timed, slowed = plan.failure.split("; slowed x")
+    assert "lamp" in as_timed and "lamp" in slowed, plan.failure
+
+
+def test_a_link_in_a_margin_as_timed_is_named_after_a_joint_failing_first():
+    """Slowing cannot clear a link: where a joint fails first, the failure names the link as timed too."""
+    from cobotplan.arm.checks import JointMotion
+    from cobotplan.planning.retime import Slowing, why_not_followed
+
+    joint = "setpoint 3 (t = 0.003 s): joint_4 acceleration / limit 1.02 > 1.01 "
+    link = "setpoint 9 (t = 0.009 s): link forearm_link_0 within lamp's margin by up to 0.002 m"
+    checks = [Check(JOINT_SPEED_CHECK, 1.02, 1.001, False, ""), Check("link clearance shortfall", 0.002, 1e-9, False, "m")]
+    both = JointMotion(np.zeros((2, 7)), ArmReport(checks, 102.0, 50.0, 0.05, -0.002, joint, link))
+    assert why_not_followed(both, Slowing(None, both, 1.0)) == f"{joint}, and {link}"
+    alone = JointMotion(np.zeros((2, 7)), ArmReport(checks, 102.0, 50.0, 0.05, -0.002, link, link))
+    assert why_not_followed(alone, Slowing(None, alone, 1.0)) == link
 
 
 def test_a_baseline_the_arm_cannot_follow_says_what_slowing_and_the_other_poses_met(monkeypatch):
-    """compare's baselines get the plan's failure text: the first failure as timed, the lamp once slowed,
-    and that no other start pose helped (here none is offered)."""
+    """compare's baselines get the plan's failure text: the first failure and the lamp as timed, the lamp
+    once slowed, and that no other start pose helped (here none is offered)."""
     from cobotplan.planning import chain
 
-    lit = _lamp_where_the_slowed_elbow_passes()
+    lit = _lamp_where_the_elbow_passes()
     move = lit.moves[0]
     fast = manual_trajectory(move.route, move.limits)
     routes = {move.name: Candidate(Outcome.FALLBACK_MANUAL, Verified(fast, move.route, verify_move(move, fast)))}
@@ -160,14 +176,14 @@ def test_a_baseline_the_arm_cannot_follow_says_what_slowing_and_the_other_poses_
     plan = chain.follow_routes((move,), routes, lit.bounds)[move.name]
     assert not plan.feasible and plan.outcome is Outcome.ARM_INFEASIBLE
     as_timed, slowed = plan.failure.split("; slowed x")
-    assert as_timed.startswith("setpoint "), plan.failure
+    assert as_timed.startswith("setpoint ") and "lamp" in as_timed, plan.failure
     assert "lamp" in slowed and slowed.endswith("; nor from another start pose"), plan.failure
 
 
 def test_a_plan_the_arm_follows_from_no_pose_says_the_other_poses_were_tried(monkeypatch):
     from cobotplan.planning import arm_choice
 
-    lit = _lamp_where_the_slowed_elbow_passes()
+    lit = _lamp_where_the_elbow_passes()
     monkeypatch.setattr(arm_choice, "from_other_poses", lambda *args, **kwargs: None)
     settings = replace(SMALL_SEARCH, arm_repair_evaluations=0, other_start_poses=12)
     plan = plan_move(lit.moves[0], lit.bounds, settings, np.random.SeedSequence(5))
