@@ -64,14 +64,14 @@ def test_a_move_the_arm_follows_only_slowed_gets_a_faster_route_it_follows_and_n
     assert paced.arm_report.ok and verify_move(move, paced.trajectory).ok
 
 
-def test_a_route_whose_slowed_motion_meets_a_lamp_gets_one_past_it_that_the_arm_follows():
+def test_a_route_whose_elbow_meets_a_lamp_gets_one_past_it_that_the_arm_follows():
     """The case test_retime reports as a failure with every search off: the pace search's links sweep
     keeps the elbow off the lamp, and its route is followed at every setpoint."""
     from cobotplan.optimize.abc import ABCSettings
     from cobotplan.planning.plan import PlanSettings
-    from tests.planning.test_retime import _lamp_where_the_slowed_elbow_passes
+    from tests.planning.test_retime import _lamp_where_the_elbow_passes
 
-    lit = _lamp_where_the_slowed_elbow_passes()
+    lit = _lamp_where_the_elbow_passes()
     settings = PlanSettings(control_points=(8,), order=4, check_points=50, iterations=20,
                             abc=ABCSettings(food_sources=8), restarts=1, nelder_mead_evaluations=20,
                             arm_repair_evaluations=0, other_start_poses=0)
