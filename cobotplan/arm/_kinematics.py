@@ -14,11 +14,11 @@ from cobotplan._jit import njit
 
 
 @njit(cache=True)
-def _rotation(axis, angle):
+def _rotation_into(axis, angle, R):
+    """R[:3, :3] = the rotation by angle about the unit axis (R may be a 4x4 transform)."""
     c, s = math.cos(angle), math.sin(angle)
     x, y, z = axis[0], axis[1], axis[2]
     C = 1.0 - c
-    R = np.empty((3, 3))
     R[0, 0] = c + x * x * C
     R[0, 1] = x * y * C - z * s
     R[0, 2] = x * z * C + y * s
@@ -28,7 +28,6 @@ def _rotation(axis, angle):
     R[2, 0] = z * x * C - y * s
     R[2, 1] = z * y * C + x * s
     R[2, 2] = c + z * z * C
-    return R
 
 
 @njit(cache=True)
@@ -53,7 +52,7 @@ def frames_into(q, placements, axes, tool, out):
     rot = np.eye(4)
     for i in range(n):
         _compose(T, placements[i], P)
-        rot[:3, :3] = _rotation(axes[i], q[i])
+        _rotation_into(axes[i], q[i], rot)
         _compose(P, rot, out[i])
         T = out[i]
     _compose(T, tool, out[n])
@@ -81,18 +80,18 @@ def _task(q, placements, axes, tool, target, yaw, fixed_yaw, yaw_half=0.0):
     rows = 6 if fixed_yaw else 5
     J = np.empty((rows, n))
     e = np.empty(rows)
-    for i in range(n):
-        z = np.empty(3)
-        for d in range(3):
-            z[d] = F[i, d, 0] * axes[i, 0] + F[i, d, 1] * axes[i, 1] + F[i, d, 2] * axes[i, 2]
-        r = p - F[i, :3, 3]
-        J[0, i] = z[1] * r[2] - z[2] * r[1]
-        J[1, i] = z[2] * r[0] - z[0] * r[2]
-        J[2, i] = z[0] * r[1] - z[1] * r[0]
-        J[3, i] = z[0]
-        J[4, i] = z[1]
+    for i in range(n):   # scalars, not arrays: this runs for every joint at every IK iteration
+        z0 = F[i, 0, 0] * axes[i, 0] + F[i, 0, 1] * axes[i, 1] + F[i, 0, 2] * axes[i, 2]
+        z1 = F[i, 1, 0] * axes[i, 0] + F[i, 1, 1] * axes[i, 1] + F[i, 1, 2] * axes[i, 2]
+        z2 = F[i, 2, 0] * axes[i, 0] + F[i, 2, 1] * axes[i, 1] + F[i, 2, 2] * axes[i, 2]
+        r0, r1, r2 = p[0] - F[i, 0, 3], p[1] - F[i, 1, 3], p[2] - F[i, 2, 3]
+        J[0, i] = z1 * r2 - z2 * r1
+        J[1, i] = z2 * r0 - z0 * r2
+        J[2, i] = z0 * r1 - z1 * r0
+        J[3, i] = z0
+        J[4, i] = z1
         if fixed_yaw:
-            J[5, i] = z[2]
+            J[5, i] = z2
     for d in range(3):
         e[d] = target[d] - p[d]
     J = np.ascontiguousarray(J)
