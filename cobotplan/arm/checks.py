@@ -64,14 +64,13 @@ def follow(arm: Arm, t: np.ndarray, xyz: np.ndarray, shapes: tuple[Shape, ...], 
     space pulls toward rest (None: home); from the start point's pose, toward that pose's rest; per metre
     at pace_m_s (Arm.track), so not at all where the tool stands. Give the move's speed limit as the pace:
     the joints' path then follows from the tool's path alone, and a slowed motion takes the same one."""
-    pace = pace_m_s
     if q_end is not None:
-        joints = np.ascontiguousarray(arm.track(xyz[::-1], np.asarray(q_end, float), pace, rest=rest)[0][::-1])
+        joints = np.ascontiguousarray(arm.track(xyz[::-1], np.asarray(q_end, float), pace_m_s, rest=rest)[0][::-1])
     elif q_start is not None:
-        joints, _, _ = arm.track(xyz, np.asarray(q_start, float), pace, rest=rest)
+        joints, _, _ = arm.track(xyz, np.asarray(q_start, float), pace_m_s, rest=rest)
     else:
         pose = start_pose(arm, xyz[0], shapes)
-        joints, _, _ = arm.track(xyz, pose.joints, pace, rest=pose.rest)
+        joints, _, _ = arm.track(xyz, pose.joints, pace_m_s, rest=pose.rest)
     return JointMotion(joints, check_joints(arm, t, joints, xyz, shapes))
 
 

@@ -91,6 +91,7 @@ CLUSTER_SKIP_SLACK_M = 1e-12
 
 @njit(cache=True)
 def _apply(F, p):
+    """The point p of a frame F (4 x 4) in the world: F's rotation times p, plus its translation."""
     return (F[0, 0] * p[0] + F[0, 1] * p[1] + F[0, 2] * p[2] + F[0, 3],
             F[1, 0] * p[0] + F[1, 1] * p[1] + F[1, 2] * p[2] + F[1, 3],
             F[2, 0] * p[0] + F[2, 1] * p[1] + F[2, 2] * p[2] + F[2, 3])
