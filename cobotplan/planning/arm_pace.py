@@ -21,7 +21,7 @@ from cobotplan.model.cell import Move
 from cobotplan.optimize.problem import Evaluation
 from cobotplan.planning.arm_repair import ARM_ES, ArmAwareProblem, repair_start
 from cobotplan.planning.problem import MoveProblem
-from cobotplan.planning.stages import LOCAL_CHECK_PAD_M, Verified, timed
+from cobotplan.planning.stages import LOCAL_CHECK_PAD_M, Verified, move_sweep, timed
 
 if TYPE_CHECKING:
     from cobotplan.arm.sweep import ArmSweep
@@ -95,14 +95,12 @@ def repair_for_pace(move: Move, starts: list[Verified], problem: MoveProblem, rn
                     check_points: int, evaluations: int = PACE_REPAIR_EVALUATIONS) -> PaceRepair:
     """From each start (a verified route on which a joint was too fast), a local search for a route whose
     time, stretched as its joints need, is shorter; the results that verify for the tool."""
-    from cobotplan.arm.sweep import ArmSweep
     from cobotplan.optimize.local_es import local_es
 
     found, nfev = [], 0
     for route in starts[:PACE_REPAIR_STARTS]:
         base, x = repair_start(move, route, problem, check_points)
-        sweep = ArmSweep(move.arm, move.keepouts.shapes, move.limits.v_max)
-        paced = JointPacedProblem(base.padded(check_points, LOCAL_CHECK_PAD_M), sweep)
+        paced = JointPacedProblem(base.padded(check_points, LOCAL_CHECK_PAD_M), move_sweep(move))
         result = local_es(paced, x, evaluations, rng, ARM_ES)
         nfev += result.nfev
         candidate = timed(base, result.x) if result.feasible else None

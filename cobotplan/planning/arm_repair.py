@@ -18,7 +18,7 @@ from cobotplan.optimize.local_es import LocalESSettings, local_es
 from cobotplan.optimize.problem import Evaluation
 from cobotplan.path._kernels import eval_grid, grid_basis
 from cobotplan.planning.problem import MoveProblem
-from cobotplan.planning.stages import LOCAL_CHECK_PAD_M, Outcome, Verified, follow_move, timed
+from cobotplan.planning.stages import LOCAL_CHECK_PAD_M, Outcome, Verified, follow_move, move_sweep, timed
 
 if TYPE_CHECKING:
     from cobotplan.arm.checks import ArmReport
@@ -81,7 +81,7 @@ def repair_for_arm(move: Move, starts: list[Verified], problem: MoveProblem, bou
     links' shapes and refined; the results that verify for the tool. Each result is followed exactly,
     slowed where a joint is too fast, as the plan will; where the arm still fails, the search runs again
     from it, with the margins padded further by what the proxy missed."""
-    from cobotplan.arm.sweep import SWEEP_PAD_M, ArmSweep
+    from cobotplan.arm.sweep import SWEEP_PAD_M
     from cobotplan.planning.retime import try_slowing
 
     found, nfev = [], 0
@@ -89,8 +89,7 @@ def repair_for_arm(move: Move, starts: list[Verified], problem: MoveProblem, bou
         base, x = repair_start(move, route, problem, check_points)
         pad, budget = SWEEP_PAD_M, evaluations
         for _ in range(ARM_REPAIR_PASSES):
-            sweep = ArmSweep(move.arm, move.keepouts.shapes, move.limits.v_max, pad)
-            aware = ArmAwareProblem(base.padded(check_points, LOCAL_CHECK_PAD_M), sweep)
+            aware = ArmAwareProblem(base.padded(check_points, LOCAL_CHECK_PAD_M), move_sweep(move, pad))
             result = local_es(aware, x, budget, rng, ARM_ES)
             nfev += result.nfev
             candidate = timed(base, result.x) if result.feasible else None

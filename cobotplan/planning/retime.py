@@ -165,7 +165,7 @@ def joint_bound_speed(rate: np.ndarray, bend: np.ndarray, speed_limit: np.ndarra
 
 def joint_caps(arm: "Arm", traj: Trajectory, joints: np.ndarray, v_max: float) -> SpeedCaps | None:
     """The tool speeds along traj's path [m/s] at which every joint keeps its limits, from the joints the
-    arm took along it (a time stretch does not change them much: they are geometry): each joint's speed
+    arm took along it (a time stretch leaves them where they are: the IK pulls per metre): each joint's speed
     limit over its rate per metre of path, and the root of CAP_ACCELERATION_SHARE of its acceleration
     limit over its curvature per metre squared (the rest is left for the tool's own acceleration along
     the path), with CAP_MARGIN to spare; on a grid every CAP_STEP_M, each value the lowest of its

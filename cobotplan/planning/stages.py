@@ -164,6 +164,14 @@ def follow_move(move: Move, traj: Trajectory, q_start: np.ndarray | None = None,
     return follow(move.arm, traj.t, traj.xyz, move.keepouts.shapes, move.limits.v_max, q_start, q_end, rest)
 
 
+def move_sweep(move: Move, pad_m: float | None = None):
+    """The links' sweep proxy for the move's routes (arm.sweep.ArmSweep): its IK pulls as follow_move's
+    does, at the pace of the move's speed limit; every margin padded by pad_m (None: the sweep's own pad)."""
+    from cobotplan.arm.sweep import SWEEP_PAD_M, ArmSweep
+
+    return ArmSweep(move.arm, move.keepouts.shapes, move.limits.v_max, SWEEP_PAD_M if pad_m is None else pad_m)
+
+
 def start_pose_blocked(move: Move) -> str | None:
     """Why no route of the move can be followed from its start point's own pose (see arm.checks); None: clear."""
     from cobotplan.arm.checks import start_pose_blocked as blocked

@@ -14,7 +14,7 @@ import numpy as np
 from cobotplan.model.cell import Move
 from cobotplan.planning.arm_repair import link_blocked
 from cobotplan.planning.retime import Slowed, Slowing, try_slowing
-from cobotplan.planning.stages import Outcome, Verified, follow_move
+from cobotplan.planning.stages import Outcome, Verified, follow_move, move_sweep
 
 if TYPE_CHECKING:
     from cobotplan.arm.checks import JointMotion
@@ -47,11 +47,10 @@ def from_other_poses(move: Move, found: Verified, outcome: Outcome, bounds: np.n
     be; those the arm sweep's screen finds blocked are not followed), else through a pose along it; None
     where it follows it from none."""
     from cobotplan.arm.checks import other_start_poses
-    from cobotplan.arm.sweep import ArmSweep
     from cobotplan.arm.via import SCREEN_BLOCKED_M, screened_depth
 
     traj, best = found.trajectory, None
-    sweep = ArmSweep(move.arm, move.keepouts.shapes, move.limits.v_max)
+    sweep = move_sweep(move)
     for pose in other_start_poses(move.arm, move.start, move.keepouts.shapes)[:poses]:
         if screened_depth(sweep, traj.xyz, pose.joints, pose.joints) > SCREEN_BLOCKED_M:
             continue   # a link is deep in a margin on the way: slowing will not clear it
