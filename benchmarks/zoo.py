@@ -5,6 +5,11 @@ Each cell runs `cobotplan compare CELL --rrt` (the optimum knows RRT*'s routes) 
 timed end to end on this machine (2 cores). Targets (issue 13): every cell within 2 % of its route
 estimate, no move worse than 3 % above its estimate, no move slower than RRT* + shortcut, every
 trajectory verified, at most 60 s wall per cell.
+
+Beside them stands an independent reference: each move's minimum time under the same limits, solved as an
+optimal-control problem (benchmarks/ocp_gap.py) by a method that uses none of our spline, search or
+profiler. Its gap to the route estimate is what the limits make the turns cost, which the estimate (a
+straight move) cannot see.
 """
 import json
 import subprocess
@@ -13,6 +18,8 @@ import time
 from pathlib import Path
 
 ZOO = Path("configs/zoo")
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from ocp_gap import ocp_times  # noqa: E402 - the optimal-control reference, beside this script
 
 
 def compare_cell(cell: Path, out: Path) -> tuple[dict, float]:
@@ -40,7 +47,8 @@ def main() -> None:
     cells = sorted(ZOO.glob("*.yaml"))
     print(f"the zoo: {len(cells)} cells, `compare --rrt` each (2-core machine; wall = the whole command)")
     head = (f"  {'cell':12} {'optimal':>8} {'rrt*+sc':>8} {'manual':>8} {'bound':>8} {'estimate':>9} "
-            f"{'gap bound':>10} {'gap est.':>9} {'worst move':>18} {'its bends':>10} {'verified':>9} {'wall':>7}")
+            f"{'gap bound':>10} {'gap est.':>9} {'worst move':>18} {'its bends':>10} {'verified':>9} {'wall':>7} "
+            f"{'ocp':>8} {'ocp/est.':>9} {'opt/ocp':>8}")
     print(head)
     worst_all = 0.0
     for cell in cells:
@@ -52,14 +60,24 @@ def main() -> None:
         cycle = summary["cycle_time_s"]
         worst = max(rows, key=lambda r: float(r["gap_to_estimate_pct"]))
         worst_all = max(worst_all, float(worst["gap_to_estimate_pct"]))
+        ocp_by_move = ocp_times(cell, out, [r["move"] for r in rows])
+        ocp = sum(ocp_by_move.values())
+        above = [r for r in rows if float(r["gap_to_estimate_pct"]) > 3.0]
         print(f"  {cell.stem:12} {cycle['optimal']:8.3f} {cycle.get('rrtstar+shortcut', float('nan')):8.3f} "
               f"{cycle['manual']:8.3f} {bound:8.3f} {estimate:9.3f} {100 * (cycle['optimal'] / bound - 1):9.2f}% "
               f"{100 * (cycle['optimal'] / estimate - 1):8.2f}% "
               f"{worst['move'] + ' ' + format(float(worst['gap_to_estimate_pct']), '.2f') + '%':>18} "
               f"{float(worst['bend_cost_pct']):9.2f}% "
-              f"{str(summary['verification']['passed']):>9} {wall:6.1f}s")
+              f"{str(summary['verification']['passed']):>9} {wall:6.1f}s "
+              f"{ocp:8.3f} {100 * (ocp / estimate - 1):8.2f}% {100 * (cycle['optimal'] / ocp - 1):7.2f}%")
+        for r in above:  # where a move misses the 3 % target, what the limits allow on that move
+            time_s, est, ref = float(r["time_s"]), float(r["route_estimate_s"]), ocp_by_move[r["move"]]
+            print(f"    {r['move']}: optimal {time_s:.3f} s, {100 * (time_s / est - 1):.2f} % above its estimate "
+                  f"{est:.3f} s; ocp {ref:.3f} s, {100 * (ref / est - 1):.2f} % above it")
     print("  its bends: the worst move's time over a straight move as long as its path (the rest of its gap is "
           "its extra length over the route)")
+    print("  ocp: the moves' minimum times under the same limits as an optimal-control problem (IPOPT, local, "
+          "from the optimum's and RRT* + shortcut's trajectories; nan: no solve converged clear)")
     print(f"  worst move above its estimate: {worst_all:.2f} % (target <= 3 %); cell targets: gap est. <= 2 %, "
           "optimal <= rrt*+sc, wall <= 60 s")
 

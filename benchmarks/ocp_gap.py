@@ -1,0 +1,91 @@
+"""How close each optimised move comes to an independent optimum: the move's minimum time under the same
+limits, solved as an optimal-control problem (tests/ocp_reference.py: CasADi and IPOPT) without our
+spline, search or profiler, started from the optimum's and (after `compare --rrt`) RRT* + shortcut's
+trajectories. The solve is local and does not model the arm's joints: a reference, not a proof.
+
+    python benchmarks/ocp_gap.py results/paper_cell configs/paper_cell.yaml
+(after `make run` or `make compare`; `make zoo` prints the same per cell).
+
+    python benchmarks/ocp_gap.py results/zoo/u_detour configs/zoo/u_detour.yaml --starts U1-2
+prints one move's solve from every start there is: the two above, the manual route, and the optimum
+with its height swung by 5 or 15 cm, up or down, in one or two waves (a path that leaves the plane).
+"""
+import csv
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+OCP_GUESSES = ("optimal", "rrtstar+shortcut")  # the trajectories each optimal-control solve starts from
+
+
+def ocp_move(cell_file: Path, out: Path, move_name: str) -> float:
+    """The optimal-control reference time of one move [s] (nan: no solve converged clear)."""
+    from ocp_reference import Guess, best_of
+
+    from cobotplan.model.cell import load_cell
+
+    cell = load_cell(cell_file)
+    move = next(m for m in cell.moves if m.name == move_name)
+    files = [out / "trajectories" / f"{move_name}.csv" if method == "optimal"
+             else out / "compare" / "trajectories" / method / f"{move_name}.csv" for method in OCP_GUESSES]
+    best = best_of(move, cell.config.bounds, [Guess.from_csv(f) for f in files if f.exists()])
+    return best.time_s if best is not None else float("nan")
+
+
+def ocp_times(cell_file: Path, out: Path, moves: list[str]) -> dict[str, float]:
+    """Per move, the optimal-control reference time, two moves at a time (one per core)."""
+    from joblib import Parallel, delayed
+
+    times = Parallel(n_jobs=2)(delayed(ocp_move)(cell_file, out, m) for m in moves)
+    return dict(zip(moves, times))
+
+
+SWINGS_M, WAVES = (0.05, 0.15, -0.15), (1, 2)
+
+
+def every_start(cell_file: Path, out: Path, move_name: str) -> None:
+    """One move solved from each start in turn, and what each converged to."""
+    from dataclasses import replace
+
+    import numpy as np
+    from ocp_reference import Guess, minimum_time
+
+    from cobotplan.model.cell import load_cell
+
+    cell = load_cell(cell_file)
+    move = next(m for m in cell.moves if m.name == move_name)
+    optimal = Guess.from_csv(out / "trajectories" / f"{move_name}.csv")
+    starts = {"optimal": optimal}
+    for method in ("rrtstar+shortcut", "manual"):
+        f = out / "compare" / "trajectories" / method / f"{move_name}.csv"
+        if f.exists():
+            starts[method] = Guess.from_csv(f)
+    phase = optimal.t / optimal.t[-1]
+    for swing in SWINGS_M:
+        for waves in WAVES:
+            xyz = optimal.xyz + np.outer(swing * np.sin(np.pi * waves * phase), [0.0, 0.0, 1.0])
+            starts[f"optimal, height {swing:+.2f} m x {waves}"] = replace(optimal, xyz=xyz)
+    for label, guess in starts.items():
+        res = minimum_time(move, cell.config.bounds, guess)
+        clear = move.keepouts.clearance(res.xyz).min()
+        print(f"  {move_name} from {label:32} {guess.t[-1]:8.3f} s -> {res.time_s:8.4f} s ({res.status}; "
+              f"{res.length_m:.4f} m, height span {np.ptp(res.xyz[:, 2]):.4f} m, clearance {clear:+.1e} m)")
+
+
+def main(out: Path, cell_file: Path) -> None:
+    with open(out / "report.csv") as fh:
+        rows = [r for r in csv.DictReader(fh) if r["method"] == "optimal" and r["time_s"]]
+    ref = ocp_times(cell_file, out, [r["move"] for r in rows])
+    print(f"  {'move':8} {'optimal':>8} {'ocp':>8} {'opt/ocp':>8} {'estimate':>9} {'ocp/est.':>9}")
+    for r in rows:
+        t, est, o = float(r["time_s"]), float(r["route_estimate_s"]), ref[r["move"]]
+        print(f"  {r['move']:8} {t:8.3f} {o:8.3f} {100 * (t / o - 1):7.2f}% {est:9.3f} {100 * (o / est - 1):8.2f}%")
+    total, total_ref = sum(float(r["time_s"]) for r in rows), sum(ref.values())
+    print(f"  {'cycle':8} {total:8.3f} {total_ref:8.3f} {100 * (total / total_ref - 1):7.2f}%")
+
+
+if __name__ == "__main__":
+    if len(sys.argv) == 5 and sys.argv[3] == "--starts":
+        every_start(Path(sys.argv[2]), Path(sys.argv[1]), sys.argv[4])
+    else:
+        main(Path(sys.argv[1]), Path(sys.argv[2]))
