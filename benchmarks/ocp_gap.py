@@ -2,6 +2,9 @@
 limits, solved as an optimal-control problem (tests/ocp_reference.py: CasADi and IPOPT) without our
 spline, search or profiler, started from the optimum's and (after `compare --rrt`) RRT* + shortcut's
 trajectories. The solve is local and does not model the arm's joints: a reference, not a proof.
+Beside it, `along ours` is the minimum time along the optimum's own path under the same limits (a
+jerk-limited time-optimal parameterisation): optimal over it is what the profiler's timing gives away,
+it over the optimal control what the path's shape does.
 
     python benchmarks/ocp_gap.py results/paper_cell configs/paper_cell.yaml
 (after `make run` or `make compare`; `make zoo` prints the same per cell).
@@ -72,16 +75,34 @@ def every_start(cell_file: Path, out: Path, move_name: str) -> None:
               f"{res.length_m:.4f} m, height span {np.ptp(res.xyz[:, 2]):.4f} m, clearance {clear:+.1e} m)")
 
 
+def along_ours(cell_file: Path, out: Path, move_name: str) -> float:
+    """The minimum time along the optimum's own path [s] (nan: the solve did not converge)."""
+    from ocp_reference import Guess, along_path
+
+    from cobotplan.model.cell import load_cell
+    from cobotplan.output.report import reported_path
+
+    cell = load_cell(cell_file)
+    move = next(m for m in cell.moves if m.name == move_name)
+    path = reported_path(out, move_name, cell.config.spline.order)
+    res = along_path(path, move.limits, Guess.from_csv(out / "trajectories" / f"{move_name}.csv"))
+    return res.time_s if res.converged else float("nan")
+
+
 def main(out: Path, cell_file: Path) -> None:
     with open(out / "report.csv") as fh:
         rows = [r for r in csv.DictReader(fh) if r["method"] == "optimal" and r["time_s"]]
     ref = ocp_times(cell_file, out, [r["move"] for r in rows])
-    print(f"  {'move':8} {'optimal':>8} {'ocp':>8} {'opt/ocp':>8} {'estimate':>9} {'ocp/est.':>9}")
+    print(f"  {'move':8} {'optimal':>8} {'along':>8} {'ocp':>8} {'opt/along':>10} {'opt/ocp':>8} {'estimate':>9} "
+          f"{'ocp/est.':>9}")
     for r in rows:
         t, est, o = float(r["time_s"]), float(r["route_estimate_s"]), ref[r["move"]]
-        print(f"  {r['move']:8} {t:8.3f} {o:8.3f} {100 * (t / o - 1):7.2f}% {est:9.3f} {100 * (o / est - 1):8.2f}%")
+        along = along_ours(cell_file, out, r["move"])
+        print(f"  {r['move']:8} {t:8.3f} {along:8.3f} {o:8.3f} {100 * (t / along - 1):9.2f}% {100 * (t / o - 1):7.2f}% "
+              f"{est:9.3f} {100 * (o / est - 1):8.2f}%")
     total, total_ref = sum(float(r["time_s"]) for r in rows), sum(ref.values())
-    print(f"  {'cycle':8} {total:8.3f} {total_ref:8.3f} {100 * (total / total_ref - 1):7.2f}%")
+    print(f"  {'cycle':8} {total:8.3f} {'':8} {total_ref:8.3f} {'':10} {100 * (total / total_ref - 1):7.2f}%")
+    print("  along: the minimum time along the optimum's own path; ocp: the optimal control, free to change the path")
 
 
 if __name__ == "__main__":

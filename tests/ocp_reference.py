@@ -179,3 +179,48 @@ def best_of(move, bounds, guesses, nodes: int = 300) -> OcpResult | None:
             found.append(minimum_time(move, bounds, guess, nodes, warm=False))
     usable_found = [r for r in found if usable(r)]
     return min(usable_found, key=lambda r: r.time_s) if usable_found else None
+
+
+def along_path(path, limits, guess: Guess, nodes: int = 400) -> OcpResult:
+    """The minimum time along a fixed path (a BSpline) under the same limits: a jerk-limited time-optimal
+    parameterisation, which tells the profiler's timing apart from the path's shape. `guess` gives
+    the start (setpoints along this path; its xyz is not used)."""
+    import casadi as ca
+
+    length = path.length
+    grid = np.linspace(0.0, length, 4000)
+    curvature = ca.interpolant("kappa", "linear", [grid], path.curvature(path.parameter_at(grid)))
+    a_normal = min(limits.a_max, 8.0 * limits.chord_error / limits.dt ** 2)
+    opti = ca.Opti()
+    total = opti.variable()
+    s, v, a, j = (opti.variable(nodes) for _ in range(4))
+    h = total / (nodes - 1)
+    for state, rate in ((s, v), (v, a), (a, j)):
+        opti.subject_to(state[1:] == state[:-1] + h / 2 * (rate[1:] + rate[:-1]))
+    kappa = ca.vertcat(*[curvature(s[i]) for i in range(nodes)])
+    opti.subject_to(opti.bounded(0, s, length))
+    opti.subject_to(opti.bounded(0, v, limits.v_max))
+    opti.subject_to(opti.bounded(-limits.a_max, a, limits.a_max))
+    opti.subject_to(opti.bounded(-limits.j_max, j, limits.j_max))
+    opti.subject_to(v ** 2 * kappa <= a_normal)
+    opti.subject_to(v ** 3 * kappa ** 2 <= limits.j_max)
+    for row, at in ((0, 0.0), (nodes - 1, length)):
+        opti.subject_to(s[row] == at)
+        opti.subject_to(v[row] == 0)
+        opti.subject_to(a[row] == 0)
+    opti.minimize(total)
+    tk = np.linspace(0.0, guess.t[-1], nodes)
+    arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(guess.xyz, axis=0), axis=1))])
+    opti.set_initial(total, guess.t[-1])
+    for var, values in ((s, arc * length / arc[-1]), (v, guess.v), (a, guess.a), (j, guess.j)):
+        opti.set_initial(var, np.interp(tk, guess.t, values))
+    opti.solver("ipopt", {"print_time": False},
+                {"max_iter": 3000, **WARM_START, "print_level": 0, "sb": "yes", "tol": 1e-8})
+    try:
+        sol, converged = opti.solve(), True
+    except RuntimeError:
+        sol, converged = opti.debug, False
+    u = path.parameter_at(np.clip(np.asarray(sol.value(s)), 0.0, length))
+    return OcpResult(time_s=float(sol.value(total)), converged=converged,
+                     status=str(opti.stats().get("return_status", "unknown")),
+                     xyz=np.asarray(path.evaluate(u)), speed=np.asarray(sol.value(v)))

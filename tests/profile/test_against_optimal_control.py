@@ -2,7 +2,8 @@
 limit model (tests/ocp_reference.py, CasADi and IPOPT), which uses none of our spline, search or profiler."""
 import numpy as np
 import pytest
-from ocp_reference import Guess, best_of, minimum_time
+from ocp_reference import Guess, along_path, best_of, minimum_time
+from support import topp_paths, topp_time
 
 from cobotplan.config.cell_schema import BoundsConfig
 from cobotplan.geometry.shapes import KeepOuts
@@ -59,3 +60,17 @@ def test_the_solver_keeps_the_nodes_clear_and_cannot_beat_the_straight_line():
     assert move.keepouts.clearance(best.xyz).min() >= -2e-5
     assert move.keepouts.clearance(np.linspace(move.start, move.end, 200)).min() < 0  # the line is blocked
     assert best.time_s > interpolate(line, profile_path(line, move.limits)).duration * (1 + 0.05)
+
+
+@pytest.mark.parametrize("limits", [Limits(), Limits(v_max=0.2, a_max=0.2, j_max=0.5),
+                                    Limits(v_max=1.0, a_max=2.0, j_max=10.0)])
+def test_the_profile_is_never_faster_than_the_time_optimal_motion_along_its_path(rng, limits):
+    """On a fixed and a random curved path, the profiler's time lies between the jerk-limited time optimum
+    along the same path (faster would break a limit somewhere) and, below that, the acceleration-only
+    optimum, which knows no jerk limit."""
+    for path in topp_paths(rng):
+        traj = interpolate(path, profile_path(path, limits))
+        optimum = along_path(path, limits, Guess(traj.t, traj.xyz, traj.v, traj.a, traj.j))
+        assert optimum.converged, optimum.status
+        assert topp_time(path, limits) * (1 - TIME_TOLERANCE) <= optimum.time_s
+        assert optimum.time_s <= traj.duration * (1 + TIME_TOLERANCE)
