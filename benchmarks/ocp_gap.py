@@ -21,16 +21,21 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 OCP_GUESSES = ("optimal", "rrtstar+shortcut")  # the trajectories each optimal-control solve starts from
 
 
+def cell_and_move(cell_file: Path, move_name: str):
+    from cobotplan.model.cell import load_cell
+
+    cell = load_cell(cell_file)
+    return cell, next(m for m in cell.moves if m.name == move_name)
+
+
 def ocp_move(cell_file: Path, out: Path, move_name: str) -> float:
     """The optimal-control reference time of one move [s] (nan: no solve converged clear)."""
     from ocp_reference import Guess, best_of
 
-    from cobotplan.model.cell import load_cell
+    from cobotplan.output.results_dir import trajectory_file
 
-    cell = load_cell(cell_file)
-    move = next(m for m in cell.moves if m.name == move_name)
-    files = [out / "trajectories" / f"{move_name}.csv" if method == "optimal"
-             else out / "compare" / "trajectories" / method / f"{move_name}.csv" for method in OCP_GUESSES]
+    cell, move = cell_and_move(cell_file, move_name)
+    files = [trajectory_file(out, move_name, method) for method in OCP_GUESSES]
     best = best_of(move, cell.config.bounds, [Guess.from_csv(f) for f in files if f.exists()])
     return best.time_s if best is not None else float("nan")
 
@@ -53,14 +58,13 @@ def every_start(cell_file: Path, out: Path, move_name: str) -> None:
     import numpy as np
     from ocp_reference import Guess, minimum_time
 
-    from cobotplan.model.cell import load_cell
+    from cobotplan.output.results_dir import trajectory_file
 
-    cell = load_cell(cell_file)
-    move = next(m for m in cell.moves if m.name == move_name)
-    optimal = Guess.from_csv(out / "trajectories" / f"{move_name}.csv")
+    cell, move = cell_and_move(cell_file, move_name)
+    optimal = Guess.from_csv(trajectory_file(out, move_name))
     starts = {"optimal": optimal}
     for method in ("rrtstar+shortcut", "manual"):
-        f = out / "compare" / "trajectories" / method / f"{move_name}.csv"
+        f = trajectory_file(out, move_name, method)
         if f.exists():
             starts[method] = Guess.from_csv(f)
     phase = optimal.t / optimal.t[-1]
@@ -79,13 +83,12 @@ def along_ours(cell_file: Path, out: Path, move_name: str) -> float:
     """The minimum time along the optimum's own path [s] (nan: the solve did not converge)."""
     from ocp_reference import Guess, along_path
 
-    from cobotplan.model.cell import load_cell
     from cobotplan.output.report import reported_path
+    from cobotplan.output.results_dir import trajectory_file
 
-    cell = load_cell(cell_file)
-    move = next(m for m in cell.moves if m.name == move_name)
+    cell, move = cell_and_move(cell_file, move_name)
     path = reported_path(out, move_name, cell.config.spline.order)
-    res = along_path(path, move.limits, Guess.from_csv(out / "trajectories" / f"{move_name}.csv"))
+    res = along_path(path, move.limits, Guess.from_csv(trajectory_file(out, move_name)))
     return res.time_s if res.converged else float("nan")
 
 

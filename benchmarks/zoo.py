@@ -18,6 +18,7 @@ import time
 from pathlib import Path
 
 ZOO = Path("configs/zoo")
+MOVE_TARGET_PCT = 3.0  # issue 13: no move more than this above its route estimate
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from ocp_gap import ocp_times  # noqa: E402 - the optimal-control reference, beside this script
 
@@ -62,7 +63,7 @@ def main() -> None:
         worst_all = max(worst_all, float(worst["gap_to_estimate_pct"]))
         ocp_by_move = ocp_times(cell, out, [r["move"] for r in rows])
         ocp = sum(ocp_by_move.values())
-        above = [r for r in rows if float(r["gap_to_estimate_pct"]) > 3.0]
+        above = [r for r in rows if float(r["gap_to_estimate_pct"]) > MOVE_TARGET_PCT]
         print(f"  {cell.stem:12} {cycle['optimal']:8.3f} {cycle.get('rrtstar+shortcut', float('nan')):8.3f} "
               f"{cycle['manual']:8.3f} {bound:8.3f} {estimate:9.3f} {100 * (cycle['optimal'] / bound - 1):9.2f}% "
               f"{100 * (cycle['optimal'] / estimate - 1):8.2f}% "
@@ -70,7 +71,7 @@ def main() -> None:
               f"{float(worst['bend_cost_pct']):9.2f}% "
               f"{str(summary['verification']['passed']):>9} {wall:6.1f}s "
               f"{ocp:8.3f} {100 * (ocp / estimate - 1):8.2f}% {100 * (cycle['optimal'] / ocp - 1):7.2f}%")
-        for r in above:  # where a move misses the 3 % target, what the limits allow on that move
+        for r in above:  # where a move misses the target, what the limits allow on that move
             time_s, est, ref = float(r["time_s"]), float(r["route_estimate_s"]), ocp_by_move[r["move"]]
             print(f"    {r['move']}: optimal {time_s:.3f} s, {100 * (time_s / est - 1):.2f} % above its estimate "
                   f"{est:.3f} s; ocp {ref:.3f} s, {100 * (ref / est - 1):.2f} % above it")
@@ -78,7 +79,8 @@ def main() -> None:
           "its extra length over the route)")
     print("  ocp: the moves' minimum times under the same limits as an optimal-control problem (IPOPT, local, "
           "from the optimum's and RRT* + shortcut's trajectories; nan: no solve converged clear)")
-    print(f"  worst move above its estimate: {worst_all:.2f} % (target <= 3 %); cell targets: gap est. <= 2 %, "
+    print(f"  worst move above its estimate: {worst_all:.2f} % (target <= {MOVE_TARGET_PCT:g} %); "
+          "cell targets: gap est. <= 2 %, "
           "optimal <= rrt*+sc, wall <= 60 s")
 
 

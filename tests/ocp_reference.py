@@ -88,16 +88,41 @@ def _distance(ca, kind, prm, x, y, z):
     return prm[3] - norm(x - prm[0], y - prm[1], z - prm[2])  # REACH: positive inside the reach
 
 
+def _normal_acc_limit(limits) -> float:
+    """The chord error caps the speed on a bend like a centripetal acceleration (profile/_vlimit.py)."""
+    return min(limits.a_max, 8.0 * limits.chord_error / limits.dt ** 2)
+
+
+def _tangential_limits(opti, limits, speed, acc, jerk) -> None:
+    opti.subject_to(opti.bounded(0, speed, limits.v_max))
+    opti.subject_to(opti.bounded(-limits.a_max, acc, limits.a_max))
+    opti.subject_to(opti.bounded(-limits.j_max, jerk, limits.j_max))
+    for row in (0, -1):  # at rest at both ends
+        opti.subject_to(speed[row] == 0)
+        opti.subject_to(acc[row] == 0)
+
+
+def _solve(opti, total, xyz, speed, warm: bool, max_iter: int) -> OcpResult:
+    """Run IPOPT (warm: it keeps to the start; otherwise its default, which pushes it inside every bound
+    first) and read the result, converged or not. `xyz` maps the solved values to the nodes' points."""
+    opti.solver("ipopt", {"print_time": False},
+                {"max_iter": max_iter, **(WARM_START if warm else {}), "print_level": 0, "sb": "yes", "tol": 1e-8})
+    try:
+        sol, converged = opti.solve(), True
+    except RuntimeError:
+        sol, converged = opti.debug, False
+    return OcpResult(time_s=float(sol.value(total)), converged=converged,
+                     status=str(opti.stats().get("return_status", "unknown")),
+                     xyz=xyz(sol), speed=np.asarray(sol.value(speed)))
+
+
 def minimum_time(move, bounds, guess: Guess, nodes: int = 300, max_iter: int = 3000,
                  warm: bool = True) -> OcpResult:
-    """The minimum time of `move` (a cobotplan Move) within `bounds` (the cell's BoundsConfig), from `guess`
-    (warm: IPOPT keeps to it; otherwise its default start, which pushes it inside every bound first)."""
+    """The minimum time of `move` (a cobotplan Move) within `bounds` (the cell's BoundsConfig), from `guess`."""
     import casadi as ca
 
     lim = move.limits
     n = nodes
-    # the chord error caps the speed on a bend like a centripetal acceleration (profile/_vlimit.py)
-    a_normal = min(lim.a_max, 8.0 * lim.chord_error / lim.dt ** 2)
     tk = np.linspace(0.0, guess.t[-1], n)
     frame = guess.frame()
     yaw0, pitch0 = (np.interp(tk, guess.t, h) for h in guess.headings(frame))
@@ -126,10 +151,8 @@ def minimum_time(move, bounds, guess: Guess, nodes: int = 300, max_iter: int = 3
     opti.subject_to(opti.bounded(-PITCH_MAX, pitch, PITCH_MAX))
     for k in (k_yaw, k_pitch):  # at rest nothing else bounds them
         opti.subject_to(opti.bounded(-CURVATURE_MAX, k, CURVATURE_MAX))
-    opti.subject_to(opti.bounded(0, sigma, lim.v_max))
-    opti.subject_to(opti.bounded(-lim.a_max, acc, lim.a_max))
-    opti.subject_to(opti.bounded(-lim.j_max, jerk, lim.j_max))
-    opti.subject_to(sigma ** 4 * curv2 <= a_normal ** 2)
+    _tangential_limits(opti, lim, sigma, acc, jerk)
+    opti.subject_to(sigma ** 4 * curv2 <= _normal_acc_limit(lim) ** 2)
     opti.subject_to(sigma ** 3 * curv2 <= lim.j_max)
     for d, (lo, hi) in enumerate((bounds.x, bounds.y, bounds.z)):
         opti.subject_to(opti.bounded(lo, p[:, d], hi))
@@ -138,8 +161,6 @@ def minimum_time(move, bounds, guess: Guess, nodes: int = 300, max_iter: int = 3
         opti.subject_to(_distance(ca, shape.kind, shape.params, x, y, z) >= shape.margin)
     for row, point in ((0, move.start), (n - 1, move.end)):
         opti.subject_to(p[row, :] == ca.DM(np.asarray(point, float)).T)
-        opti.subject_to(sigma[row] == 0)
-        opti.subject_to(acc[row] == 0)
     opti.subject_to(total >= 1e-3)
     opti.minimize(total)
 
@@ -150,15 +171,7 @@ def minimum_time(move, bounds, guess: Guess, nodes: int = 300, max_iter: int = 3
         opti.set_initial(var, values)
     for var, values in ((sigma, guess.v), (acc, guess.a), (jerk, guess.j)):
         opti.set_initial(var, np.interp(tk, guess.t, values))
-    opti.solver("ipopt", {"print_time": False},
-                {"max_iter": max_iter, **(WARM_START if warm else {}), "print_level": 0, "sb": "yes", "tol": 1e-8})
-    try:
-        sol, converged = opti.solve(), True
-    except RuntimeError:
-        sol, converged = opti.debug, False
-    status = str(opti.stats().get("return_status", "unknown"))
-    return OcpResult(time_s=float(sol.value(total)), converged=converged, status=status,
-                     xyz=np.asarray(sol.value(p)), speed=np.asarray(sol.value(sigma)))
+    return _solve(opti, total, lambda sol: np.asarray(sol.value(p)), sigma, warm, max_iter)
 
 
 # a node counts as clear down to this depth: the smoothed distances overstate a corner's by up to 1e-5 m
@@ -184,13 +197,12 @@ def best_of(move, bounds, guesses, nodes: int = 300) -> OcpResult | None:
 def along_path(path, limits, guess: Guess, nodes: int = 400) -> OcpResult:
     """The minimum time along a fixed path (a BSpline) under the same limits: a jerk-limited time-optimal
     parameterisation, which tells the profiler's timing apart from the path's shape. `guess` gives
-    the start (setpoints along this path; its xyz is not used)."""
+    the start: setpoints along this path, whose arc length is taken from their points."""
     import casadi as ca
 
     length = path.length
     grid = np.linspace(0.0, length, 4000)
     curvature = ca.interpolant("kappa", "linear", [grid], path.curvature(path.parameter_at(grid)))
-    a_normal = min(limits.a_max, 8.0 * limits.chord_error / limits.dt ** 2)
     opti = ca.Opti()
     total = opti.variable()
     s, v, a, j = (opti.variable(nodes) for _ in range(4))
@@ -199,28 +211,19 @@ def along_path(path, limits, guess: Guess, nodes: int = 400) -> OcpResult:
         opti.subject_to(state[1:] == state[:-1] + h / 2 * (rate[1:] + rate[:-1]))
     kappa = ca.vertcat(*[curvature(s[i]) for i in range(nodes)])
     opti.subject_to(opti.bounded(0, s, length))
-    opti.subject_to(opti.bounded(0, v, limits.v_max))
-    opti.subject_to(opti.bounded(-limits.a_max, a, limits.a_max))
-    opti.subject_to(opti.bounded(-limits.j_max, j, limits.j_max))
-    opti.subject_to(v ** 2 * kappa <= a_normal)
+    _tangential_limits(opti, limits, v, a, j)
+    opti.subject_to(v ** 2 * kappa <= _normal_acc_limit(limits))
     opti.subject_to(v ** 3 * kappa ** 2 <= limits.j_max)
     for row, at in ((0, 0.0), (nodes - 1, length)):
         opti.subject_to(s[row] == at)
-        opti.subject_to(v[row] == 0)
-        opti.subject_to(a[row] == 0)
     opti.minimize(total)
     tk = np.linspace(0.0, guess.t[-1], nodes)
     arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(guess.xyz, axis=0), axis=1))])
     opti.set_initial(total, guess.t[-1])
     for var, values in ((s, arc * length / arc[-1]), (v, guess.v), (a, guess.a), (j, guess.j)):
         opti.set_initial(var, np.interp(tk, guess.t, values))
-    opti.solver("ipopt", {"print_time": False},
-                {"max_iter": 3000, **WARM_START, "print_level": 0, "sb": "yes", "tol": 1e-8})
-    try:
-        sol, converged = opti.solve(), True
-    except RuntimeError:
-        sol, converged = opti.debug, False
-    u = path.parameter_at(np.clip(np.asarray(sol.value(s)), 0.0, length))
-    return OcpResult(time_s=float(sol.value(total)), converged=converged,
-                     status=str(opti.stats().get("return_status", "unknown")),
-                     xyz=np.asarray(path.evaluate(u)), speed=np.asarray(sol.value(v)))
+
+    def points(sol):
+        return np.asarray(path.evaluate(path.parameter_at(np.clip(np.asarray(sol.value(s)), 0.0, length))))
+
+    return _solve(opti, total, points, v, warm=True, max_iter=3000)

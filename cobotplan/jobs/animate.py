@@ -14,6 +14,7 @@ from cobotplan.errors import InputError
 from cobotplan.output.cycle_page import CycleScene, cycle_page
 from cobotplan.output.files import read_table, write_atomic
 from cobotplan.output.meshes import shape_mesh
+from cobotplan.output.results_dir import trajectory_file
 
 FRAME_RATE_HZ = 50.0
 METHODS = ("optimal", "manual", "rrtstar", "rrtstar+shortcut")
@@ -36,12 +37,6 @@ def _arm_skeleton(cell, traj_file: Path, idx: np.ndarray) -> dict:
     base = np.broadcast_to(np.asarray(cell.arm.base_xyz, float), (len(q), 1, 3))
     chain = np.concatenate([base, points], axis=1)
     return {f"arm_{axis}": [_clean(row, 5) for row in chain[:, :, k]] for k, axis in enumerate("xyz")}
-
-
-def _trajectory_file(results: Path, method: str, move: str) -> Path:
-    if method == "optimal":
-        return results / "trajectories" / f"{move}.csv"
-    return results / "compare" / "trajectories" / method / f"{move}.csv"
 
 
 def _nearest(move, xyz: np.ndarray, names: list[str]) -> tuple[list, list]:
@@ -85,7 +80,7 @@ def load_scene(results: Path, methods: tuple[str, ...] = ("optimal",)) -> CycleS
     for method in methods:
         moves = []
         for move in cell.moves:
-            f = _trajectory_file(results, method, move.name)
+            f = trajectory_file(results, move.name, method)
             if not f.is_file():
                 continue
             t = read_table(f, ("t", "x", "y", "z", "v"))

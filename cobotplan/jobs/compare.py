@@ -16,20 +16,19 @@ from cobotplan.baselines.fit import BaselineRun, baseline_run
 from cobotplan.baselines.rrt import RRTQuery, RRTSettings, plan_all
 from cobotplan.errors import InputError
 from cobotplan.jobs.animate import write_cycle_page
-from cobotplan.jobs.optimize import COMPARE_DIR, BatchOptions, optimise_cells
+from cobotplan.jobs.optimize import BatchOptions, optimise_cells
 from cobotplan.jobs.verify import VerifiedFile, verify_files
 from cobotplan.model.cell import Cell
 from cobotplan.output import paper
 from cobotplan.output.compare_report import write_compare_figures, write_compare_reports
 from cobotplan.output.files import table_csv, write_atomic
-from cobotplan.output.results_dir import results_lock, results_session
+from cobotplan.output.results_dir import COMPARE_DIR, results_lock, results_session, trajectory_file
 from cobotplan.output.quality import path_length, smoothness_deg
 from cobotplan.output.report import (
     manual_outcome,
     method_row,
     pose_jumps,
     sequence_totals,
-    trajectory_file,
     verification_summary,
     with_arm,
     with_bend_cost,
@@ -181,7 +180,7 @@ def _arm_verdict(row: ReportRow, arm: MovePlan) -> None:
 
 def _report(cell: Cell, out: Path, cdir: Path, run, rows, trajectories, joints, options: CompareOptions) \
         -> CompareSummary:
-    written = _write_trajectories(cdir, trajectories, joints, cell.arm.joint_names if cell.arm else ())
+    written = _write_trajectories(out, trajectories, joints, cell.arm.joint_names if cell.arm else ())
     optimal_files = [trajectory_file(out, p.move) for p in run.plans if p.trajectory is not None]
     verification = verify_files(optimal_files + written, cell)
     # a manual route that collides, or a baseline the arm cannot follow, is reported and counted as a failed
@@ -224,13 +223,13 @@ def _rrt(cell: Cell, options: CompareOptions) -> dict:
     return {r.move: r for r in plan_all(queries, options.jobs)}
 
 
-def _write_trajectories(cdir: Path, trajectories: dict, joints: dict, joint_names: tuple[str, ...]) -> list[Path]:
+def _write_trajectories(out: Path, trajectories: dict, joints: dict, joint_names: tuple[str, ...]) -> list[Path]:
     """compare/trajectories/<method>/<move>.csv for every baseline with a trajectory, and with an arm
     compare/joints/<method>/<move>.csv (the results session removes what an earlier run wrote for the others)."""
     written = []
     for (method, move), traj in sorted(trajectories.items()):
         if traj is not None and method != "optimal":
-            f = cdir / "trajectories" / method / f"{move}.csv"
+            f = trajectory_file(out, move, method)
             write_atomic(f, table_csv(COLUMNS, traj.table()))
             if (method, move) in joints:
                 write_joints(f, traj.t, joints[(method, move)], joint_names)

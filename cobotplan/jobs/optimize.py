@@ -15,7 +15,7 @@ from cobotplan.batch.tasks import Task, tasks_for
 from cobotplan.config.loading import cell_files
 from cobotplan.errors import InputError
 from cobotplan.model.cell import Cell, load_cell
-from cobotplan.output.results_dir import results_lock, results_session
+from cobotplan.output.results_dir import COMPARE_DIR, results_lock, results_session
 from cobotplan.planning.chain import chain_sequences
 from cobotplan.planning.plan import MovePlan, failed_plan
 from cobotplan.output.report import write_move_files, write_reports
@@ -23,7 +23,7 @@ from cobotplan.output.summary import CellSummary, RunSettings
 from cobotplan.jobs.animate import write_cycle_page
 from cobotplan.jobs.verify import verify_files
 
-CACHE_DIR, COMPARE_DIR = ".cache", "compare"
+CACHE_DIR = ".cache"
 
 
 @dataclass(frozen=True, kw_only=True)

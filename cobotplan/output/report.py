@@ -11,6 +11,7 @@ from cobotplan.model.cell import Cell
 from cobotplan.output import paper
 from cobotplan.output.files import read_table, table_csv, write_atomic, write_json
 from cobotplan.output.quality import path_length, smoothness_deg
+from cobotplan.output.results_dir import trajectory_file
 from cobotplan.output.summary import CellSummary, MoveSummary, ReportRow, RunSettings, VerificationSummary
 from cobotplan.planning.plan import MovePlan
 from cobotplan.profile.setpoints import COLUMNS
@@ -173,10 +174,6 @@ def rows_markdown(columns: tuple[str, ...], rows: list[ReportRow]) -> list[str]:
     lines = ["| " + " | ".join(columns) + " |", "|" + "---|" * len(columns)]
     lines += ["| " + " | ".join(fmt_value(r.cell(c)).replace("|", "\\|") for c in columns) + " |" for r in rows]
     return lines
-
-
-def trajectory_file(out: Path, move: str) -> Path:
-    return Path(out) / "trajectories" / f"{move}.csv"
 
 
 def joints_file(trajectory: Path) -> Path:
