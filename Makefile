@@ -1,30 +1,54 @@
 # Every target builds its own virtual environment; nothing relies on a hand install.
+# Each target installs what it needs and no more: run the runtime, test the test extra, bench the bench extra.
 PYTHON ?= python3
 VENV   ?= .venv
 PY     := $(VENV)/bin/python
-STAMP  := $(VENV)/.installed-stamp
+RUN_STAMP   := $(VENV)/.installed-run
+TEST_STAMP  := $(VENV)/.installed-test
+BENCH_STAMP := $(VENV)/.installed-bench
+RRT_STAMP   := $(VENV)/.installed-rrt
+DOCS_STAMP  := $(VENV)/.installed-docs
 
-.PHONY: venv run compare test test-fast bench convergence zoo random-cells browser clean
+.PHONY: venv run compare test test-fast bench convergence zoo random-cells browser docs clean
 
-venv: $(STAMP)
+venv: $(RUN_STAMP)
 
-$(STAMP): pyproject.toml
+$(PY):
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -e '.[test,bench]'
-	touch $(STAMP)
 
-run: $(STAMP)
+$(RUN_STAMP): pyproject.toml | $(PY)
+	$(PY) -m pip install --quiet -e .
+	touch $@
+
+$(RRT_STAMP): pyproject.toml | $(PY)
+	$(PY) -m pip install --quiet -e '.[rrt]'
+	touch $@
+
+$(TEST_STAMP): pyproject.toml | $(PY)
+	$(PY) -m pip install --quiet -e '.[test]'
+	touch $@
+
+$(BENCH_STAMP): pyproject.toml | $(PY)
+	$(PY) -m pip install --quiet -e '.[test,bench]'
+	touch $@
+
+$(DOCS_STAMP): pyproject.toml | $(PY)
+	$(PY) -m pip install --quiet -e '.[docs]'
+	touch $@
+
+run: $(RUN_STAMP)
 	$(VENV)/bin/cobotplan optimize configs/paper_cell.yaml
 
-compare: $(STAMP)
+compare: $(RRT_STAMP)
 	$(VENV)/bin/cobotplan compare configs/paper_cell.yaml --rrt
 
-# one pytest worker per core; a module stays on one worker (tests/conftest.py)
+# one pytest worker per core; a module stays on one worker (tests/conftest.py); the kernels are
+# compiled once, before the workers start, and the suite's wall time is printed before pytest's last line
 PYTEST := $(PY) -m pytest -q -n auto --dist loadgroup
 
-test: $(STAMP) browser
-	$(PYTEST)
+test: $(TEST_STAMP) browser
+	COBOTPLAN_SUITE_START=$$(date +%s) $(PYTEST)
 
 # Debian's chromium for the browser test of the cycle page, where it can be installed; else that test skips
 browser:
@@ -33,21 +57,29 @@ browser:
 	   (timeout 300 apt-get update -qq >/dev/null 2>&1 && timeout 300 apt-get install -y -qq chromium >/dev/null 2>&1)); } || \
 	  echo "chromium not installed: the browser test of the cycle page will skip"
 
-test-fast: $(STAMP)
-	$(PYTEST) -m "not slow"
+# the suite without its slow lane (end-to-end batches, the optimal-control comparisons, long random walks)
+test-fast: $(TEST_STAMP)
+	COBOTPLAN_SUITE_START=$$(date +%s) $(PYTEST) -m "not slow"
 
-bench: $(STAMP)
+bench: $(BENCH_STAMP)
 	$(PY) benchmarks/run.py
 
-convergence: $(STAMP)
+convergence: $(BENCH_STAMP)
 	$(PY) benchmarks/convergence.py
 
-zoo: $(STAMP)
+zoo: $(BENCH_STAMP)
 	$(PY) benchmarks/zoo.py
 
 # seeded random clutter: CELLS=8 SEED=1 by default
-random-cells: $(STAMP)
+random-cells: $(BENCH_STAMP)
 	$(PY) benchmarks/random_cells.py $(or $(CELLS),8) $(or $(SEED),1)
+
+# the site, into site/; the cell schema page is generated from the pydantic models first (a test holds the
+# committed page to it)
+docs: $(DOCS_STAMP)
+	$(PY) -m cobotplan.config.schema_doc > docs/cell-schema.md.tmp && mv docs/cell-schema.md.tmp docs/cell-schema.md
+	$(VENV)/bin/mkdocs build --quiet
+	@echo "docs: site/index.html"
 
 clean:
 	rm -rf $(VENV) results/paper_cell results/zoo results/random results/random_arm

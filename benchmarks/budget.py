@@ -16,6 +16,8 @@ from pathlib import Path
 
 import yaml
 
+from cobotplan.output.layout import ResultsLayout
+
 RESTARTS = 3
 BIGGER = {"restarts": RESTARTS, "stall_iterations": None}
 DEFAULT_MOVES = [(Path("configs/zoo/u_detour.yaml"), "U1-2"), (Path("configs/zoo/u_detour.yaml"), "U2-3")]
@@ -38,7 +40,7 @@ def _plans(cell_file: Path, move: str, work: Path) -> list[dict]:
         _, err = proc.communicate()
         if proc.returncode not in (0, 1):
             sys.exit(f"optimize {cell_file} --moves {move} failed ({proc.returncode}): {err[-800:]}")
-        plans.append(json.loads((out / "summary.json").read_text())["moves"][move])
+        plans.append(json.loads(ResultsLayout(out).summary.read_text())["moves"][move])
     return plans
 
 

@@ -32,10 +32,10 @@ def ocp_move(cell_file: Path, out: Path, move_name: str) -> float:
     """The optimal-control reference time of one move [s] (nan: no solve converged clear)."""
     from ocp_reference import Guess, best_of
 
-    from cobotplan.output.results_dir import trajectory_file
+    from cobotplan.output.layout import ResultsLayout
 
     cell, move = cell_and_move(cell_file, move_name)
-    files = [trajectory_file(out, move_name, method) for method in OCP_GUESSES]
+    files = [ResultsLayout(out).trajectory(move_name, method) for method in OCP_GUESSES]
     best = best_of(move, cell.config.bounds, [Guess.from_csv(f) for f in files if f.exists()])
     return best.time_s if best is not None else float("nan")
 
@@ -58,13 +58,13 @@ def every_start(cell_file: Path, out: Path, move_name: str) -> None:
     import numpy as np
     from ocp_reference import Guess, minimum_time
 
-    from cobotplan.output.results_dir import trajectory_file
+    from cobotplan.output.layout import ResultsLayout
 
     cell, move = cell_and_move(cell_file, move_name)
-    optimal = Guess.from_csv(trajectory_file(out, move_name))
+    optimal = Guess.from_csv(ResultsLayout(out).trajectory(move_name))
     starts = {"optimal": optimal}
     for method in ("rrtstar+shortcut", "manual"):
-        f = trajectory_file(out, move_name, method)
+        f = ResultsLayout(out).trajectory(move_name, method)
         if f.exists():
             starts[method] = Guess.from_csv(f)
     phase = optimal.t / optimal.t[-1]
@@ -84,16 +84,18 @@ def along_ours(cell_file: Path, out: Path, move_name: str) -> float:
     from ocp_reference import Guess, along_path
 
     from cobotplan.output.report import reported_path
-    from cobotplan.output.results_dir import trajectory_file
+    from cobotplan.output.layout import ResultsLayout
 
     cell, move = cell_and_move(cell_file, move_name)
     path = reported_path(out, move_name, cell.config.spline.order)
-    res = along_path(path, move.limits, Guess.from_csv(trajectory_file(out, move_name)))
+    res = along_path(path, move.limits, Guess.from_csv(ResultsLayout(out).trajectory(move_name)))
     return res.time_s if res.converged else float("nan")
 
 
 def main(out: Path, cell_file: Path) -> None:
-    with open(out / "report.csv") as fh:
+    from cobotplan.output.layout import ResultsLayout
+
+    with open(ResultsLayout(out).report_csv) as fh:
         rows = [r for r in csv.DictReader(fh) if r["method"] == "optimal" and r["time_s"]]
     ref = ocp_times(cell_file, out, [r["move"] for r in rows])
     print(f"  {'move':8} {'optimal':>8} {'along':>8} {'ocp':>8} {'opt/along':>10} {'opt/ocp':>8} {'estimate':>9} "

@@ -14,7 +14,7 @@ STEPS_RAD = (0.2, 0.4, 0.8)   # the largest joint change allowed between poses a
 
 
 def main(cell_file: Path, move_name: str, points: int = 41) -> None:
-    from cobotplan.arm.checks import clear_poses, pose_jump
+    from cobotplan.arm.poses import clear_poses, pose_jump
     from cobotplan.model.cell import load_cell
 
     cell = load_cell(cell_file)

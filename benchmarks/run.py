@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from cobotplan.arm.checks import follow
+from cobotplan.arm.follow import follow
 from cobotplan.baselines.manual import manual_trajectory
 from cobotplan.model.cell import build_cell, load_cell
 from cobotplan.profile.limits import Limits
@@ -76,7 +76,7 @@ def arm_sweep_line(arm, traj, shapes, pace_m_s: float) -> str:
     points against the shapes), beside coal's exact clearance of the links at the same poses."""
     from cobotplan.arm.clearance import link_clearance
     from cobotplan.arm.sweep import ArmSweep
-    from cobotplan.planning.arm_repair import ARM_SAMPLES
+    from cobotplan.planning.arm.repair import ARM_SAMPLES
 
     points = traj.xyz[np.linspace(0, len(traj.xyz) - 1, ARM_SAMPLES).astype(int)]
     sweep = ArmSweep(arm, shapes, pace_m_s)

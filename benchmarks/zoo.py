@@ -26,7 +26,9 @@ from ocp_gap import ocp_times  # noqa: E402 - the optimal-control reference, bes
 def compare_cell(cell: Path, out: Path) -> tuple[dict, float]:
     import shutil
 
-    shutil.rmtree(out / ".cache", ignore_errors=True)  # time the whole computation, not a cache hit
+    from cobotplan.output.layout import ResultsLayout
+
+    shutil.rmtree(ResultsLayout(out).cache, ignore_errors=True)  # time the whole computation, not a cache hit
     args = [sys.executable, "-m", "cobotplan", "compare", str(cell), "--rrt", "--results", str(out), "--no-figures",
             "--json"]
     started = time.perf_counter()
@@ -40,7 +42,9 @@ def compare_cell(cell: Path, out: Path) -> tuple[dict, float]:
 def report_rows(out: Path) -> list[dict]:
     import csv
 
-    with open(out / "compare" / "report.csv") as fh:
+    from cobotplan.output.layout import ResultsLayout
+
+    with open(ResultsLayout(out).compare_report_csv) as fh:
         return list(csv.DictReader(fh))
 
 

@@ -3,6 +3,7 @@
 Exit codes: 0 success; 1 a result failed its checks (infeasible move or failed
 verification); 2 bad input.
 """
+import functools
 import json
 import os
 import sys
@@ -70,11 +71,19 @@ def _root(version: bool = typer.Option(False, "--version", is_eager=True, callba
     """Minimum-time, jerk-limited, collision-free paths for collaborative robot cells (SI units)."""
 
 
-def _fail_input(exc: InputError) -> None:
-    from cobotplan.output.console import err_console
+def _edge(command):
+    """The one place bad input leaves a command: its InputError as one line naming the field and the
+    value, exit code 2 (the job has written nothing, or only whole files)."""
+    @functools.wraps(command)
+    def run(*args, **kwargs):
+        try:
+            return command(*args, **kwargs)
+        except InputError as exc:
+            from cobotplan.output.console import err_console
 
-    err_console.print(f"error: {exc}", markup=False, highlight=False, soft_wrap=True)
-    raise typer.Exit(EXIT_BAD_INPUT)
+            err_console.print(f"error: {exc}", markup=False, highlight=False, soft_wrap=True)
+            raise typer.Exit(EXIT_BAD_INPUT) from None
+    return run
 
 
 def _limits(limits_file: Optional[Path], **flags):
@@ -84,6 +93,7 @@ def _limits(limits_file: Optional[Path], **flags):
 
 
 @app.command()
+@_edge
 def profile(
     path_csv: Path = typer.Argument(..., help="CSV with columns x,y,z [m]: B-spline control points."),
     through: bool = typer.Option(False, "--through", help="The rows are waypoints an interpolating cubic passes through."),
@@ -109,54 +119,23 @@ def profile(
     A trajectory is written only if it passes the setpoint checks (with --arm, the arm's checks too).
 
     The motion stops at the path's cusps."""
+    from cobotplan.jobs.profile import ProfileRequest, profile_job
+    from cobotplan.profile.shapes import ProfileShape
+
     try:
-        from cobotplan.output.files import check_output, table_csv, write_atomic
-        from cobotplan.profile.setpoints import COLUMNS
-        from cobotplan.jobs.profile import arm_for, follow_arm, path_from_csv, run_profile, summary
-        from cobotplan.output.report import arm_figures, write_joints_table
-
-        from cobotplan.profile.shapes import ProfileShape
-
-        try:
-            chosen = ProfileShape(shape)
-        except ValueError:
-            raise InputError("--shape", shape, "must be rectangular, trapezoidal or scurve") from None
-        inputs = tuple(p for p in (path_csv, limits_file, arm_cell) if p is not None)
-        joints_out = output.with_name(output.stem + ".joints.csv") if output and arm_cell else None
-        for target in (output, plot, joints_out):
-            if target is not None:
-                check_output(target, inputs)
-        limits = _limits(limits_file, v_max=v_max, a_max=a_max, j_max=j_max, chord_error=chord_error, dt=dt)
-        cell_with_arm = arm_for(arm_cell) if arm_cell else None
-        run = run_profile(path_from_csv(path_csv, through), limits, chosen)
-        data = summary(run)
-        if output and not run.verification.ok:
-            raise InputError("-o", str(output), "the profiler could not make a trajectory that passes the checks "
-                                                f"({'; '.join(run.verification.failures())}): nothing written")
-        motion = follow_arm(cell_with_arm, run.trajectory, limits.v_max) if cell_with_arm else None
-        if motion is not None:
-            data["arm"] = arm_figures(motion.report)
-            if output and not motion.report.ok:
-                raise InputError("--arm", str(arm_cell), f"the arm cannot follow the trajectory "
-                                                         f"({motion.report.first_failure}): nothing written")
-        if output:
-            write_atomic(output, table_csv(COLUMNS, run.trajectory.table()), inputs)
-            if motion is not None:
-                write_joints_table(joints_out, run.trajectory.t, motion.joints, cell_with_arm.arm.joint_names, inputs)
-        if plot:
-            from cobotplan.output.figures import plot_kinematics
-
-            plot_kinematics({chosen.value: run.trajectory}, plot, profile=run.profile)
-    except InputError as exc:
-        _fail_input(exc)
+        chosen = ProfileShape(shape)
+    except ValueError:
+        raise InputError("--shape", shape, "must be rectangular, trapezoidal or scurve") from None
+    limits = _limits(limits_file, v_max=v_max, a_max=a_max, j_max=j_max, chord_error=chord_error, dt=dt)
+    result = profile_job(ProfileRequest(path_csv=path_csv, through=through, limits=limits, shape=chosen,
+                                        output=output, plot=plot, arm_cell=arm_cell, limits_file=limits_file))
     if as_json:
-        typer.echo(json.dumps(data, indent=2))
+        typer.echo(json.dumps(result.summary.to_json(), indent=2))
     else:
         from cobotplan.output.console import profile_summary
 
-        profile_summary(data)
-    arm_ok = motion is None or motion.report.ok
-    raise typer.Exit(EXIT_OK if run.verification.ok and arm_ok else EXIT_FAILED)
+        profile_summary(result.summary)
+    raise typer.Exit(EXIT_OK if result.ok else EXIT_FAILED)
 
 
 class Backend(str, Enum):
@@ -197,6 +176,7 @@ def _runner(backend: "Backend", jobs: int, scheduler: Optional[str], scheduler_t
 
 
 @app.command()
+@_edge
 def optimize(
     cells: list[Path] = typer.Argument(..., help="Cell configs (YAML), or directories of them: one batch."),
     out_dir: Optional[Path] = typer.Option(None, "-o", "--output",
@@ -218,19 +198,16 @@ def optimize(
     figures: bool = typer.Option(True, "--figures/--no-figures", help="Draw the cell and kinematics figures."),
 ):
     """Optimise every move of one or more cells; write trajectories, report and figures, then verify them."""
-    try:
-        from cobotplan.jobs.optimize import BatchOptions, load_batch, optimise_cells
-        from cobotplan.output.console import BatchProgress, removed_note, summary_table
+    from cobotplan.jobs.optimize import BatchOptions, load_batch, optimise_cells
+    from cobotplan.output.console import BatchProgress, removed_note, summary_table
 
-        selected = _names(moves, "--moves")
-        batch = load_batch(cells, out_dir, selected)
-        runner = _runner(backend, jobs, scheduler, scheduler_timeout)
-        options = BatchOptions(seed=seed, iterations=iterations, moves=selected, force=force, timing=timing,
-                               figures=figures)
-        with BatchProgress(quiet=as_json) as view:
-            runs = optimise_cells(batch, runner, options, view)
-    except InputError as exc:
-        _fail_input(exc)
+    selected = _names(moves, "--moves")
+    batch = load_batch(cells, out_dir, selected)
+    runner = _runner(backend, jobs, scheduler, scheduler_timeout)
+    options = BatchOptions(seed=seed, iterations=iterations, moves=selected, force=force, timing=timing,
+                           figures=figures)
+    with BatchProgress(quiet=as_json) as view:
+        runs = optimise_cells(batch, runner, options, view)
     if as_json:
         data = runs[0].summary.to_json() if len(runs) == 1 else {r.cell.name: r.summary.to_json() for r in runs}
         typer.echo(json.dumps(data, indent=2))
@@ -243,6 +220,7 @@ def optimize(
 
 
 @app.command()
+@_edge
 def compare(
     cell_yaml: Path = typer.Argument(..., help="The cell config (YAML)."),
     rrt: bool = typer.Option(False, "--rrt", help="Add OMPL's RRT* and RRT* + shortcut baselines."),
@@ -258,46 +236,45 @@ def compare(
     as_json: bool = typer.Option(False, "--json", help="Print the summary as JSON."),
 ):
     """Compare the optimal cycle with manual moves (and RRT*): Table 2 and Table 3 analogues."""
-    try:
-        from cobotplan.model.cell import load_cell
-        from cobotplan.jobs.compare import CompareOptions, run_compare
+    from cobotplan.model.cell import load_cell
+    from cobotplan.jobs.compare import CompareOptions, run_compare
 
-        cell = load_cell(cell_yaml)
-        if rrt:
-            _require("ompl", "rrt", "--rrt")
-        from cobotplan.batch.runners import LocalRunner
-        from cobotplan.output.console import BatchProgress, compare_table, removed_note
+    cell = load_cell(cell_yaml)
+    if rrt:
+        _require("ompl", "rrt", "--rrt")
+    from cobotplan.batch.runners import LocalRunner
+    from cobotplan.output.console import BatchProgress, compare_table, removed_note
 
-        with BatchProgress(quiet=as_json) as view:
-            run = run_compare(cell, results or Path("results") / cell.name, LocalRunner(jobs),
-                              CompareOptions(rrt=rrt, jobs=jobs, figures=figures, timing=timing,
-                                             shape_move=shape_move), view)
-    except InputError as exc:
-        _fail_input(exc)
+    from cobotplan.output.layout import ResultsLayout
+
+    out = ResultsLayout(results or Path("results") / cell.name)
+    with BatchProgress(quiet=as_json) as view:
+        run = run_compare(cell, out.root, LocalRunner(jobs),
+                          CompareOptions(rrt=rrt, jobs=jobs, figures=figures, timing=timing,
+                                         shape_move=shape_move), view)
     if as_json:
         typer.echo(json.dumps(run.summary.to_json(), indent=2))
     else:
         compare_table(run)
-    removed_note(Path(results or Path("results") / cell.name) / "compare", run.removed)
+    removed_note(out.compare, run.removed)
     raise typer.Exit(EXIT_OK if run.ok else EXIT_FAILED)
 
 
 @app.command()
+@_edge
 def check(
     cells: list[Path] = typer.Argument(..., help="Cell configs (YAML), or directories of them."),
     as_json: bool = typer.Option(False, "--json", help="Print the findings as JSON."),
 ):
     """Validate cells without optimising; show which straight moves and manual routes are blocked."""
-    try:
-        from cobotplan.config.loading import cell_files
-        from cobotplan.jobs.check import check_cell
-        from cobotplan.model.cell import load_cell
+    from cobotplan.config.loading import cell_files
+    from cobotplan.jobs.check import check_cell
+    from cobotplan.model.cell import load_cell
 
-        found = [check_cell(load_cell(f)) for f in cell_files(cells)]
-    except InputError as exc:
-        _fail_input(exc)
+    found = [check_cell(load_cell(f)) for f in cell_files(cells)]
     if as_json:
-        typer.echo(json.dumps(found if len(found) > 1 else found[0], indent=2))
+        data = [f.to_json() for f in found]
+        typer.echo(json.dumps(data if len(data) > 1 else data[0], indent=2))
     else:
         from cobotplan.output.console import check_table
 
@@ -307,6 +284,7 @@ def check(
 
 
 @app.command()
+@_edge
 def verify(
     target: Path = typer.Argument(..., help="A results directory (its trajectories/) or one trajectory CSV."),
     cell_yaml: Optional[Path] = typer.Option(None, "--cell", help="Cell config: clearance, endpoints and limits per move."),
@@ -317,12 +295,9 @@ def verify(
     A check that could not run counts as a failure; most checks need the cell (--cell).
 
     A results directory whose summary.json names its cell needs no --cell."""
-    try:
-        from cobotplan.jobs.verify import verify_target
+    from cobotplan.jobs.verify import verify_target
 
-        run = verify_target(target, cell_yaml, _limits(limits_file) if limits_file or not cell_yaml else None)
-    except InputError as exc:
-        _fail_input(exc)
+    run = verify_target(target, cell_yaml, _limits(limits_file) if limits_file or not cell_yaml else None)
     from cobotplan.output.console import verify_table
 
     verify_table(run)
@@ -330,6 +305,7 @@ def verify(
 
 
 @app.command()
+@_edge
 def animate(
     results_dir: Path = typer.Argument(..., help="A results directory (optimize's; with compare/, its baselines too)."),
     output: Optional[Path] = typer.Option(None, "-o", "--output", help="The page (default RESULTS_DIR/cycle.html)."),
@@ -338,12 +314,9 @@ def animate(
                                                      "several (default: every one with trajectories; the first moves)."),
 ):
     """Write one offline HTML page of the whole cycle: the cell, the paths by speed, the tool moving."""
-    try:
-        from cobotplan.jobs.animate import METHODS, write_cycle_page
+    from cobotplan.jobs.animate import METHODS, write_cycle_page
 
-        page = write_cycle_page(results_dir, output, tuple(methods) if methods else METHODS)
-    except InputError as exc:
-        _fail_input(exc)
+    page = write_cycle_page(results_dir, output, tuple(methods) if methods else METHODS)
     typer.echo(str(page))
     raise typer.Exit(EXIT_OK)
 

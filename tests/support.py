@@ -7,8 +7,27 @@ import pytest
 
 # One small batch shared by the determinism and kill-and-resume tests: straight and blocked moves.
 BATCH_MOVES = "A1-2,A2-3,A6-7,B4-5,B6-7"
-BATCH_ARGS = ["configs/paper_cell.yaml", "--moves", BATCH_MOVES, "--iterations", "1500", "--seed", "11",
-              "--no-timing", "--no-figures", "--json"]
+BATCH_SETTINGS = ["--iterations", "1500", "--seed", "11", "--no-timing", "--no-figures", "--json"]
+BATCH_ARGS = ["configs/paper_cell.yaml", "--moves", BATCH_MOVES, *BATCH_SETTINGS]
+# Where a test only needs a run to interrupt, or another backend's run to compare: two of the batch's moves,
+# a straight one (done at once) and a blocked one (seconds). Each move's seed is its index among the cell's
+# moves and neither chains to the other, so their files are the batch's own: batch_runs is their reference.
+SHORT_MOVES = "A1-2,A6-7"
+SHORT_ARGS = ["configs/paper_cell.yaml", "--moves", SHORT_MOVES, *BATCH_SETTINGS]
+
+
+def move_files(root, moves: str = SHORT_MOVES) -> dict:
+    """The files of these moves under root (trajectory, joints, control points), as bytes, by relative path,
+    and their summary.json entries: what a run of them must reproduce."""
+    import json
+    from pathlib import Path
+
+    root = Path(root)
+    names = moves.split(",")
+    files = {str(p.relative_to(root)): p.read_bytes() for p in sorted(root.rglob("*.csv"))
+             if p.parent.name in ("trajectories", "joints", "control_points") and p.name.split(".")[0] in names}
+    summary = json.loads((root / "summary.json").read_text())["moves"]
+    return {**files, "summary": {m: summary[m] for m in names}}
 
 
 def result_files(root) -> dict:

@@ -108,6 +108,14 @@ def _task(q, placements, axes, tool, target, yaw, fixed_yaw, yaw_half=0.0):
     return e, J, F
 
 
+# IK's Newton step: clipped to this on any joint, so the linearisation holds far from the target (a cold
+# start); damped least squares, damped harder while the residual is above IK_NEAR_M (no wild steps near a
+# singular pose), lightly once close (fast convergence)
+IK_MAX_STEP_RAD = 0.2
+IK_NEAR_M = 1e-2
+IK_DAMPING_FAR, IK_DAMPING_NEAR = 1e-2, 1e-6
+
+
 @njit(cache=True)
 def manipulability(J):
     return math.sqrt(max(np.linalg.det(J @ J.T), 0.0))
@@ -161,11 +169,10 @@ def solve(q0, target, yaw, fixed_yaw, placements, axes, tool, home, lower, upper
             biggest = np.max(np.abs(pull))
             if biggest > max_pull:
                 pull *= max_pull / biggest
-        # far from the target (a cold start) the step is clipped so the linearisation holds
-        dq = _step(q, e, J, pull, 1e-6 if residual < 1e-2 else 1e-2)
+        dq = _step(q, e, J, pull, IK_DAMPING_NEAR if residual < IK_NEAR_M else IK_DAMPING_FAR)
         biggest = np.max(np.abs(dq))
-        if biggest > 0.2:
-            dq *= 0.2 / biggest
+        if biggest > IK_MAX_STEP_RAD:
+            dq *= IK_MAX_STEP_RAD / biggest
         q += dq
         for i in range(q.shape[0]):   # a limited joint never leaves its range
             if limited[i]:

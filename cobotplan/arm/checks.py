@@ -1,22 +1,22 @@
-"""The arm follows a trajectory: IK at every setpoint, then every joint-space check at every setpoint.
+"""Every joint-space check at every setpoint, judged from the joints' numbers alone.
 
-`follow` solves the joints; `check_joints` judges joints against setpoints from their numbers alone
-(forward kinematics, differences, link clearance), so `verify` runs the same checks on a joints file.
+`check_joints` judges joints against setpoints (forward kinematics, differences, link clearance), so
+`verify` runs the same checks on a joints file as planning runs on the joints it solved (arm.follow).
 """
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 
 from cobotplan.arm.clearance import link_clearance
-from cobotplan.arm.model import IK_TOLERANCE, Arm
+from cobotplan.arm.model import Arm
 from cobotplan.geometry.shapes import Shape
 from cobotplan.verification.checks import Check
 
 
-# the checks a slower motion along the same path can pass (planning.retime slows for them)
+# the checks a slower motion along the same path can pass (planning.arm.retime slows for them)
 JOINT_SPEED_CHECK, JOINT_ACCELERATION_CHECK = "joint speed / limit", "joint acceleration / limit"
-# the check another path can pass (planning.arm_repair searches for one)
+# the check another path can pass (planning.arm.repair searches for one)
 LINK_CLEARANCE_CHECK = "link clearance shortfall"
 
 
@@ -44,34 +44,18 @@ class ArmReport:
     def ok(self) -> bool:
         return all(c.ok for c in self.checks)
 
+    @property
+    def too_fast(self) -> bool:
+        """A joint goes over its speed or acceleration limit: a slower motion along the same path may not."""
+        return any(not c.ok and c.name in (JOINT_SPEED_CHECK, JOINT_ACCELERATION_CHECK) for c in self.checks)
+
+    @property
+    def link_blocked(self) -> bool:
+        """A link enters a shape's margin: no timing of the same joints' path clears it, another path may."""
+        return any(not c.ok and c.name == LINK_CLEARANCE_CHECK for c in self.checks)
+
     def failures(self) -> list[str]:
         return [f"{c.name} {c.value:.6g} > {c.limit:.6g} {c.unit}" for c in self.checks if not c.ok]
-
-
-@dataclass(frozen=True)
-class JointMotion:
-    joints: np.ndarray                 # (n, dof) rad, continuous joints unwrapped
-    report: ArmReport
-
-
-def follow(arm: Arm, t: np.ndarray, xyz: np.ndarray, shapes: tuple[Shape, ...], pace_m_s: float,
-           q_start: np.ndarray | None = None, q_end: np.ndarray | None = None,
-           rest: np.ndarray | None = None) -> JointMotion:
-    """IK at every setpoint, each warm-started from the one before; the first from q_start (where the
-    move before left the arm, at the same point) or else from the start point's pose (start_pose). With
-    q_end, IK runs backward from the last setpoint instead, so the joints end exactly in q_end (where
-    the next move starts); the checks judge them forward, as always. From q_start or q_end the null
-    space pulls toward rest (None: home); from the start point's pose, toward that pose's rest; per metre
-    at pace_m_s (Arm.track), so not at all where the tool stands. Give the move's speed limit as the pace:
-    the joints' path then follows from the tool's path alone, and a slowed motion takes the same one."""
-    if q_end is not None:
-        joints = np.ascontiguousarray(arm.track(xyz[::-1], np.asarray(q_end, float), pace_m_s, rest=rest)[0][::-1])
-    elif q_start is not None:
-        joints, _, _ = arm.track(xyz, np.asarray(q_start, float), pace_m_s, rest=rest)
-    else:
-        pose = start_pose(arm, xyz[0], shapes)
-        joints, _, _ = arm.track(xyz, pose.joints, pace_m_s, rest=pose.rest)
-    return JointMotion(joints, check_joints(arm, t, joints, xyz, shapes))
 
 
 def _first(mask: np.ndarray) -> int:
@@ -150,183 +134,3 @@ def check_joints(arm: Arm, t: np.ndarray, joints: np.ndarray, xyz: np.ndarray, s
     first = min(failures)[1] if failures else None
     return ArmReport(checks, peak_speed, peak_acc, float(manip.min()) if n else math.nan, links.min_clearance_m,
                      first, link_failure)
-
-
-@dataclass(frozen=True)
-class PoseJump:
-    """How far a joint must turn, the tool at rest, between one move's last setpoint and the next's first."""
-
-    rad: float
-    joint: str
-
-
-def _joint_gap(arm: Arm, before: np.ndarray, after: np.ndarray) -> np.ndarray:
-    """after - before per joint, a continuous joint the shorter way round."""
-    gap = np.asarray(after, float) - np.asarray(before, float)
-    return np.where(arm.limited, gap, np.angle(np.exp(1j * gap)))
-
-
-def pose_jump(arm: Arm, before: np.ndarray, after: np.ndarray) -> PoseJump:
-    """The largest joint change from the joints `before` to `after` (a continuous joint the shorter way round)."""
-    gap = _joint_gap(arm, before, after)
-    k = int(np.argmax(np.abs(gap)))
-    return PoseJump(float(abs(gap[k])), arm.joint_names[k])
-
-
-START_POSE_TRIES = 48      # IK solutions from scattered joints, where home's pose has a link in a margin
-START_POSE_SCATTER_RAD = 1.0
-START_POSE_SEED = 20261217  # the scatter's own Generator: the same poses in every process and run
-# clearer than this counts alike, and the pose nearest home's wins: a margin is kept, and a pose far
-# from every other move's is a long way round
-START_POSE_ENOUGH_M = 0.03
-
-
-@dataclass(frozen=True)
-class StartPose:
-    """The arm's pose at a move's start point: IK from home, tool down, where its links are clear;
-    else, of the IK solutions from START_POSE_TRIES scattered starts, the one whose links keep farthest
-    out of the margins (up to START_POSE_ENOUGH_M; then the nearest to home's pose). The IK's null space
-    then pulls toward rest along the move: home, or a scattered pose itself (pulled toward home, the
-    elbow would swing back to where home's pose put it)."""
-
-    joints: np.ndarray
-    clearance_m: float     # the links' least distance to a shape, less its margin (inf: no shapes)
-    link: str | None       # the nearest link and shape
-    shape: str | None
-    from_home: bool        # the IK from home's pose (False: a scattered start's)
-    tried: int             # the scattered starts solved (0: home's pose was clear)
-
-    @property
-    def rest(self) -> np.ndarray | None:
-        """What the IK pulls toward along a move from here (None: home)."""
-        return None if self.from_home else self.joints
-
-
-_START_POSES: dict[tuple, StartPose] = {}
-_SCATTERED: dict[tuple, tuple[StartPose, ...]] = {}
-CACHE_ENTRIES = 4096   # per cache: a long batch of cells keeps its memory bounded
-
-
-def _remember(cache: dict, key: tuple, value):
-    if len(cache) > CACHE_ENTRIES:
-        cache.clear()
-    cache[key] = value
-    return value
-
-
-def _key(arm: Arm, point: np.ndarray, keep: tuple) -> tuple:
-    return (arm.urdf_sha256, arm.tool_frame, arm.home.tobytes(), arm.base_xyz, arm.base_rpy, point.tobytes(), keep)
-
-
-def _scattered(arm: Arm, point: np.ndarray, keep: tuple, key: tuple) -> tuple[StartPose, ...]:
-    """The manipulable IK solutions at point from START_POSE_TRIES scattered starts (the same in every
-    process: their own Generator), with their links' clearance, in the order the starts were drawn;
-    solved once per key, for start_pose and other_start_poses alike."""
-    if key in _SCATTERED:
-        return _SCATTERED[key]
-    rng = np.random.default_rng(START_POSE_SEED)
-    out = []
-    for _ in range(START_POSE_TRIES):
-        scattered = arm.home + rng.normal(0.0, START_POSE_SCATTER_RAD, arm.dof)
-        scattered[arm.limited] = np.clip(scattered[arm.limited], arm.lower[arm.limited], arm.upper[arm.limited])
-        qk, residual = arm.solve(point, q0=scattered)
-        if residual > 1e3 * IK_TOLERANCE or not _manipulable(arm, qk):
-            continue
-        clear = link_clearance(arm, qk[None, :], keep)
-        out.append(StartPose(qk, clear.min_clearance_m, clear.link, clear.shape, False, START_POSE_TRIES))
-    return _remember(_SCATTERED, key, tuple(out))
-
-
-def start_pose(arm: Arm, point: np.ndarray, shapes: tuple[Shape, ...]) -> StartPose:
-    from cobotplan.arm.clearance import link_shapes
-
-    point = np.asarray(point, float)
-    keep = link_shapes(shapes)
-    key = _key(arm, point, keep)
-    if key in _START_POSES:
-        return _START_POSES[key]
-    q, _ = arm.solve(point)
-    links = link_clearance(arm, q[None, :], keep)
-    found = StartPose(q, links.min_clearance_m, links.link, links.shape, True, 0)
-    if links.min_clearance_m < 0:
-        best_rank = (min(links.min_clearance_m, START_POSE_ENOUGH_M), 0.0)
-        for pose in _scattered(arm, point, keep, key):
-            rank = (min(pose.clearance_m, START_POSE_ENOUGH_M), -float(np.linalg.norm(_joint_gap(arm, q, pose.joints))))
-            if rank > best_rank:
-                best_rank, found = rank, pose
-        found = replace(found, tried=START_POSE_TRIES)
-    return _remember(_START_POSES, key, found)
-
-
-# poses closer than this on every joint are one pose
-SAME_POSE_RAD = 0.1
-
-
-def other_start_poses(arm: Arm, point: np.ndarray, shapes: tuple[Shape, ...]) -> tuple[StartPose, ...]:
-    """The poses with the tool at point, tool down, whose links are clear, other than start_pose's: one
-    per distinct scattered IK solution, the clearest first. Where a link meets a shape along the
-    motion from start_pose's, the elbow may pass the other side from one of these."""
-    from cobotplan.arm.clearance import link_shapes
-
-    point = np.asarray(point, float)
-    keep = link_shapes(shapes)
-    found = [start_pose(arm, point, shapes)]
-    for pose in sorted(_scattered(arm, point, keep, _key(arm, point, keep)), key=lambda p: -p.clearance_m):
-        if pose.clearance_m >= 0 and all(np.max(np.abs(_joint_gap(arm, f.joints, pose.joints))) >= SAME_POSE_RAD
-                                         for f in found):
-            found.append(pose)
-    return tuple(found[1:])
-
-
-def clear_poses(arm: Arm, point: np.ndarray, shapes: tuple[Shape, ...]) -> tuple[StartPose, ...]:
-    """Every distinct pose with the tool at point whose links are clear: start_pose's (where clear), then
-    other_start_poses, the clearest first."""
-    own = start_pose(arm, point, shapes)
-    return ((own,) if own.clearance_m >= 0 else ()) + other_start_poses(arm, point, shapes)
-
-
-def _manipulable(arm: Arm, q: np.ndarray) -> bool:
-    from cobotplan.arm import _kinematics
-
-    m = _kinematics.manipulabilities(q[None, :], arm.placements, arm.axes, arm.tool, arm.fixed_yaw)[0]
-    return bool(m >= arm.min_manipulability)
-
-
-def start_pose_blocked(arm: Arm, point: np.ndarray, shapes: tuple[Shape, ...]) -> str | None:
-    """Why no route from point can be followed: every pose `follow` can start a route in (start_pose)
-    has a link inside a shape's margin. None: a pose is clear."""
-    pose = start_pose(arm, point, shapes)
-    if pose.clearance_m >= 0:
-        return None
-    return (f"at the start pose, link {pose.link} is within {pose.shape}'s margin by {-pose.clearance_m:.4g} m "
-            f"(the clearest of home's IK pose and {pose.tried} others), whatever route follows")
-
-
-def ik_reach(arm: Arm, point: np.ndarray) -> float:
-    """How far the point is out of reach with the tool pointing down (0: reachable) [m]."""
-    q, residual = arm.solve(point)
-    pos = arm.tool_pose(q)[:3, 3]
-    if residual <= 1e3 * IK_TOLERANCE:
-        return 0.0
-    return float(max(np.linalg.norm(pos - point), residual))
-
-
-ROUTE_SAMPLE_M = 0.01
-ROUTE_PACE_M_S = 0.1   # a strong pull toward home: a tenth of a second's worth per 1 cm sample
-
-
-def route_reach(arm: Arm, route: np.ndarray) -> float:
-    """How far a polyline route gets out of reach, tool pointing down (0: IK follows it) [m]: IK tracked
-    along samples every ROUTE_SAMPLE_M from its start."""
-    pieces = [route[:1]]
-    for a, b in zip(route[:-1], route[1:]):
-        n = max(2, int(np.ceil(np.linalg.norm(b - a) / ROUTE_SAMPLE_M)) + 1)
-        pieces.append(a + np.linspace(0, 1, n)[1:, None] * (b - a))
-    samples = np.vstack(pieces)
-    q0, _ = arm.solve(samples[0])
-    joints, residuals, _ = arm.track(samples, q0, ROUTE_PACE_M_S)
-    pos, zax, _ = arm.tool_points(joints)
-    short = np.linalg.norm(pos - samples, axis=1)
-    tilted = np.arctan2(np.hypot(zax[:, 0], zax[:, 1]), -zax[:, 2]) > 1e-6
-    short[tilted & (short < 1e-6)] = 1e-6   # reached with the tool tilted: out of reach, by a hair
-    return float(short.max()) if short.max() > 1e-6 else 0.0

@@ -35,6 +35,8 @@ SHIPPED = {
 IK_TOLERANCE = 1e-10
 IK_ITERATIONS_TRACK = 20
 IK_ITERATIONS_COLD = 400
+# a cold solve's one pull toward home and away from the limits, on its first step: gain, clipped to this on any joint
+SOLVE_PULL_GAIN, SOLVE_MAX_PULL_RAD = 1.0, 0.2
 # The null space's pull toward home (or a pose's rest) along a followed route, while the tool moves at
 # the move's speed limit: this rate [1/s], at most this share of the slowest joint's speed limit. The pull scales
 # with the tool's speed (it acts per metre the tool moves), so the joints rest where the tool does. (A
@@ -135,7 +137,7 @@ class Arm:
         for start in starts:
             q, residual, _ = self._kernels.solve(
                 start, target, self._yaw(yaw), self.fixed_yaw, self.placements, self.axes, self.tool,
-                self.home, self.lower, self.upper, self.limited, 1.0, 0.2, IK_TOLERANCE, iterations,
+                self.home, self.lower, self.upper, self.limited, SOLVE_PULL_GAIN, SOLVE_MAX_PULL_RAD, IK_TOLERANCE, iterations,
                 0.0 if yaw is not None else self.yaw_half)
             if best is None or residual < best[1]:
                 best = (q, float(residual))

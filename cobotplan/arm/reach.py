@@ -122,3 +122,33 @@ def reach_shell(arm: Arm) -> ReachShell:
     if key not in _SHELLS:
         _SHELLS[key] = _shell(arm)
     return _SHELLS[key]
+
+
+def ik_reach(arm: Arm, point: np.ndarray) -> float:
+    """How far the point is out of reach with the tool pointing down (0: reachable) [m]."""
+    q, residual = arm.solve(point)
+    pos = arm.tool_pose(q)[:3, 3]
+    if residual <= 1e3 * IK_TOLERANCE:
+        return 0.0
+    return float(max(np.linalg.norm(pos - point), residual))
+
+
+ROUTE_SAMPLE_M = 0.01
+ROUTE_PACE_M_S = 0.1   # a strong pull toward home: a tenth of a second's worth per 1 cm sample
+
+
+def route_reach(arm: Arm, route: np.ndarray) -> float:
+    """How far a polyline route gets out of reach, tool pointing down (0: IK follows it) [m]: IK tracked
+    along samples every ROUTE_SAMPLE_M from its start."""
+    pieces = [route[:1]]
+    for a, b in zip(route[:-1], route[1:]):
+        n = max(2, int(np.ceil(np.linalg.norm(b - a) / ROUTE_SAMPLE_M)) + 1)
+        pieces.append(a + np.linspace(0, 1, n)[1:, None] * (b - a))
+    samples = np.vstack(pieces)
+    q0, _ = arm.solve(samples[0])
+    joints, residuals, _ = arm.track(samples, q0, ROUTE_PACE_M_S)
+    pos, zax, _ = arm.tool_points(joints)
+    short = np.linalg.norm(pos - samples, axis=1)
+    tilted = np.arctan2(np.hypot(zax[:, 0], zax[:, 1]), -zax[:, 2]) > 1e-6
+    short[tilted & (short < 1e-6)] = 1e-6   # reached with the tool tilted: out of reach, by a hair
+    return float(short.max()) if short.max() > 1e-6 else 0.0

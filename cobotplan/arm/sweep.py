@@ -21,7 +21,7 @@ from cobotplan.geometry._sdf import signed_distance
 from cobotplan.geometry.shapes import KeepOuts, Shape
 
 if TYPE_CHECKING:
-    from cobotplan.arm.checks import StartPose
+    from cobotplan.arm.poses import StartPose
 
 SWEEP_PAD_M = 0.003        # added to every margin: room for what the samples miss
 SWEEP_IK_TOLERANCE = 1e-7  # [m, rad] a proxy needs no more (follow solves to 1e-10)
@@ -51,7 +51,7 @@ class ArmSweep:
 
     def start_pose(self, point: np.ndarray) -> "StartPose":
         """The pose at the path's first point, as follow starts it (every candidate of a move starts there)."""
-        from cobotplan.arm.checks import start_pose
+        from cobotplan.arm.poses import start_pose
 
         return start_pose(self.arm, point, self.shapes)
 

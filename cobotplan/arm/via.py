@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from cobotplan.arm.checks import clear_poses
+from cobotplan.arm.poses import clear_poses
 from cobotplan.arm.model import IK_TOLERANCE, Arm
 from cobotplan.arm.sweep import ArmSweep
 from cobotplan.geometry.shapes import Shape
@@ -50,7 +50,7 @@ def via_poses(arm: Arm, xyz: np.ndarray, s: np.ndarray, shapes: tuple[Shape, ...
 def pose_gap(arm: Arm, xyz: np.ndarray, s: np.ndarray, shapes: tuple[Shape, ...]) -> str | None:
     """Where along the route no pose of the arm tried keeps its links clear (the first of VIA_FRACTIONS
     with none): the tool cannot pass there whatever the start pose or the timing; None: each has one."""
-    from cobotplan.arm.checks import START_POSE_TRIES
+    from cobotplan.arm.poses import START_POSE_TRIES
 
     for fraction in VIA_FRACTIONS:
         point = xyz[setpoint_at(s, fraction)]

@@ -76,7 +76,7 @@ def state_validity(query: RRTQuery):
 
 
 def plan(query: RRTQuery) -> RRTResult:
-    """One RRT* query. Call it in a fresh process (see plan_all) for reproducible results."""
+    """One RRT* query. Call it in a fresh process (the batch's fresh_process_map, as compare does) for reproducible results."""
     from ompl import base as ob
     from ompl import geometric as og
     from ompl import util as ou
@@ -117,10 +117,3 @@ def plan(query: RRTQuery) -> RRTResult:
     og.PathSimplifier(si).simplifyMax(path)
     return RRTResult(query.move, raw, states(path), nit, f"exact solution in {nit} iterations",
                      time.perf_counter() - t0)
-
-
-def plan_all(queries: list[RRTQuery], jobs: int):
-    """Each query in its own fresh process, `jobs` at a time; yields RRTResults as they finish."""
-    from cobotplan.batch.runners import fresh_process_map
-
-    yield from fresh_process_map(plan, queries, jobs)

@@ -2,13 +2,13 @@
 
 One file per move, named by the task's key and written atomically: a run killed
 at any moment leaves either a whole entry or none. Stale temporary files from a
-killed write are swept by the next run (io.sweep_temporaries).
+killed write are swept by the next run (output.files.sweep_temporaries, when it takes the results lock).
 """
 import pickle
 from pathlib import Path
 
 from cobotplan.output.files import write_atomic
-from cobotplan.planning.plan import MovePlan
+from cobotplan.planning.results import MovePlan
 
 
 class MoveCache:

@@ -15,7 +15,8 @@ from typing import Callable, Iterator, Protocol
 
 from cobotplan.batch.tasks import Task, run_task
 from cobotplan.errors import InputError
-from cobotplan.planning.plan import MovePlan, ProgressFn
+from cobotplan.planning.plan import ProgressFn
+from cobotplan.planning.results import MovePlan
 
 ProgressCallback = ProgressFn  # the same message, with the task's label in place of the move's name
 ATTEMPTS = 2

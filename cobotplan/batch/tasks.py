@@ -10,7 +10,8 @@ from cobotplan import __version__
 from cobotplan._kernel_cache import source_digest
 from cobotplan.model.cell import Cell, Move
 from cobotplan.optimize.abc import ABCSettings
-from cobotplan.planning.plan import AUTO_CONTROL_POINTS, MovePlan, PlanSettings, ProgressFn, plan_move
+from cobotplan.planning.plan import AUTO_CONTROL_POINTS, PlanSettings, ProgressFn, plan_move
+from cobotplan.planning.results import MovePlan
 
 
 @dataclass(frozen=True)

@@ -24,7 +24,7 @@ class _Strict(BaseModel):
 class _ShapeConfig(_Strict):
     """What every shape has: a name and the clearance kept from its surface."""
 
-    name: Name
+    name: Name = Field(description="named in reports and failures")
     margin: NonNegative = Field(0.02, description="clearance the tool keeps from the surface [m]")
 
 
@@ -61,9 +61,9 @@ class RobotConfig(_Strict):
 class BoundsConfig(_Strict):
     """Search bounds of the control points (Table 1) [m]."""
 
-    x: tuple[Finite, Finite] = (-1.0, 1.0)
-    y: tuple[Finite, Finite] = (-1.0, 1.0)
-    z: tuple[Finite, Finite] = (0.0, 1.0)
+    x: tuple[Finite, Finite] = Field((-1.0, 1.0), description="lowest, highest [m]")
+    y: tuple[Finite, Finite] = Field((-1.0, 1.0), description="lowest, highest [m]")
+    z: tuple[Finite, Finite] = Field((0.0, 1.0), description="lowest, highest [m]")
 
 
 class MoveConfig(_Strict):
@@ -72,11 +72,11 @@ class MoveConfig(_Strict):
     name: Name | None = Field(None, description="default: <sequence><k>-<k+1>")
     waypoints: list[Point3 | Name] = Field(default_factory=list,
                                           description="manual route: points [m] or point names, in order")
-    limits: LimitsOverride | None = None
+    limits: LimitsOverride | None = Field(None, description="this move's own limits, over the cell's")
 
 
 class SequenceConfig(_Strict):
-    name: Name
+    name: Name = Field(description="the moves' names start with it")
     safety_area: Name | None = Field(None, description="the coworker safety area active in this sequence")
     moves: list[MoveConfig] = Field(min_length=1)
 
@@ -116,15 +116,18 @@ class RRTConfig(_Strict):
 
 
 class CellConfig(_Strict):
-    name: Name
-    limits: LimitsConfig = Field(default_factory=LimitsConfig)
-    robot: RobotConfig = Field(default_factory=RobotConfig)
-    bounds: BoundsConfig = Field(default_factory=BoundsConfig)
-    obstacles: list[ShapeConfig] = Field(default_factory=list)
-    safety_areas: list[ShapeConfig] = Field(default_factory=list)
+    """One robot cell: its limits, robot, keep-outs, points and the sequences of moves of its cycle."""
+
+    name: Name = Field(description="the results go to results/NAME/")
+    limits: LimitsConfig = Field(default_factory=LimitsConfig, description="the tool's limits for every move")
+    robot: RobotConfig = Field(default_factory=RobotConfig, description="the robot's base, reach and arm")
+    bounds: BoundsConfig = Field(default_factory=BoundsConfig, description="where the control points may go")
+    obstacles: list[ShapeConfig] = Field(default_factory=list, description="fixtures the tool and links keep out of")
+    safety_areas: list[ShapeConfig] = Field(default_factory=list,
+                                            description="the coworker's areas, kept out of while a sequence names one")
     points: dict[Name, Point3] = Field(description="named points [m]")
-    sequences: list[SequenceConfig] = Field(min_length=1)
-    spline: SplineConfig = Field(default_factory=SplineConfig)
-    optimizer: OptimizerConfig = Field(default_factory=OptimizerConfig)
+    sequences: list[SequenceConfig] = Field(min_length=1, description="the cycle: sequences of moves, in order")
+    spline: SplineConfig = Field(default_factory=SplineConfig, description="the path's B-spline")
+    optimizer: OptimizerConfig = Field(default_factory=OptimizerConfig, description="the search's budget and seed")
     check_points: Count = Field(50, ge=2, le=10_000, description="collision check points along a candidate path")
-    rrt: RRTConfig = Field(default_factory=RRTConfig)
+    rrt: RRTConfig = Field(default_factory=RRTConfig, description="the RRT* baseline of compare --rrt")

@@ -14,10 +14,9 @@ from cobotplan.errors import InputError
 from cobotplan.output.cycle_page import CycleScene, cycle_page
 from cobotplan.output.files import read_table, write_atomic
 from cobotplan.output.meshes import shape_mesh
-from cobotplan.output.results_dir import trajectory_file
+from cobotplan.output.layout import METHODS, Method, ResultsLayout
 
 FRAME_RATE_HZ = 50.0
-METHODS = ("optimal", "manual", "rrtstar", "rrtstar+shortcut")
 
 
 def _clean(values, digits: int) -> list:
@@ -27,9 +26,9 @@ def _clean(values, digits: int) -> list:
 def _arm_skeleton(cell, traj_file: Path, idx: np.ndarray) -> dict:
     """With an arm and its joints file: per sample, the base, every joint origin and the tool point (x, y, z
     lists), for the page's arm skeleton; else nothing."""
-    from cobotplan.output.report import joints_file, read_joints
+    from cobotplan.output.report import read_joints
 
-    joints_path = joints_file(traj_file)
+    joints_path = ResultsLayout.joints_beside(traj_file)
     if cell.arm is None or not joints_path.is_file():
         return {}
     q = read_joints(joints_path, cell.arm.joint_names)[1][idx]
@@ -49,14 +48,14 @@ def _nearest(move, xyz: np.ndarray, names: list[str]) -> tuple[list, list]:
     return _clean(d[np.arange(len(xyz)), k], 4), [names.index(shapes[i].name) for i in k]
 
 
-def load_scene(results: Path, methods: tuple[str, ...] = ("optimal",)) -> CycleScene:
+def load_scene(results: Path, methods: tuple[str, ...] = (Method.OPTIMAL,)) -> CycleScene:
     """The scene of a results directory: its cell from summary.json, its trajectories by method."""
-    from cobotplan.jobs.verify import SUMMARY, read_summary, recorded_cell
+    from cobotplan.jobs.verify import read_summary, recorded_cell
 
     results = Path(results)
     if not results.is_dir():
         raise InputError("RESULTS_DIR", str(results), "is not a results directory")
-    summary = read_summary(results / SUMMARY)
+    summary = read_summary(ResultsLayout(results).summary)
     if summary is None:
         raise InputError("RESULTS_DIR", str(results), "has no summary.json: run cobotplan optimize first")
     cell, reason = recorded_cell(summary)
@@ -80,7 +79,7 @@ def load_scene(results: Path, methods: tuple[str, ...] = ("optimal",)) -> CycleS
     for method in methods:
         moves = []
         for move in cell.moves:
-            f = trajectory_file(results, move.name, method)
+            f = ResultsLayout(results).trajectory(move.name, method)
             if not f.is_file():
                 continue
             t = read_table(f, ("t", "x", "y", "z", "v"))
@@ -100,8 +99,8 @@ def load_scene(results: Path, methods: tuple[str, ...] = ("optimal",)) -> CycleS
     return CycleScene(data)
 
 
-def write_cycle_page(results: Path, out: Path | None = None, methods: tuple[str, ...] = ("optimal",)) -> Path:
+def write_cycle_page(results: Path, out: Path | None = None, methods: tuple[str, ...] = (Method.OPTIMAL,)) -> Path:
     """cycle.html (default: in the results directory) for the methods given (the first one moves)."""
-    target = Path(out) if out is not None else Path(results) / "cycle.html"
+    target = Path(out) if out is not None else ResultsLayout(results).cycle_page
     write_atomic(target, cycle_page(load_scene(results, methods)))
     return target

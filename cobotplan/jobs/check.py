@@ -2,6 +2,7 @@
 import numpy as np
 
 from cobotplan.model.cell import Cell
+from cobotplan.output.summary import CellCheck, CheckedMove
 
 SAMPLES_PER_M = 20_000  # 0.05 mm between samples: finer than any clearance margin
 
@@ -19,24 +20,23 @@ def _blocking(move, points: np.ndarray) -> list[str]:
     return [s.name for s, di in zip(move.keepouts.shapes, d) if di < s.margin - 1e-12]
 
 
-def check_cell(cell: Cell) -> dict:
-    from cobotplan.arm.checks import start_pose
-    from cobotplan.planning.stages import start_pose_blocked
+def check_cell(cell: Cell) -> CellCheck:
+    from cobotplan.arm.poses import start_pose
+    from cobotplan.planning.arm.motion import start_pose_blocked
 
     moves = []
     for m in cell.moves:
         straight = np.vstack([m.start, m.end])
         route = m.route
-        moves.append({
-            "move": m.name, "sequence": m.sequence, "safety_area": m.safety_area,
-            "straight_length_m": float(np.linalg.norm(m.end - m.start)),
-            "straight_blocked_by": _blocking(m, _polyline(straight)),
-            "waypoints": int(m.waypoints.shape[0]),
-            "manual_length_m": float(np.linalg.norm(np.diff(route, axis=0), axis=1).sum()),
-            "manual_blocked_by": _blocking(m, _polyline(route)),
-        })
-        if m.arm is not None:
-            # the first move of a sequence always starts in its start point's pose (arm.checks.start_pose)
-            moves[-1]["arm_start_pose_blocked"] = start_pose_blocked(m)
-            moves[-1]["arm_start_pose_from_home"] = start_pose(m.arm, m.start, m.keepouts.shapes).from_home
-    return {"cell": cell.name, "cell_hash": cell.fingerprint(), "moves": moves}
+        # the first move of a sequence always starts in its start point's pose (arm.poses.start_pose)
+        arm = {} if m.arm is None else {
+            "arm_start_pose_blocked": start_pose_blocked(m),
+            "arm_start_pose_from_home": start_pose(m.arm, m.start, m.keepouts.shapes).from_home}
+        moves.append(CheckedMove(
+            move=m.name, sequence=m.sequence, safety_area=m.safety_area,
+            straight_length_m=float(np.linalg.norm(m.end - m.start)),
+            straight_blocked_by=_blocking(m, _polyline(straight)),
+            waypoints=int(m.waypoints.shape[0]),
+            manual_length_m=float(np.linalg.norm(np.diff(route, axis=0), axis=1).sum()),
+            manual_blocked_by=_blocking(m, _polyline(route)), **arm))
+    return CellCheck(cell=cell.name, cell_hash=cell.fingerprint(), moves=moves)

@@ -2,7 +2,7 @@
 
 Every method gets the same limits, profiler, collision model and margins, and
 every trajectory goes through the same setpoint verifier. With an arm, every baseline's routes are
-followed, slowed and chained in joint space as the optimum's are (planning.chain.follow_routes), so
+followed, slowed and chained in joint space as the optimum's are (planning.arm.chain.follow_routes), so
 each method's cycle is one the arm could run. The optimised moves
 come from the results cache when their cell and settings match; otherwise
 they are optimised first.
@@ -13,7 +13,8 @@ from pathlib import Path
 import numpy as np
 
 from cobotplan.baselines.fit import BaselineRun, baseline_run
-from cobotplan.baselines.rrt import RRTQuery, RRTSettings, plan_all
+from cobotplan.baselines.rrt import RRTQuery, RRTSettings, plan as plan_rrt
+from cobotplan.batch.runners import fresh_process_map
 from cobotplan.errors import InputError
 from cobotplan.jobs.animate import write_cycle_page
 from cobotplan.jobs.optimize import BatchOptions, optimise_cells
@@ -22,7 +23,8 @@ from cobotplan.model.cell import Cell
 from cobotplan.output import paper
 from cobotplan.output.compare_report import write_compare_figures, write_compare_reports
 from cobotplan.output.files import table_csv, write_atomic
-from cobotplan.output.results_dir import COMPARE_DIR, results_lock, results_session, trajectory_file
+from cobotplan.output.layout import METHODS, RRT_METHODS, Method, ResultsLayout
+from cobotplan.output.results_dir import results_lock, results_session
 from cobotplan.output.quality import path_length, smoothness_deg
 from cobotplan.output.report import (
     manual_outcome,
@@ -33,21 +35,18 @@ from cobotplan.output.report import (
     with_arm,
     with_bend_cost,
     with_bounds,
-    write_joints,
+    write_joints_table,
 )
-from cobotplan.planning.chain import follow_routes
-from cobotplan.planning.plan import MovePlan, slowed_text
-from cobotplan.planning.stages import Candidate, Outcome, Verified
+from cobotplan.planning.arm.chain import follow_routes
+from cobotplan.planning.results import Candidate, MovePlan, Outcome, Verified, slowed_text
 from cobotplan.output.summary import CompareSummary, ReportRow
 from cobotplan.profile.setpoints import COLUMNS
 from cobotplan.profile.shapes import ProfileShape, motion_indicators, shaped_trajectory
 
-METHODS = ("optimal", "manual", "rrtstar", "rrtstar+shortcut")
-RRT_METHODS = METHODS[2:]
 # how retime re-times each baseline's route when the arm needs it slowed: the manual route stops at every
 # waypoint, an RRT* route is a polyline timed through its interpolating cubic like a known route
-BASELINE_OUTCOMES = {"manual": Outcome.FALLBACK_MANUAL, "rrtstar": Outcome.FALLBACK_KNOWN,
-                     "rrtstar+shortcut": Outcome.FALLBACK_KNOWN}
+BASELINE_OUTCOMES = {Method.MANUAL: Outcome.FALLBACK_MANUAL, Method.RRTSTAR: Outcome.FALLBACK_KNOWN,
+                     Method.RRTSTAR_SHORTCUT: Outcome.FALLBACK_KNOWN}
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -116,45 +115,47 @@ def _compare(cell: Cell, out: Path, runner, options: CompareOptions, view) -> Co
         arm = arms.get(b.method, {}).get(b.move)
         traj, verification, outcome = b.trajectory, b.verification, b.outcome
         if arm is not None and arm.feasible:
-            traj, verification = arm.trajectory, arm.verification
+            traj, verification = arm.best.trajectory, arm.best.report
             outcome += _arm_notes(cell, arm, jumps[b.method].get(b.move))
         rows.append(with_bounds(_row(b.move, b.method, traj, verification, evaluations=b.planner_iterations,
                                      wall_s=wall(b.wall_s), feasible=b.feasible, outcome=outcome,
                                      waypoints=waypoints), plans[b.move]))
         trajectories[(b.method, b.move)] = traj
-        if arm is None and b.method == "manual" and plans[b.move].manual_joints is not None:
-            arm = replace(plans[b.move], joints=plans[b.move].manual_joints,   # the tool cannot take it: as it is
-                          arm_report=plans[b.move].manual_arm_report)
+        manual = plans[b.move].manual
+        if arm is None and b.method == Method.MANUAL and manual is not None and manual.arm is not None:
+            arm = replace(plans[b.move], arm=manual.arm)   # the tool cannot take it: the arm along it as it is
         if arm is not None:
-            joints[(b.method, b.move)] = arm.joints
-            with_arm(rows[-1], arm.arm_report)
+            joints[(b.method, b.move)] = arm.arm.joints
+            with_arm(rows[-1], arm.arm.report)
             _arm_verdict(rows[-1], arm)
 
     for p in run.plans:
-        rows.append(with_arm(with_bend_cost(with_bounds(_row(p.move, "optimal", p.trajectory, p.verification,
-                                                             evaluations=p.evaluations, wall_s=wall(p.wall_s),
-                                                             feasible=p.feasible, outcome=p.outcome_text), p), p),
-                             p.arm_report))
-        rows[-1].control_points = p.n_control_points
-        trajectories[("optimal", p.move)] = p.trajectory
-        add_baseline(baselines["manual"][p.move], waypoints=moves[p.move].route)
+        rows.append(with_arm(with_bend_cost(with_bounds(_row(p.move, Method.OPTIMAL, p.trajectory,
+                                                             p.best.report if p.best else None,
+                                                             evaluations=p.search.evaluations,
+                                                             wall_s=wall(p.search.wall_s), feasible=p.feasible,
+                                                             outcome=p.outcome_text), p), p),
+                             p.arm.report if p.arm else None))
+        rows[-1].control_points = p.search.level
+        trajectories[(Method.OPTIMAL, p.move)] = p.trajectory
+        add_baseline(baselines[Method.MANUAL][p.move], waypoints=moves[p.move].route)
     for m in cell.moves:
         for method in RRT_METHODS:
             if m.name in baselines.get(method, {}):
                 add_baseline(baselines[method][m.name])
-    cdir = out / COMPARE_DIR
-    with results_session(cdir) as session:
-        summary = _report(cell, out, cdir, run, rows, trajectories, joints, options)
+    with results_session(ResultsLayout(out).compare) as session:
+        summary = _report(cell, out, run, rows, trajectories, joints, options)
     return CompareRun(summary, rows, tuple(session.removed))
 
 
 def _baselines(cell: Cell, plans, rrt_runs: dict) -> dict[str, dict[str, BaselineRun]]:
     """Per baseline method and move: its route as the tool takes it, verified (manual from the plans)."""
-    out, routes = {"manual": {}}, {m.name: m.route for m in cell.moves}
+    out, routes = {Method.MANUAL: {}}, {m.name: m.route for m in cell.moves}
     for p in plans:
-        ok = bool(p.manual_verification and p.manual_verification.ok)
-        out["manual"][p.move] = BaselineRun("manual", p.move, ok, "verified" if ok else manual_outcome(p), p.manual,
-                                            p.manual_verification, routes[p.move])
+        ok = bool(p.manual and p.manual.verification.ok)
+        out[Method.MANUAL][p.move] = BaselineRun(Method.MANUAL, p.move, ok, "verified" if ok else manual_outcome(p),
+                                            p.manual.trajectory if p.manual else None,
+                                            p.manual.verification if p.manual else None, routes[p.move])
     for m in cell.moves:
         r = rrt_runs.get(m.name)
         for method, waypoints in (() if r is None else zip(RRT_METHODS, (r.waypoints, r.shortcut))):
@@ -165,7 +166,7 @@ def _baselines(cell: Cell, plans, rrt_runs: dict) -> dict[str, dict[str, Baselin
 
 def _arm_notes(cell: Cell, arm, jump) -> str:
     """What the arm adds to a baseline's outcome: the slowing, and a pose change the chain could not avoid."""
-    notes = f", {slowed_text(arm.arm_stretch, arm.arm_capped)}" if arm.arm_stretch > 1.0 else ""
+    notes = f", {slowed_text(arm.stretch, arm.arm.capped)}" if arm.stretch > 1.0 else ""
     if jump is not None and jump.rad > cell.arm.max_joint_step_rad:
         notes += f"; the arm reconfigures {jump.joint} by {jump.rad:.3f} rad at rest before it"
     return notes
@@ -174,19 +175,19 @@ def _arm_notes(cell: Cell, arm, jump) -> str:
 def _arm_verdict(row: ReportRow, arm: MovePlan) -> None:
     """A baseline the tool can take but the arm cannot follow is a failed baseline, its reason in the row
     (what slowing and other start poses met too, where they were tried)."""
-    if row.feasible and not arm.arm_report.ok:
-        row.feasible, row.outcome = False, f"arm-infeasible: {arm.failure or arm.arm_report.first_failure}"
+    if row.feasible and not arm.arm.report.ok:
+        row.feasible, row.outcome = False, f"arm-infeasible: {arm.failure or arm.arm.report.first_failure}"
 
 
-def _report(cell: Cell, out: Path, cdir: Path, run, rows, trajectories, joints, options: CompareOptions) \
-        -> CompareSummary:
-    written = _write_trajectories(out, trajectories, joints, cell.arm.joint_names if cell.arm else ())
-    optimal_files = [trajectory_file(out, p.move) for p in run.plans if p.trajectory is not None]
+def _report(cell: Cell, out: Path, run, rows, trajectories, joints, options: CompareOptions) -> CompareSummary:
+    layout = ResultsLayout(out)
+    written = _write_trajectories(layout, trajectories, joints, cell.arm.joint_names if cell.arm else ())
+    optimal_files = [layout.trajectory(p.move) for p in run.plans if p.trajectory is not None]
     verification = verify_files(optimal_files + written, cell)
     # a manual route that collides, or a baseline the arm cannot follow, is reported and counted as a failed
     # baseline, never as a pass
-    failed_baselines = {(r.method, r.move) for r in rows if r.method != "optimal" and not r.feasible
-                        and (r.method == "manual" or r.outcome.startswith("arm-infeasible"))}
+    failed_baselines = {(r.method, r.move) for r in rows if r.method != Method.OPTIMAL and not r.feasible
+                        and (r.method == Method.MANUAL or r.outcome.startswith(Outcome.ARM_INFEASIBLE.value))}
 
     def expected(checked: VerifiedFile) -> bool:
         return (checked.method, checked.move) in failed_baselines
@@ -197,7 +198,7 @@ def _report(cell: Cell, out: Path, cdir: Path, run, rows, trajectories, joints, 
     summary = CompareSummary(
         cell=cell.name, cell_file=str(cell.file) if cell.file else None, cell_hash=cell.fingerprint(), optimal_reused_from_cache=list(run.cached),
         methods=methods, sequences=totals, cycle_time_s=cycle,
-        reduction_pct={m: 100.0 * (1.0 - cycle["optimal"] / cycle[m]) for m in methods if m != "optimal"},
+        reduction_pct={m: 100.0 * (1.0 - cycle[Method.OPTIMAL] / cycle[m]) for m in methods if m != Method.OPTIMAL},
         paper={"cycle_time_s": paper.CYCLE_S, "reduction_pct": paper.REDUCTION_PCT}
         if paper.reproduces(m.name for m in cell.moves) else None,
         all_feasible={m: all(r.feasible for r in rows if r.method == m) for m in methods},
@@ -205,10 +206,10 @@ def _report(cell: Cell, out: Path, cdir: Path, run, rows, trajectories, joints, 
         rrt=cell.config.rrt.model_dump() if options.rrt else None,
         table3=_table3(cell, run, options.shape_move),
         trajectories=[str(f.relative_to(out)) for f in written])
-    write_compare_reports(cdir, cell, rows, summary, options.figures)
+    write_compare_reports(layout, cell, rows, summary, options.figures)
     if options.figures:
-        write_compare_figures(cell, cdir / "figures", trajectories)
-        write_cycle_page(out, cdir / "cycle.html", METHODS)
+        write_compare_figures(cell, layout.compare_figures, trajectories)
+        write_cycle_page(out, layout.compare_cycle_page, METHODS)
     return summary
 
 
@@ -220,19 +221,21 @@ def _rrt(cell: Cell, options: CompareOptions) -> dict:
     root = cell.config.optimizer.seed if rrt_cfg.seed is None else rrt_cfg.seed
     queries = [RRTQuery(m.name, m.start, m.end, cell.bounds, m.keepouts.kinds, m.keepouts.params,
                         m.keepouts.margins, settings, rrt_seed(root, k)) for k, m in enumerate(cell.moves)]
-    return {r.move: r for r in plan_all(queries, options.jobs)}
+    # each query in a fresh process: OMPL seeds its generator once per process
+    return {r.move: r for r in fresh_process_map(plan_rrt, queries, options.jobs)}
 
 
-def _write_trajectories(out: Path, trajectories: dict, joints: dict, joint_names: tuple[str, ...]) -> list[Path]:
+def _write_trajectories(layout: ResultsLayout, trajectories: dict, joints: dict,
+                        joint_names: tuple[str, ...]) -> list[Path]:
     """compare/trajectories/<method>/<move>.csv for every baseline with a trajectory, and with an arm
     compare/joints/<method>/<move>.csv (the results session removes what an earlier run wrote for the others)."""
     written = []
     for (method, move), traj in sorted(trajectories.items()):
-        if traj is not None and method != "optimal":
-            f = trajectory_file(out, move, method)
+        if traj is not None and method != Method.OPTIMAL:
+            f = layout.trajectory(move, method)
             write_atomic(f, table_csv(COLUMNS, traj.table()))
             if (method, move) in joints:
-                write_joints(f, traj.t, joints[(method, move)], joint_names)
+                write_joints_table(layout.joints(move, method), traj.t, joints[(method, move)], joint_names)
             written.append(f)
     return written
 
@@ -243,14 +246,15 @@ def _table3(cell: Cell, run, shape_move: str | None) -> dict:
         curved = [m.name for m in cell.moves if m.waypoints.size]
         shape_move = curved[0] if curved else run.plans[0].move
     plan = next((p for p in run.plans if p.move == shape_move), None)
-    if plan is None or plan.control_points is None:
+    if plan is None or plan.best is None:
         return {}
     from cobotplan.path.bspline import BSpline
 
     move = next(m for m in cell.moves if m.name == plan.move)
     order = cell.config.spline.order
-    path = BSpline(plan.control_points, order, plan.knots) if plan.knots is not None \
-        else BSpline.through(plan.control_points)
+    best = plan.best
+    path = BSpline(best.control_points, order, best.knots) if best.knots is not None \
+        else BSpline.through(best.control_points)
     shapes = {}
     for shape in ProfileShape:
         traj = shaped_trajectory(path, move.limits, shape)

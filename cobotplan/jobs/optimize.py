@@ -15,15 +15,16 @@ from cobotplan.batch.tasks import Task, tasks_for
 from cobotplan.config.loading import cell_files
 from cobotplan.errors import InputError
 from cobotplan.model.cell import Cell, load_cell
-from cobotplan.output.results_dir import COMPARE_DIR, results_lock, results_session
-from cobotplan.planning.chain import chain_sequences
-from cobotplan.planning.plan import MovePlan, failed_plan
+from cobotplan.output.layout import Method, ResultsLayout
+from cobotplan.output.results_dir import results_lock, results_session
+from cobotplan.planning.arm.chain import chain_sequences
+from cobotplan.planning.plan import failed_plan
+from cobotplan.planning.results import MovePlan
 from cobotplan.output.report import write_move_files, write_reports
 from cobotplan.output.summary import CellSummary, RunSettings
 from cobotplan.jobs.animate import write_cycle_page
 from cobotplan.jobs.verify import verify_files
 
-CACHE_DIR = ".cache"
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -100,7 +101,7 @@ def _optimise(cells, runner, options: BatchOptions, view) -> list[CellRun]:
         seed = cell.config.optimizer.seed if options.seed is None else options.seed
         per_cell[cell.name] = (cell, Path(out), seed, tasks_for(cell, seed, options.iterations, options.moves,
                                                                     options.known_routes))
-        caches[cell.name] = MoveCache(Path(out) / CACHE_DIR)
+        caches[cell.name] = MoveCache(ResultsLayout(out).cache)
     tasks = [t for _, _, _, ts in per_cell.values() for t in ts]
     todo, hits = [], set()
     for t in tasks:
@@ -129,13 +130,13 @@ def _optimise(cells, runner, options: BatchOptions, view) -> list[CellRun]:
         if not cell_tasks:  # --moves selected none of this cell's moves
             continue
         cell_plans = chain_sequences(cell.moves, [plans[t.key] for t in cell_tasks], cell.bounds)
-        with results_session(out, exclude=(COMPARE_DIR, CACHE_DIR)) as session:
+        with results_session(out, exclude=(ResultsLayout.COMPARE, ResultsLayout.CACHE)) as session:
             joint_names = cell.arm.joint_names if cell.arm is not None else ()
             verification = verify_files(write_move_files(out, cell_plans, joint_names), cell)
             summary = write_reports(out, cell, cell_plans, _settings(cell, cell_tasks[0], seed), verification,
                                     figures=options.figures, timing=options.timing)
             if options.figures and any(p.trajectory is not None for p in cell_plans):
-                write_cycle_page(out, out / "cycle.html", ("optimal",))
+                write_cycle_page(out, ResultsLayout(out).cycle_page, (Method.OPTIMAL,))
         runs.append(CellRun(cell, out, cell_plans, summary, tuple(t.move.name for t in cell_tasks if t.key in hits),
                             tuple(session.removed)))
     return runs

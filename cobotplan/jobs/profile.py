@@ -1,13 +1,15 @@
 """`cobotplan profile`: one path, profiled, interpolated and checked."""
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from cobotplan.config.types import MAX_COORDINATE_M
 from cobotplan.errors import InputError
 from cobotplan.output.files import read_points
-from cobotplan.profile.limits import Limits
+from cobotplan.output.summary import CriticalPointSummary, ProfileSummary, SegmentSummary
+from cobotplan.profile.limits import Limits, unbounded
 from cobotplan.path.bspline import BSpline
 from cobotplan.profile.profiler import Profile, profile_any_path
 from cobotplan.profile.setpoints import TooManySetpoints, Trajectory, interpolate
@@ -15,7 +17,8 @@ from cobotplan.profile.stops import timed_with_stops
 from cobotplan.profile.shapes import ProfileShape, honoured_limits, shaped_trajectory
 from cobotplan.verification.checks import VerifyReport, verify_trajectory
 
-
+if TYPE_CHECKING:
+    from cobotplan.arm.follow import JointMotion
 
 
 @dataclass(frozen=True)
@@ -85,71 +88,118 @@ def arm_for(cell_yaml: Path):
     return cell
 
 
-def follow_arm(cell, traj: Trajectory, pace_m_s: float):
+def follow_arm(cell, traj: Trajectory, limits: Limits):
     """IK and every joint-space check at every setpoint (links against every obstacle and safety area),
-    from the start point's pose, else from the first of the other start poses the arm follows it from,
-    else through the first pose along the path it follows it through (planning.start_poses: the elbow
-    may pass the other side of a shape; a profile is never slowed); failing, the first motion. pace_m_s:
-    the speed limit the profile kept (Arm.track)."""
-    from cobotplan.arm.checks import follow, other_start_poses
-    from cobotplan.arm.via import via_poses
-    from cobotplan.planning.start_poses import OTHER_START_POSES, VIA_FOLLOWED
+    through planning.arm.follow_route as the optimiser's routes are: from the start point's pose, else
+    from the first other start pose, or pose along the path, the arm follows it from (the elbow may pass
+    the other side of a shape). A profile is never slowed. Failing, the motion from the start pose."""
+    from cobotplan.geometry.shapes import KeepOuts
+    from cobotplan.model.cell import Move
+    from cobotplan.planning.arm.follow import follow_route
+    from cobotplan.planning.arm.start_poses import OTHER_START_POSES
+    from cobotplan.planning.results import Outcome, Verified
 
-    shapes = cell.obstacles + cell.safety_areas
-
-    def poses():   # (start pose, pose the IK pulls toward); lazy: the poses along are screened only if needed
-        for pose in other_start_poses(cell.arm, traj.xyz[0], shapes)[:OTHER_START_POSES]:
-            yield pose.joints, pose.joints
-        for via in via_poses(cell.arm, traj.xyz, traj.s, shapes, pace_m_s)[:VIA_FOLLOWED]:
-            yield via.start, via.via
-
-    motion = follow(cell.arm, traj.t, traj.xyz, shapes, pace_m_s)
-    if not motion.report.ok:
-        for start, rest in poses():
-            other = follow(cell.arm, traj.t, traj.xyz, shapes, pace_m_s, q_start=start, rest=rest)
-            if other.report.ok:
-                return other
-    return motion
+    move = Move(name="path", sequence="path", start=traj.xyz[0], end=traj.xyz[-1], waypoints=np.zeros((0, 3)),
+                limits=limits, keepouts=KeepOuts(cell.obstacles + cell.safety_areas), safety_area=None, arm=cell.arm)
+    route = Verified(traj, np.vstack([move.start, move.end]), None)
+    return follow_route(move, route, Outcome.VERIFIED, cell.bounds, other_poses=OTHER_START_POSES, slow=False).motion
 
 
-def summary(run: ProfileRun) -> dict:
+def summary(run: ProfileRun) -> ProfileSummary:
     traj = run.trajectory
+    peaks = {"peak_v_m_s": float(np.max(np.abs(traj.v))), "peak_a_m_s2": float(np.max(np.abs(traj.a))),
+             "peak_j_m_s3": float(np.max(np.abs(traj.j)))}
+    verdict = {"verified": run.verification.ok, "verification_failures": run.verification.failures()}
     if not run.profiles:
-        return {
-            "shape": run.shape.value, "duration_s": traj.duration, "length_m": run.path.length,
-            "peak_v_m_s": float(np.max(np.abs(traj.v))), "peak_a_m_s2": float(np.max(np.abs(traj.a))),
-            "peak_j_m_s3": float(np.max(np.abs(traj.j))), "status": "-", "segmentation": "-", "feedrate_error": 0.0,
-            "critical_points": [], "segments": [], "stops_s_m": list(run.stops_s), "verified": run.verification.ok,
-            "verification_failures": run.verification.failures(),
-            "limits_honoured": [c.name for c in run.verification.checks if c.limit < 1e200],
-        }
+        return ProfileSummary(shape=run.shape.value, duration_s=traj.duration, length_m=run.path.length, **peaks,
+                              status="-", segmentation="-", feedrate_error=0.0, critical_points=[], segments=[],
+                              stops_s_m=list(run.stops_s), **verdict,
+                              limits_honoured=[c.name for c in run.verification.checks if not unbounded(c.limit)])
     offsets = np.concatenate([[0.0], np.cumsum([p.length for p in run.profiles])])
     prof = run.profiles[0]
-    return {
-        "shape": run.shape.value,
-        "duration_s": traj.duration,
-        "profile_duration_s": float(sum(p.duration for p in run.profiles)),
-        "length_m": float(offsets[-1]),
-        "peak_v_m_s": float(np.max(np.abs(traj.v))),
-        "peak_a_m_s2": float(np.max(np.abs(traj.a))),
-        "peak_j_m_s3": float(np.max(np.abs(traj.j))),
-        "status": max((p.status for p in run.profiles), key=lambda st: st.value).name,
-        "segmentation": prof.segmentation.name.lower(),
-        "correction_rounds": max(p.rounds for p in run.profiles),
-        "feedrate_error": traj.feedrate_error,
-        "stops_s_m": list(run.stops_s),
-        "critical_points": [
-            {"s_m": float(s + off), "v_lim_m_s": float(v), "binding": b.name.lower()}
-            for p, off in zip(run.profiles, offsets)
-            for s, v, b in zip(p.samples.crit_s, p.samples.crit_v, p.critical_bindings())
-        ],
-        "segments": [
-            {"s_start_m": g.s_start + off, "s_end_m": g.s_end + off, "v_start_m_s": g.v_start,
-             "v_peak_m_s": g.v_peak, "v_end_m_s": g.v_end, "duration_s": g.duration, "binding": g.binding}
-            for p, off in zip(run.profiles, offsets) for g in p.segments
-        ],
-        "verified": run.verification.ok,
-        "verification_failures": run.verification.failures(),
-        "limits": {"v_max": prof.limits.v_max, "a_max": prof.limits.a_max, "j_max": prof.limits.j_max,
-                   "chord_error": prof.limits.chord_error, "dt": prof.limits.dt},
-    }
+    return ProfileSummary(
+        shape=run.shape.value, duration_s=traj.duration,
+        profile_duration_s=float(sum(p.duration for p in run.profiles)), length_m=float(offsets[-1]), **peaks,
+        status=max((p.status for p in run.profiles), key=lambda st: st.value).name,
+        segmentation=prof.segmentation.name.lower(),
+        correction_rounds=max(p.rounds for p in run.profiles),
+        feedrate_error=traj.feedrate_error,
+        stops_s_m=list(run.stops_s),
+        critical_points=[CriticalPointSummary(s_m=float(s + off), v_lim_m_s=float(v), binding=b.name.lower())
+                         for p, off in zip(run.profiles, offsets)
+                         for s, v, b in zip(p.samples.crit_s, p.samples.crit_v, p.critical_bindings())],
+        segments=[SegmentSummary(s_start_m=g.s_start + off, s_end_m=g.s_end + off, v_start_m_s=g.v_start,
+                                 v_peak_m_s=g.v_peak, v_end_m_s=g.v_end, duration_s=g.duration,
+                                 binding=g.binding.label)
+                  for p, off in zip(run.profiles, offsets) for g in p.segments],
+        **verdict,
+        limits={"v_max": prof.limits.v_max, "a_max": prof.limits.a_max, "j_max": prof.limits.j_max,
+                "chord_error": prof.limits.chord_error, "dt": prof.limits.dt})
+
+
+@dataclass(frozen=True, kw_only=True)
+class ProfileRequest:
+    """`cobotplan profile`, as parsed: plain checked data."""
+
+    path_csv: Path
+    through: bool
+    limits: Limits
+    shape: ProfileShape
+    output: Path | None = None       # setpoints t,x,y,z,s,v,a,j
+    plot: Path | None = None         # PNG of the kinematics
+    arm_cell: Path | None = None     # a cell whose robot.arm must follow the trajectory
+    limits_file: Path | None = None  # an input of the run: never overwritten
+
+    @property
+    def inputs(self) -> tuple[Path, ...]:
+        return tuple(p for p in (self.path_csv, self.limits_file, self.arm_cell) if p is not None)
+
+    @property
+    def joints_output(self) -> Path | None:
+        """<output>.joints.csv beside the setpoints, with an arm."""
+        return self.output.with_name(self.output.stem + ".joints.csv") if self.output and self.arm_cell else None
+
+
+@dataclass(frozen=True)
+class ProfileResult:
+    run: ProfileRun
+    summary: ProfileSummary
+    motion: "JointMotion | None"     # the arm along the trajectory (None: no --arm)
+
+    @property
+    def ok(self) -> bool:
+        return self.run.verification.ok and (self.motion is None or self.motion.report.ok)
+
+
+def profile_job(request: ProfileRequest) -> ProfileResult:
+    """The path profiled, checked (with an arm, followed and checked in joint space), then written: a
+    trajectory that fails a check is never written (InputError, exit 2)."""
+    from cobotplan.output.files import check_output, table_csv, write_atomic
+    from cobotplan.output.report import arm_figures, write_joints_table
+    from cobotplan.profile.setpoints import COLUMNS
+
+    for target in (request.output, request.plot, request.joints_output):
+        if target is not None:
+            check_output(target, request.inputs)
+    cell = arm_for(request.arm_cell) if request.arm_cell else None
+    run = run_profile(path_from_csv(request.path_csv, request.through), request.limits, request.shape)
+    if request.output and not run.verification.ok:
+        raise InputError("-o", str(request.output), "the profiler could not make a trajectory that passes the checks "
+                                                    f"({'; '.join(run.verification.failures())}): nothing written")
+    motion = follow_arm(cell, run.trajectory, request.limits) if cell else None
+    if motion is not None and request.output and not motion.report.ok:
+        raise InputError("--arm", str(request.arm_cell), f"the arm cannot follow the trajectory "
+                                                          f"({motion.report.first_failure}): nothing written")
+    if request.output:
+        write_atomic(request.output, table_csv(COLUMNS, run.trajectory.table()), request.inputs)
+        if motion is not None:
+            write_joints_table(request.joints_output, run.trajectory.t, motion.joints, cell.arm.joint_names,
+                               request.inputs)
+    if request.plot:
+        from cobotplan.output.figures import plot_kinematics
+
+        plot_kinematics({request.shape.value: run.trajectory}, request.plot, profile=run.profile)
+    found = summary(run)
+    if motion is not None:
+        found = replace(found, arm=arm_figures(motion.report))
+    return ProfileResult(run, found, motion)

@@ -12,12 +12,10 @@ import numpy as np
 
 from cobotplan.errors import InputError
 from cobotplan.output.files import read_table
+from cobotplan.output.layout import OPTIMAL, ResultsLayout
 from cobotplan.profile.limits import Limits
 from cobotplan.verification.checks import Check, Motion, VerifyReport, verify_setpoints
 
-OPTIMAL = "optimal"
-SUMMARY = "summary.json"
-COMPARE_SUMMARY = Path("compare") / "summary.json"
 CELL_CHECKS = "start and end points, clearance and each move's own limits"
 
 
@@ -53,17 +51,11 @@ class VerifyRun:
 
 
 def trajectory_files(target: Path) -> list[Path]:
-    """A results directory's trajectories (trajectories/*.csv and, after compare, compare/trajectories/*/*.csv)
-    or one CSV."""
+    """A results directory's trajectories (the optimum's and, after compare, the baselines') or one CSV."""
     target = Path(target)
     if target.is_dir():
-        return sorted((target / "trajectories").glob("*.csv")) + \
-            sorted((target / "compare" / "trajectories").glob("*/*.csv"))
+        return ResultsLayout(target).trajectory_files()
     return [target] if target.is_file() else []
-
-
-def _method(f: Path) -> str:
-    return f.parent.name if f.parent.parent.name == "trajectories" else OPTIMAL
 
 
 def verify_files(files: list[Path], cell=None, limits: Limits | None = None) -> list[VerifiedFile]:
@@ -84,7 +76,7 @@ def verify_files(files: list[Path], cell=None, limits: Limits | None = None) -> 
                 report = VerifyReport(report.checks + verify_joints(f, t["t"], xyz, move), report.clearances)
         else:
             report = verify_setpoints(t["t"], xyz, limits or Limits(), motion=motion)
-        out.append(VerifiedFile(f, f.stem, _method(f), report, skipped))
+        out.append(VerifiedFile(f, f.stem, ResultsLayout.method_of(f), report, skipped))
     return out
 
 
@@ -92,9 +84,9 @@ def verify_joints(trajectory: Path, t: np.ndarray, xyz: np.ndarray, move) -> lis
     """joints/<move>.csv beside the trajectory, from its own numbers: the same time grid, forward kinematics
     onto the setpoints, the joint limits and the links' clearance."""
     from cobotplan.arm.checks import check_joints
-    from cobotplan.output.report import joints_file, read_joints
+    from cobotplan.output.report import read_joints
 
-    path = joints_file(trajectory)
+    path = ResultsLayout.joints_beside(trajectory)
     if not path.is_file():
         return [Check(f"joints file {path.parent.name}/{path.name} missing", 1.0, 0.0, False, "")]
     joints_t, joints = read_joints(path, move.arm.joint_names)
@@ -155,10 +147,11 @@ def verify_target(target: Path, cell_yaml: Path | None, limits: Limits | None) -
         cell, source = load_cell(cell_yaml), str(cell_yaml)
     files = trajectory_files(target)
     if target.is_dir():
-        summary = read_summary(target / SUMMARY)
+        layout = ResultsLayout(target)
+        summary = read_summary(layout.summary)
         if summary is None:
             raise InputError(str(target), str(target), "has no summary.json: not a cobotplan results directory")
-        compare = read_summary(target / COMPARE_SUMMARY)
+        compare = read_summary(layout.compare_summary)
         listed, found = _listed(summary, compare), {str(f.relative_to(target)) for f in files}
         problems += [f"{name}: listed in summary.json but missing" for name in sorted(listed - found)]
         problems += [f"{name}: not listed in summary.json" for name in sorted(found - listed)]

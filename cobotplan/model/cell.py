@@ -198,7 +198,7 @@ def build_cell(cfg: CellConfig, source: str = "cell", cell_dir: Path | None = No
 def _record_out_of_reach(arm, move: str, labelled, route: np.ndarray, field: str, out_of_reach: dict) -> None:
     """Record the move's points (each point once over the cell) and its manual route if the arm cannot reach
     them with the tool pointing down, and by how much; the route only when its own points are reachable."""
-    from cobotplan.arm.checks import ik_reach, route_reach
+    from cobotplan.arm.reach import ik_reach, route_reach
 
     names = [label if isinstance(label, str) else f"{move} waypoint {f.rsplit('.', 1)[-1]}" for f, label, _ in labelled]
     for name, (f, _, p) in zip(names, labelled):

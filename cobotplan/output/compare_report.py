@@ -4,6 +4,7 @@ from pathlib import Path
 from cobotplan.model.cell import Cell
 from cobotplan.output import paper
 from cobotplan.output.files import write_atomic, write_json
+from cobotplan.output.layout import ResultsLayout
 from cobotplan.output.report import ARM_COLUMNS, rows_csv, rows_markdown
 from cobotplan.output.summary import CompareSummary, ReportRow
 
@@ -17,12 +18,12 @@ def compare_columns(cell: Cell) -> tuple[str, ...]:
     return COMPARE_COLUMNS[:-1] + (ARM_COLUMNS if cell.arm is not None else ()) + COMPARE_COLUMNS[-1:]
 
 
-def write_compare_reports(cdir: Path, cell: Cell, rows: list[ReportRow], summary: CompareSummary,
+def write_compare_reports(layout: ResultsLayout, cell: Cell, rows: list[ReportRow], summary: CompareSummary,
                           figures: bool = True) -> None:
-    write_atomic(cdir / "report.csv", rows_csv(compare_columns(cell), rows))
-    write_atomic(cdir / "table3.csv", _table3_csv(summary.table3, summary.paper is not None))
-    write_json(cdir / "summary.json", summary.to_json())
-    write_atomic(cdir / "report.md", _markdown(cell, rows, summary, figures))
+    write_atomic(layout.compare_report_csv, rows_csv(compare_columns(cell), rows))
+    write_atomic(layout.table3, _table3_csv(summary.table3, summary.paper is not None))
+    write_json(layout.compare_summary, summary.to_json())
+    write_atomic(layout.compare_report_md, _markdown(cell, rows, summary, figures))
 
 
 def _table3_csv(table3: dict, with_paper: bool) -> str:

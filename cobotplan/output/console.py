@@ -1,4 +1,6 @@
 """Rich console output (tables and summaries); no computation here."""
+from dataclasses import replace
+
 from rich.console import Console
 from rich.markup import escape
 from rich.table import Table
@@ -9,54 +11,55 @@ console = Console(stderr=False)
 err_console = Console(stderr=True)
 
 
-def profile_summary(s: dict) -> None:
+def profile_summary(s) -> None:
+    """A ProfileSummary."""
     t = Table(title="profile", show_header=False)
-    for key, label, fmt in (("duration_s", "duration [s]", "{:.3f}"), ("length_m", "length [m]", "{:.6f}"),
-                            ("peak_v_m_s", "peak v [m/s]", "{:.6f}"), ("peak_a_m_s2", "peak a [m/s^2]", "{:.6f}"),
-                            ("peak_j_m_s3", "peak j [m/s^3]", "{:.6f}"), ("feedrate_error", "feedrate error", "{:.2e}"),
-                            ("status", "planner status", "{}"), ("segmentation", "segmentation", "{}"),
-                            ("verified", "setpoints verified", "{}")):
-        t.add_row(label, fmt.format(s[key]))
+    for label, value in (("duration [s]", f"{s.duration_s:.3f}"), ("length [m]", f"{s.length_m:.6f}"),
+                         ("peak v [m/s]", f"{s.peak_v_m_s:.6f}"), ("peak a [m/s^2]", f"{s.peak_a_m_s2:.6f}"),
+                         ("peak j [m/s^3]", f"{s.peak_j_m_s3:.6f}"), ("feedrate error", f"{s.feedrate_error:.2e}"),
+                         ("planner status", s.status), ("segmentation", s.segmentation),
+                         ("setpoints verified", str(s.verified))):
+        t.add_row(label, value)
     console.print(t)
-    if s["critical_points"]:
+    if s.critical_points:
         c = Table(title="critical points")
         for col in ("s [m]", "V_lim [m/s]", "binding"):
             c.add_column(col)
-        for p in s["critical_points"]:
-            c.add_row(f"{p['s_m']:.6f}", f"{p['v_lim_m_s']:.6f}", p["binding"])
+        for p in s.critical_points:
+            c.add_row(f"{p.s_m:.6f}", f"{p.v_lim_m_s:.6f}", p.binding)
         console.print(c)
-    if s["stops_s_m"]:
-        console.print("stops at the cusps at s = " + ", ".join(f"{x:.6f}" for x in s["stops_s_m"]) + " m")
-    runs = _segment_runs(s["segments"])
-    title = "segments" if len(runs) == len(s["segments"]) else "segments (consecutive ones that bind alike merged)"
+    if s.stops_s_m:
+        console.print("stops at the cusps at s = " + ", ".join(f"{x:.6f}" for x in s.stops_s_m) + " m")
+    runs = _segment_runs(s.segments)
+    title = "segments" if len(runs) == len(s.segments) else "segments (consecutive ones that bind alike merged)"
     g = Table(title=title)
     for col in ("s start [m]", "s end [m]", "v start", "v peak", "v end [m/s]", "time [s]", "binds", "count"):
         g.add_column(col)
     for seg, count in runs:
-        g.add_row(*(f"{seg[k]:.4f}" for k in ("s_start_m", "s_end_m", "v_start_m_s", "v_peak_m_s", "v_end_m_s",
-                                                "duration_s")), seg["binding"], str(count))
+        g.add_row(*(f"{v:.4f}" for v in (seg.s_start_m, seg.s_end_m, seg.v_start_m_s, seg.v_peak_m_s, seg.v_end_m_s,
+                                          seg.duration_s)), seg.binding, str(count))
     console.print(g)
-    for failure in s["verification_failures"]:
+    for failure in s.verification_failures:
         err_console.print(f"[red]verification failed:[/red] {failure}")
 
 
 MAX_SEGMENT_ROWS = 24
 
 
-def _segment_runs(segments: list[dict]) -> list[tuple[dict, int]]:
-    """The segments, or, when there are too many to read (a grid plan has one per cell), runs of
-    consecutive segments with the same binding limit merged into one row."""
+def _segment_runs(segments: list) -> list[tuple]:
+    """The segments (SegmentSummary), or, when there are too many to read (a grid plan has one per cell),
+    runs of consecutive segments with the same binding limit merged into one row."""
     if len(segments) <= MAX_SEGMENT_ROWS:
         return [(seg, 1) for seg in segments]
-    runs: list[tuple[dict, int]] = []
+    runs: list[tuple] = []
     for seg in segments:
-        if runs and runs[-1][0]["binding"] == seg["binding"]:
+        if runs and runs[-1][0].binding == seg.binding:
             last, count = runs[-1]
-            runs[-1] = ({**last, "s_end_m": seg["s_end_m"], "v_end_m_s": seg["v_end_m_s"],
-                         "v_peak_m_s": max(last["v_peak_m_s"], seg["v_peak_m_s"]),
-                         "duration_s": last["duration_s"] + seg["duration_s"]}, count + 1)
+            runs[-1] = (replace(last, s_end_m=seg.s_end_m, v_end_m_s=seg.v_end_m_s,
+                                v_peak_m_s=max(last.v_peak_m_s, seg.v_peak_m_s),
+                                duration_s=last.duration_s + seg.duration_s), count + 1)
         else:
-            runs.append((dict(seg), 1))
+            runs.append((seg, 1))
     return runs
 
 
@@ -101,8 +104,8 @@ class BatchProgress:
         colour = "green" if plan.feasible else "red"
         text = f"{plan.time_s:.3f} s" if plan.feasible else "no path"
         self.live.update(row, completed=task.settings.iterations, total=task.settings.iterations,
-                             state=f"[{colour}]{text} ({escape(plan.outcome_text)})[/{colour}], {plan.iterations} cycles, "
-                                   f"{plan.evaluations} evaluations")
+                             state=f"[{colour}]{text} ({escape(plan.outcome_text)})[/{colour}], {plan.search.iterations} cycles, "
+                                   f"{plan.search.evaluations} evaluations")
 
 
 def removed_note(directory, removed) -> None:
@@ -157,19 +160,20 @@ def verify_table(run) -> None:
     console.print(f"{len(run.files)} trajectories: {verdict}", highlight=False, soft_wrap=True)
 
 
-def check_table(found: dict) -> None:
-    t = Table(title=f"{found['cell']}: moves")
-    arm = any("arm_start_pose_blocked" in m for m in found["moves"])
+def check_table(found) -> None:
+    """A CellCheck."""
+    t = Table(title=f"{found.cell}: moves")
+    arm = found.has_arm
     for col in ("move", "straight [m]", "straight line", "manual [m]", "manual route") + (("arm's start pose",) if arm else ()):
         t.add_column(col)
-    for m in found["moves"]:
-        row = [m["move"], f"{m['straight_length_m']:.4f}",
-               "blocked by " + ", ".join(m["straight_blocked_by"]) if m["straight_blocked_by"] else "free",
-               f"{m['manual_length_m']:.4f}",
-               "[red]blocked by " + ", ".join(m["manual_blocked_by"]) + "[/red]" if m["manual_blocked_by"] else "clear"]
+    for m in found.moves:
+        row = [m.move, f"{m.straight_length_m:.4f}",
+               "blocked by " + ", ".join(m.straight_blocked_by) if m.straight_blocked_by else "free",
+               f"{m.manual_length_m:.4f}",
+               "[red]blocked by " + ", ".join(m.manual_blocked_by) + "[/red]" if m.manual_blocked_by else "clear"]
         if arm:
-            blocked = m.get("arm_start_pose_blocked")
-            row.append(f"[red]{escape(blocked)}[/red]" if blocked else "clear" if m.get("arm_start_pose_from_home", True)
+            blocked = m.arm_start_pose_blocked
+            row.append(f"[red]{escape(blocked)}[/red]" if blocked else "clear" if m.arm_start_pose_from_home is not False
                        else "clear, in another pose than IK from home's (a link of that one is in a margin)")
         t.add_row(*row)
     console.print(t)

@@ -1,10 +1,12 @@
 """The paper's published figures that reports are compared with (../shared/paper/table2.csv, table3.csv)."""
 
+from cobotplan.output.layout import Method
+
 # Table 2's moves: a cell made of exactly these reproduces the paper's cycle, and only then are its figures shown
 TABLE2_MOVES = frozenset([f"A{i}-{i + 1}" for i in range(1, 7)] + [f"B{i}-{i + 1}" for i in range(1, 7)])
 
-CYCLE_S = {"optimal": 117.2, "manual": 132.1, "rrtstar": 276.0}
-REDUCTION_PCT = {"manual": 11.28, "rrtstar": 57.5}  # optimal cycle shorter than ... by
+CYCLE_S = {Method.OPTIMAL: 117.2, Method.MANUAL: 132.1, Method.RRTSTAR: 276.0}
+REDUCTION_PCT = {Method.MANUAL: 11.28, Method.RRTSTAR: 57.5}  # optimal cycle shorter than ... by
 
 
 def reproduces(move_names) -> bool:

@@ -11,9 +11,9 @@ from cobotplan.model.cell import Cell
 from cobotplan.output import paper
 from cobotplan.output.files import read_table, table_csv, write_atomic, write_json
 from cobotplan.output.quality import path_length, smoothness_deg
-from cobotplan.output.results_dir import trajectory_file
-from cobotplan.output.summary import CellSummary, MoveSummary, ReportRow, RunSettings, VerificationSummary
-from cobotplan.planning.plan import MovePlan
+from cobotplan.output.layout import Method, ResultsLayout
+from cobotplan.output.summary import ArmFigures, CellSummary, MoveSummary, ReportRow, RunSettings, VerificationSummary
+from cobotplan.planning.results import MovePlan
 from cobotplan.profile.setpoints import COLUMNS
 
 REPORT_COLUMNS = ("move", "method", "time_s", "length_m", "smoothness_deg", "min_clearance_m", "evaluations", "wall_s",
@@ -49,16 +49,17 @@ def method_row(move: str, method: str, traj, verification, *, evaluations: int, 
 def manual_outcome(plan: MovePlan) -> str:
     if plan.manual_ok:
         return "verified"
-    if plan.manual_verification and plan.manual_verification.ok:
-        return f"arm-infeasible: {plan.manual_arm_report.first_failure}"
+    if plan.manual is not None and plan.manual.verification.ok:
+        return f"arm-infeasible: {plan.manual.arm.report.first_failure}"
     return "collides or breaks a limit"
 
 
 def with_bounds(row: ReportRow, plan: MovePlan) -> ReportRow:
     """The row with the move's lower bound, route estimate and its gaps to them."""
-    row.lower_bound_s, row.route_estimate_s = plan.lower_bound_s, plan.route_estimate_s
-    row.gap_to_bound_pct = gap_pct(row.time_s, plan.lower_bound_s)
-    row.gap_to_estimate_pct = gap_pct(row.time_s, plan.route_estimate_s)
+    bounds = plan.bounds
+    row.lower_bound_s, row.route_estimate_s = bounds.lower_bound_s, bounds.route_estimate_s
+    row.gap_to_bound_pct = gap_pct(row.time_s, bounds.lower_bound_s)
+    row.gap_to_estimate_pct = gap_pct(row.time_s, bounds.route_estimate_s)
     return row
 
 
@@ -78,34 +79,33 @@ def with_arm(row: ReportRow, report) -> ReportRow:
     return row
 
 
-def arm_figures(report, time_stretch: float = 1.0, jump=None, speed_capped: bool = False) -> dict | None:
-    """The arm's figures; time_stretch: how much longer the route takes so that the arm follows it (and
-    speed_capped: slowed only where the joints bind, else all along); jump: the pose change from the
-    previous move's end (arm.checks.PoseJump; None: the first move or no joints)."""
+def arm_figures(report, time_stretch: float = 1.0, jump=None, speed_capped: bool = False) -> ArmFigures | None:
+    """The arm's figures from its report (arm.checks.ArmReport); time_stretch: how much longer the route
+    takes so that the arm follows it (and speed_capped: slowed only where the joints bind, else all along);
+    jump: the pose change from the previous move's end (arm.poses.PoseJump; None: the first move or no joints)."""
     if report is None:
         return None
-    figures = {"peak_joint_speed_pct": report.peak_speed_pct, "peak_joint_acc_pct": report.peak_acceleration_pct,
-               "min_manipulability": report.min_manipulability, "min_link_clearance_m": report.min_link_clearance_m,
-               "ok": report.ok, "failures": report.failures(), "time_stretch": time_stretch,
-               "slowed_where_joints_bind": speed_capped}
-    if jump is not None:
-        figures |= {"pose_jump_from_previous_rad": jump.rad, "pose_jump_joint": jump.joint}
-    return figures
+    return ArmFigures(peak_joint_speed_pct=report.peak_speed_pct, peak_joint_acc_pct=report.peak_acceleration_pct,
+                      min_manipulability=report.min_manipulability, min_link_clearance_m=report.min_link_clearance_m,
+                      ok=report.ok, failures=report.failures(), time_stretch=time_stretch,
+                      slowed_where_joints_bind=speed_capped,
+                      pose_jump_from_previous_rad=jump.rad if jump is not None else None,
+                      pose_jump_joint=jump.joint if jump is not None else None)
 
 
 def pose_jumps(cell: Cell, plans: list[MovePlan]) -> dict:
     """Per move with joints whose sequence's previous move has joints too: the arm's pose change between
-    them, at rest (planning.chain follows a move from the previous move's end, or the moves before it
+    them, at rest (planning.arm.chain follows a move from the previous move's end, or the moves before it
     backward to its own start pose; where the arm can do neither, the move keeps its own pose)."""
-    from cobotplan.arm.checks import pose_jump
-    from cobotplan.planning.chain import continues
+    from cobotplan.arm.poses import pose_jump
+    from cobotplan.planning.arm.chain import continues
 
     by_name = {p.move: p for p in plans}
     jumps, previous = {}, {}
     for m in cell.moves:
         plan, before = by_name.get(m.name), previous.get(m.sequence)
         if plan is not None and continues(before, plan):
-            jumps[m.name] = pose_jump(cell.arm, before.joints[-1], plan.joints[0])
+            jumps[m.name] = pose_jump(cell.arm, before.arm.joints[-1], plan.arm.joints[0])
         previous[m.sequence] = plan
     return jumps
 
@@ -115,14 +115,16 @@ def report_columns(cell: Cell) -> tuple[str, ...]:
 
 
 def rows_for(plan: MovePlan, timing: bool = True) -> list[ReportRow]:
-    optimal = method_row(plan.move, "optimal", plan.trajectory, plan.verification, evaluations=plan.evaluations,
-                         wall_s=plan.wall_s if timing else None, outcome=plan.outcome_text)
-    optimal.control_points = plan.n_control_points
-    rows = [with_arm(with_bend_cost(with_bounds(optimal, plan), plan), plan.arm_report)]
-    if plan.manual is not None:
-        manual = method_row(plan.move, "manual", plan.manual, plan.manual_verification, evaluations=0,
-                            wall_s=0.0 if timing else None, outcome=manual_outcome(plan))
-        rows.append(with_arm(with_bounds(manual, plan), plan.manual_arm_report))
+    best, manual = plan.best, plan.manual
+    optimal = method_row(plan.move, Method.OPTIMAL, plan.trajectory, best.report if best else None,
+                         evaluations=plan.search.evaluations, wall_s=plan.search.wall_s if timing else None,
+                         outcome=plan.outcome_text)
+    optimal.control_points = plan.search.level
+    rows = [with_arm(with_bend_cost(with_bounds(optimal, plan), plan), plan.arm.report if plan.arm else None)]
+    if manual is not None:
+        row = method_row(plan.move, Method.MANUAL, manual.trajectory, manual.verification, evaluations=0,
+                         wall_s=0.0 if timing else None, outcome=manual_outcome(plan))
+        rows.append(with_arm(with_bounds(row, plan), manual.arm.report if manual.arm else None))
     return rows
 
 
@@ -176,24 +178,10 @@ def rows_markdown(columns: tuple[str, ...], rows: list[ReportRow]) -> list[str]:
     return lines
 
 
-def joints_file(trajectory: Path) -> Path:
-    """joints/<move>.csv beside trajectories/<move>.csv (and joints/<method>/<move>.csv beside
-    trajectories/<method>/<move>.csv)."""
-    parts = list(Path(trajectory).parts)
-    at = len(parts) - 1 - parts[::-1].index("trajectories")
-    parts[at] = "joints"
-    return Path(*parts)
-
-
 def write_joints_table(path: Path, t: np.ndarray, joints: np.ndarray, names: tuple[str, ...], inputs=()) -> Path:
     """t and the joint angles [rad] (continuous joints unwrapped) on the trajectory's time grid."""
     write_atomic(path, table_csv(("t",) + tuple(names), np.column_stack([t, joints])), inputs)
     return path
-
-
-def write_joints(trajectory: Path, t: np.ndarray, joints: np.ndarray, names: tuple[str, ...]) -> Path:
-    """joints/<move>.csv beside the trajectory."""
-    return write_joints_table(joints_file(trajectory), t, joints, names)
 
 
 def read_joints(path: Path, names: tuple[str, ...]) -> tuple[np.ndarray, np.ndarray]:
@@ -206,17 +194,17 @@ def write_move_files(out: Path, plans: list[MovePlan], joint_names: tuple[str, .
     """trajectories/<move>.csv, control_points/<move>.csv (and .knots.csv), and with an arm joints/<move>.csv, of
     every move with a result (the results session removes what an earlier run wrote for the others). Returns the
     trajectory files written."""
-    out = Path(out)
+    layout = ResultsLayout(out)
     written = []
     for p in plans:
-        if p.trajectory is not None:
-            traj = trajectory_file(out, p.move)
-            write_atomic(traj, table_csv(COLUMNS, p.trajectory.table()))
-            if p.joints is not None:
-                write_joints(traj, p.trajectory.t, p.joints, joint_names)
-            write_atomic(out / "control_points" / f"{p.move}.csv", table_csv(("x", "y", "z"), p.control_points))
-            if p.knots is not None:  # the B-spline's knot vector (escalated levels are not uniform)
-                write_atomic(out / "control_points" / f"{p.move}.knots.csv", table_csv(("u",), p.knots[:, None]))
+        if p.best is not None:
+            traj = layout.trajectory(p.move)
+            write_atomic(traj, table_csv(COLUMNS, p.best.trajectory.table()))
+            if p.arm is not None:
+                write_joints_table(layout.joints(p.move), p.best.trajectory.t, p.arm.joints, joint_names)
+            write_atomic(layout.control_points(p.move), table_csv(("x", "y", "z"), p.best.control_points))
+            if p.best.knots is not None:  # the B-spline's knot vector (escalated levels are not uniform)
+                write_atomic(layout.knots(p.move), table_csv(("u",), p.best.knots[:, None]))
             written.append(traj)
     return written
 
@@ -226,9 +214,9 @@ def reported_path(out: Path, move: str, order: int):
     knots file: the uniform clamped knots)."""
     from cobotplan.path.bspline import BSpline
 
-    ctrl_file = Path(out) / "control_points" / f"{move}.csv"
-    t = read_table(ctrl_file, ("x", "y", "z"))
-    knots_file = ctrl_file.with_suffix(".knots.csv")
+    layout = ResultsLayout(out)
+    t = read_table(layout.control_points(move), ("x", "y", "z"))
+    knots_file = layout.knots(move)
     knots = read_table(knots_file, ("u",))["u"] if knots_file.exists() else None
     return BSpline(np.column_stack([t["x"], t["y"], t["z"]]), order, knots)
 
@@ -243,48 +231,52 @@ def verification_summary(results: list, expected=lambda checked: False) -> Verif
 def write_reports(out: Path, cell: Cell, plans: list[MovePlan], settings: RunSettings, verification: list,
                   *, figures: bool = True, timing: bool = True) -> CellSummary:
     """report.csv, report.md, summary.json (and figures); `verification` is what `verify` found on disk."""
-    out = Path(out)
+    layout = ResultsLayout(out)
     rows = [r for p in plans for r in rows_for(p, timing)]
-    write_atomic(out / "report.csv", rows_csv(report_columns(cell), rows))
+    write_atomic(layout.report_csv, rows_csv(report_columns(cell), rows))
     totals = sequence_totals(rows, cell)
     cycle = {m: sum(t.values()) for m, t in totals.items()}
     jumps = pose_jumps(cell, plans) if cell.arm is not None else {}
     summary = CellSummary(
         cell=cell.name, cell_file=str(cell.file) if cell.file else None, cell_hash=cell.fingerprint(), settings=settings,
-        moves={p.move: MoveSummary(time_s=p.time_s, feasible=p.feasible, outcome=p.outcome_text,
-                                   verified=bool(p.verification and p.verification.ok), evaluations=p.evaluations,
-                                   iterations=p.iterations, seed=p.seed,
-                                   manual_time_s=p.manual.duration if p.manual else None,
-                                   manual_ok=p.manual_ok,
-                                   trajectory=str(trajectory_file(Path(), p.move)) if p.trajectory is not None
-                                   else None, control_points=p.n_control_points, lower_bound_s=p.lower_bound_s,
-                                   route_estimate_s=p.route_estimate_s, route_length_m=p.route_length_m,
-                                   gap_to_bound_pct=gap_pct(p.time_s, p.lower_bound_s),
-                                   gap_to_estimate_pct=gap_pct(p.time_s, p.route_estimate_s),
-                                   bend_cost_pct=gap_pct(p.time_s, p.straight_of_path_s),
-                                   arm=arm_figures(p.arm_report, p.arm_stretch, jumps.get(p.move), p.arm_capped))
-                 for p in plans},
-        sequences=totals.get("optimal", {}),
-        cycle_time_s=cycle.get("optimal", float("nan")),
-        manual_cycle_time_s=cycle.get("manual", float("nan")),
-        reduction_vs_manual_pct=100 * (1 - cycle.get("optimal", np.nan) / cycle.get("manual", np.nan)),
+        moves={p.move: _move_summary(p, jumps.get(p.move)) for p in plans},
+        sequences=totals.get(Method.OPTIMAL, {}),
+        cycle_time_s=cycle.get(Method.OPTIMAL, float("nan")),
+        manual_cycle_time_s=cycle.get(Method.MANUAL, float("nan")),
+        reduction_vs_manual_pct=100 * (1 - cycle.get(Method.OPTIMAL, np.nan) / cycle.get(Method.MANUAL, np.nan)),
         paper_cycle_s=paper.CYCLE_S if paper.reproduces(m.name for m in cell.moves) else None,
         all_feasible=all(p.feasible for p in plans),
         verification=verification_summary(verification), versions=_versions(),
         arm=cell.arm.summary() if cell.arm is not None else None)
-    write_json(out / "summary.json", summary.to_json())
-    write_atomic(out / "report.md", _markdown(cell, rows, totals, summary, figures, jumps))
+    write_json(layout.summary, summary.to_json())
+    write_atomic(layout.report_md, _markdown(cell, rows, totals, summary, figures, jumps))
     if figures:
         from cobotplan.output.figures import plot_cell, plot_kinematics
 
         paths = {f"{p.move}": p.trajectory.xyz[::50] for p in plans if p.trajectory is not None}
-        plot_cell(cell, paths, out / "figures" / "cell.png", title=f"{cell.name}: optimal paths")
+        plot_cell(cell, paths, layout.figures / "cell.png", title=f"{cell.name}: optimal paths")
         for p in plans:
             if p.trajectory is not None:
-                trs = {"optimal": p.trajectory} | ({"manual": p.manual} if p.manual is not None else {})
-                plot_kinematics(trs, out / "figures" / f"{p.move}_kinematics.png")
+                trs = {Method.OPTIMAL: p.trajectory} | ({Method.MANUAL: p.manual.trajectory} if p.manual else {})
+                plot_kinematics(trs, layout.figures / f"{p.move}_kinematics.png")
     return summary
 
+
+
+def _move_summary(p: MovePlan, jump) -> MoveSummary:
+    """summary.json's move: the plan's figures, its bounds and the arm's (jump: the pose change before it)."""
+    bounds = p.bounds
+    return MoveSummary(time_s=p.time_s, feasible=p.feasible, outcome=p.outcome_text,
+                       verified=bool(p.best and p.best.report.ok), evaluations=p.search.evaluations,
+                       iterations=p.search.iterations, seed=p.seed,
+                       manual_time_s=p.manual.trajectory.duration if p.manual else None, manual_ok=p.manual_ok,
+                       trajectory=str(ResultsLayout(Path()).trajectory(p.move)) if p.best is not None else None,
+                       control_points=p.search.level, lower_bound_s=bounds.lower_bound_s,
+                       route_estimate_s=bounds.route_estimate_s, route_length_m=bounds.route_length_m,
+                       gap_to_bound_pct=gap_pct(p.time_s, bounds.lower_bound_s),
+                       gap_to_estimate_pct=gap_pct(p.time_s, bounds.route_estimate_s),
+                       bend_cost_pct=gap_pct(p.time_s, p.straight_of_path_s),
+                       arm=arm_figures(p.arm.report, p.arm.stretch, jump, p.arm.capped) if p.arm else None)
 
 
 def _markdown(cell: Cell, rows: list[ReportRow], totals, summary: CellSummary, figures: bool = True,
@@ -301,10 +293,10 @@ def _markdown(cell: Cell, rows: list[ReportRow], totals, summary: CellSummary, f
     lines += rows_markdown(report_columns(cell) + ("outcome",), rows)
     if figures:
         lines += ["", "Figures: [the cell](figures/cell.png), the kinematics of each move ("
-                  + ", ".join(f"[{r.move}](figures/{r.move}_kinematics.png)" for r in rows if r.method == "optimal"
+                  + ", ".join(f"[{r.move}](figures/{r.move}_kinematics.png)" for r in rows if r.method == Method.OPTIMAL
                               and np.isfinite(r.time_s)) + "), and [the whole cycle in a browser](cycle.html) "
                   "(offline; the tool moves along the cycle, paths coloured by speed)."]
-    above = [r for r in rows if r.method == "optimal" and r.gap_to_estimate_pct > ESTIMATE_FLAG_PCT]
+    above = [r for r in rows if r.method == Method.OPTIMAL and r.gap_to_estimate_pct > ESTIMATE_FLAG_PCT]
     lines += ["", f"Moves more than {ESTIMATE_FLAG_PCT:g} % above their route estimate (the shortest collision-free "
                   "route found, timed as a straight move; an estimate, not a bound), with what the bends of "
                   "each path cost (its time over a straight move as long as it, slowed alike where the arm needs it; "

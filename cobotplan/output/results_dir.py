@@ -19,16 +19,8 @@ from cobotplan.output.files import OutputError, listen, make_dir, real_path, swe
 
 LOCK_NAME = ".cobotplan.lock"
 MANIFEST_NAME = ".cobotplan-files.json"
-COMPARE_DIR = "compare"   # compare's outputs, inside the results directory of the optimised moves
 
 _held: dict[Path, list] = {}  # root -> [fd, depth]: the lock is re-entrant within one process
-
-
-def trajectory_file(out: Path, move: str, method: str = "optimal") -> Path:
-    """Where a results directory holds a move's trajectory: the optimum's, or a baseline's under compare/."""
-    if method == "optimal":
-        return Path(out) / "trajectories" / f"{move}.csv"
-    return Path(out) / COMPARE_DIR / "trajectories" / method / f"{move}.csv"
 
 
 @contextmanager

@@ -2,6 +2,8 @@
 from dataclasses import dataclass, field, fields
 from enum import Enum
 
+from cobotplan.output.layout import Method
+
 
 def _plain(value):
     """A field's value as JSON data: nested summaries by their own to_json, enums by their value."""
@@ -65,7 +67,7 @@ class MoveSummary(_Json):
     gap_to_bound_pct: float
     gap_to_estimate_pct: float
     bend_cost_pct: float       # the time over a straight move as long as the path, slowed alike: what its bends cost
-    arm: dict | None = None    # the arm's figures along the trajectory: peaks as % of limits, manipulability
+    arm: "ArmFigures | None" = None   # the arm's figures along the trajectory: peaks as % of limits, manipulability
     _OMIT_NONE = ("arm",)
 
 
@@ -131,7 +133,7 @@ class CompareSummary(_Json):
     @property
     def ok(self) -> bool:
         """The optimal moves all feasible and every trajectory verified (colliding manual routes excepted)."""
-        return self.all_feasible["optimal"] and self.verification.passed
+        return self.all_feasible[Method.OPTIMAL] and self.verification.passed
 
 
 @dataclass(kw_only=True)
@@ -163,3 +165,97 @@ class ReportRow:
 
     def cell(self, column: str):
         return getattr(self, column)
+
+
+@dataclass(frozen=True, kw_only=True)
+class ArmFigures(_Json):
+    """The arm along a trajectory (summary.json's move `arm`, `profile --arm --json`'s `arm`)."""
+
+    peak_joint_speed_pct: float        # largest joint speed, as % of its limit
+    peak_joint_acc_pct: float
+    min_manipulability: float
+    min_link_clearance_m: float        # smallest link distance to a shape, less that shape's margin
+    ok: bool
+    failures: list[str]
+    time_stretch: float = 1.0          # how much longer the route takes so that the arm follows it
+    slowed_where_joints_bind: bool = False   # ... slowed only where the joints bind, else all along
+    pose_jump_from_previous_rad: float | None = None   # the pose change at rest from the previous move's end
+    pose_jump_joint: str | None = None
+    _OMIT_NONE = ("pose_jump_from_previous_rad", "pose_jump_joint")
+
+
+@dataclass(frozen=True, kw_only=True)
+class CriticalPointSummary(_Json):
+    s_m: float
+    v_lim_m_s: float
+    binding: str       # the V_lim component that sets it
+
+
+@dataclass(frozen=True, kw_only=True)
+class SegmentSummary(_Json):
+    s_start_m: float
+    s_end_m: float
+    v_start_m_s: float
+    v_peak_m_s: float
+    v_end_m_s: float
+    duration_s: float
+    binding: str       # the limit that shapes it: v_max, cap, a_max or j_max
+
+
+@dataclass(frozen=True, kw_only=True)
+class ProfileSummary(_Json):
+    """`profile --json`: one path's motion. The S-curve's plan fields are None for the other shapes."""
+
+    shape: str
+    duration_s: float
+    length_m: float
+    peak_v_m_s: float
+    peak_a_m_s2: float
+    peak_j_m_s3: float
+    status: str
+    segmentation: str
+    feedrate_error: float
+    stops_s_m: list[float]             # arc lengths [m] of the cusps where the motion stops
+    critical_points: list[CriticalPointSummary]
+    segments: list[SegmentSummary]
+    verified: bool
+    verification_failures: list[str]
+    profile_duration_s: float | None = None
+    correction_rounds: int | None = None
+    limits: dict[str, float] | None = None          # the S-curve's limits
+    limits_honoured: list[str] | None = None        # another shape's checks that bound it
+    arm: ArmFigures | None = None                   # with --arm
+    _OMIT_NONE = ("profile_duration_s", "correction_rounds", "limits", "limits_honoured", "arm")
+
+
+@dataclass(frozen=True, kw_only=True)
+class CheckedMove(_Json):
+    """`check`: what one move faces before any search."""
+
+    move: str
+    sequence: str
+    safety_area: str | None
+    straight_length_m: float
+    straight_blocked_by: list[str]
+    waypoints: int
+    manual_length_m: float
+    manual_blocked_by: list[str]
+    arm_start_pose_blocked: str | None = None     # why no route can start (None: a pose is clear)
+    arm_start_pose_from_home: bool | None = None  # None: the cell has no arm
+
+    def to_json(self) -> dict:
+        data = super().to_json()
+        if self.arm_start_pose_from_home is None:   # no arm: no arm keys
+            del data["arm_start_pose_blocked"], data["arm_start_pose_from_home"]
+        return data
+
+
+@dataclass(frozen=True, kw_only=True)
+class CellCheck(_Json):
+    cell: str
+    cell_hash: str
+    moves: list[CheckedMove]
+
+    @property
+    def has_arm(self) -> bool:
+        return any(m.arm_start_pose_from_home is not None for m in self.moves)

@@ -94,12 +94,6 @@ def basis_ders_ws(knots, order, span, u, n_der, out, ws):
 
 
 @njit(cache=True)
-def eval_ders(knots, order, ctrl, u, n_der, out):
-    """C(u) and its derivatives up to n_der into out[n_der+1, dim]."""
-    return eval_ders_ws(knots, order, ctrl, u, n_der, out, np.empty((n_der + 1, order)), workspace(order))
-
-
-@njit(cache=True)
 def eval_ders_ws(knots, order, ctrl, u, n_der, out, b, ws):
     n_ctrl = ctrl.shape[0]
     span = find_span(knots, order, n_ctrl, u)

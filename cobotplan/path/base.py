@@ -5,10 +5,7 @@ import numpy as np
 
 
 class GeometricPath(Protocol):
-    """A geometric path C(u) in R^3 over `interval`."""
-
-    @property
-    def interval(self) -> tuple[float, float]: ...
+    """A geometric path C(u) in R^3, u in [0, 1]."""
 
     def evaluate(self, u, order: int = 0) -> np.ndarray:
         """The order-th derivative with respect to u, shape (len(u), 3) or (3,)."""

@@ -41,10 +41,6 @@ class BSpline:
         self.knots = knots
 
     # -- the Path interface -------------------------------------------------
-    @property
-    def interval(self) -> tuple[float, float]:
-        return 0.0, 1.0
-
     def evaluate(self, u, order: int = 0) -> np.ndarray:
         u_arr = np.ascontiguousarray(np.atleast_1d(np.asarray(u, dtype=float)))
         out = eval_many(self.knots, self.order, self.ctrl, u_arr, int(order))

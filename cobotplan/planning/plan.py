@@ -3,8 +3,8 @@
 This module is what one worker runs; it never imports joblib (the runner is injected).
 """
 import time
-from dataclasses import dataclass, field, replace
-from typing import TYPE_CHECKING, Callable
+from dataclasses import dataclass, replace
+from typing import Callable
 
 import numpy as np
 
@@ -13,35 +13,45 @@ from cobotplan.model.cell import Move
 from cobotplan.optimize.abc import ABCSettings
 from cobotplan.optimize.termination import Termination
 from cobotplan.planning.problem import MoveProblem
-from cobotplan.planning.arm_choice import choose_for_arm
-from cobotplan.planning.arm_pace import PACE_REPAIR_EVALUATIONS
-from cobotplan.planning.arm_repair import ARM_REPAIR_EVALUATIONS
-from cobotplan.planning.stages import (
+from cobotplan.planning.arm.choice import choose_for_arm
+from cobotplan.planning.arm.pace import PACE_REPAIR_EVALUATIONS
+from cobotplan.planning.arm.repair import ARM_REPAIR_EVALUATIONS
+from cobotplan.planning.arm.motion import follow_move, start_pose_blocked
+from cobotplan.planning.results import (
+    ArmMotion,
+    Escalation,
+    ManualRoute,
+    MoveBounds,
+    MovePlan,
     Outcome,
-    SearchSettings,
+    SearchStats,
     Stage,
     StageResult,
     Verified,
+)
+from cobotplan.planning.stages import (
+    SearchSettings,
     candidate_routes,
     densify,
-    follow_move,
     refine_locally,
     search,
-    start_pose_blocked,
     timed,
     verify_move,
 )
 from cobotplan.planning.roadmap import Route, distinct_routes
-from cobotplan.planning.start_poses import OTHER_START_POSES
+from cobotplan.planning.arm.start_poses import OTHER_START_POSES
 from cobotplan.profile.setpoints import Trajectory
 from cobotplan.verification.checks import VerifyReport
-
-if TYPE_CHECKING:
-    from cobotplan.arm.checks import ArmReport
 
 # No path beats the straight line's time (shortest, no curvature limits): reaching it ends the search.
 # The relative slack only absorbs rounding between two evaluations of the same time.
 LOWER_BOUND_SLACK = 1e-12
+
+
+def at_lower_bound(duration_s: float, lower_bound_s: float, dt: float) -> bool:
+    """A trajectory at the straight line's time: its duration is a whole number of periods, so within one
+    of the bound nothing is faster (no finer level or polish can gain)."""
+    return duration_s <= lower_bound_s + dt
 
 
 # control-point counts tried in turn when the config says `auto` (8 is the paper's)
@@ -96,69 +106,6 @@ class PlanSettings:
 ProgressFn = Callable[[str, str, int, int, float, bool], None]
 
 
-def slowed_text(stretch: float, capped: bool) -> str:
-    """How a route was slowed so that the arm follows it, as the outcome says."""
-    where = " (where they bind)" if capped else ""
-    return f"slowed x{stretch:.4f} for the arm's joint limits{where}"
-
-
-@dataclass(frozen=True, kw_only=True)
-class MovePlan:
-    move: str
-    feasible: bool
-    outcome: Outcome
-    trajectory: Trajectory | None
-    control_points: np.ndarray | None
-    verification: VerifyReport | None
-    evaluations: int
-    iterations: int
-    wall_s: float
-    seed: list[int] = field(default_factory=list)
-    manual: Trajectory | None = None
-    manual_verification: VerifyReport | None = None
-    history: list = field(default_factory=list)
-    failure: str | None = None      # why a FAILED move never finished
-    knots: np.ndarray | None = None  # of the reported B-spline; None: control_points is a polyline route
-    n_control_points: int = 0       # the count of the reported path's level (0: not a search result)
-    lower_bound_s: float = float("nan")     # the straight line's time: no path is faster
-    route_estimate_s: float = float("nan")  # the shortest known collision-free route, timed as a straight move
-    route_length_m: float = float("nan")
-    unslowed_straight_of_path_s: float = float("nan")  # a straight move as long as the reported path, own limits
-    joints: np.ndarray | None = None        # the arm's joints at every setpoint of trajectory (None: no arm)
-    arm_report: "ArmReport | None" = None
-    manual_joints: np.ndarray | None = None
-    manual_arm_report: "ArmReport | None" = None
-    arm_stretch: float = 1.0                # the time stretch that let the arm follow (1: none; see retime)
-    arm_capped: bool = False                # ... slowed only where the joints need it (retime.joint_caps)
-
-    @property
-    def straight_of_path_s(self) -> float:
-        """A straight move as long as the reported path, slowed alike: its time without bends (a time
-        stretch by k makes a straight move k times as long, up to the period)."""
-        return self.unslowed_straight_of_path_s * self.arm_stretch
-
-    @property
-    def time_s(self) -> float:
-        return self.trajectory.duration if self.trajectory is not None else float("nan")
-
-    @property
-    def manual_ok(self) -> bool | None:
-        """The manual route clear, within the limits and (with an arm) joint-feasible; None: no manual route."""
-        if self.manual is None:
-            return None
-        arm_ok = self.manual_arm_report is None or self.manual_arm_report.ok
-        return bool(self.manual_verification and self.manual_verification.ok and arm_ok)
-
-    @property
-    def outcome_text(self) -> str:
-        failed = self.outcome in (Outcome.FAILED, Outcome.ARM_INFEASIBLE) and self.failure
-        if failed:
-            return f"{self.outcome.value}: {self.failure}"
-        if self.arm_stretch > 1.0:
-            return f"{self.outcome.value}, {slowed_text(self.arm_stretch, self.arm_capped)}"
-        return self.outcome.value
-
-
 def plan_move(move: Move, bounds: np.ndarray, settings: PlanSettings, seed: np.random.SeedSequence,
               progress: ProgressFn | None = None, known_routes: tuple[np.ndarray, ...] = ()) -> MovePlan:
     """Search at each control-point level (warm-started from the last), keep the fastest verified
@@ -191,47 +138,36 @@ def plan_move(move: Move, bounds: np.ndarray, settings: PlanSettings, seed: np.r
                          dense_check_points=settings.dense_check_points, other_start_poses=settings.other_start_poses,
                          repair_rng=np.random.default_rng(_stream(seed, ARM_STREAM)),
                          pace_rng=np.random.default_rng(_stream(seed, PACE_STREAM)))
-    nfev = searched.nfev + arm.nfev
-    best, outcome, level = arm.best, arm.outcome, arm.level
+    best, level = arm.best, arm.level
     unbent = searched.problem.straight_time_of_length(float(best.trajectory.s[-1])) if best else float("nan")
-    manual_arm = follow_move(move, manual) if move.arm is not None else None
-    return MovePlan(move=move.name, feasible=best is not None, outcome=outcome, failure=arm.failure,
-                    joints=arm.joints, arm_report=arm.report, arm_stretch=arm.stretch, arm_capped=arm.capped,
-                    manual_joints=manual_arm.joints if manual_arm else None,
-                    manual_arm_report=manual_arm.report if manual_arm else None,
-                    trajectory=best.trajectory if best else None,
-                    control_points=best.control_points if best else None, knots=best.knots if best else None,
-                    verification=best.report if best else None, evaluations=nfev, iterations=searched.nit,
-                    wall_s=time.perf_counter() - start_time, seed=seed_words(seed), manual=manual,
-                    manual_verification=manual_report, history=searched.history, n_control_points=level,
-                    lower_bound_s=lower_bound, route_estimate_s=estimate, route_length_m=route_length,
-                    unslowed_straight_of_path_s=unbent)
+    return MovePlan(move=move.name, outcome=arm.outcome, failure=arm.failure, best=best,
+                    arm=ArmMotion(arm.joints, arm.report, arm.stretch, arm.capped) if arm.report is not None else None,
+                    manual=_manual_route(move, manual, manual_report),
+                    search=SearchStats(evaluations=searched.nfev + arm.nfev, iterations=searched.nit,
+                                       wall_s=time.perf_counter() - start_time, history=searched.history, level=level),
+                    bounds=MoveBounds(lower_bound_s=lower_bound, route_estimate_s=estimate, route_length_m=route_length,
+                                      unslowed_straight_of_path_s=unbent),
+                    seed=seed_words(seed))
+
+
+def _manual_route(move: Move, manual: Trajectory, report: VerifyReport) -> ManualRoute:
+    """The manual route as timed, and with an arm, the arm along it."""
+    if move.arm is None:
+        return ManualRoute(manual, report)
+    motion = follow_move(move, manual)
+    return ManualRoute(manual, report, ArmMotion(motion.joints, motion.report))
 
 
 def _not_searched(move: Move, failure: str, manual: Trajectory, manual_report: VerifyReport, problem: MoveProblem,
                   routes: tuple[Route, ...], seed: np.random.SeedSequence, start_time: float) -> MovePlan:
     """The plan of a move no route of which the arm can follow: its bounds and manual route, no trajectory."""
     route_length, estimate = _route_estimate(problem, routes, [])
-    manual_arm = follow_move(move, manual)
-    return MovePlan(move=move.name, feasible=False, outcome=Outcome.ARM_INFEASIBLE, failure=failure,
-                    trajectory=None, control_points=None, verification=None, evaluations=0, iterations=0,
-                    wall_s=time.perf_counter() - start_time, seed=seed_words(seed), manual=manual,
-                    manual_verification=manual_report, manual_joints=manual_arm.joints,
-                    manual_arm_report=manual_arm.report, lower_bound_s=problem.straight_time(),
-                    route_estimate_s=estimate, route_length_m=route_length)
-
-
-@dataclass(frozen=True)
-class Escalation:
-    """The best verified search result over the control-point levels tried (None: none verified)."""
-
-    problem: MoveProblem       # the last level's problem
-    best: Verified | None
-    outcome: Outcome
-    level: int                 # the control-point count of best (0: none)
-    nfev: int
-    nit: int
-    history: list
+    return MovePlan(move=move.name, outcome=Outcome.ARM_INFEASIBLE, failure=failure, best=None,
+                    manual=_manual_route(move, manual, manual_report),
+                    search=SearchStats(wall_s=time.perf_counter() - start_time),
+                    bounds=MoveBounds(lower_bound_s=problem.straight_time(), route_estimate_s=estimate,
+                                      route_length_m=route_length),
+                    seed=seed_words(seed))
 
 
 def _escalate(problem: MoveProblem, settings: PlanSettings, rng: np.random.Generator, local_rng: np.random.Generator,
@@ -256,7 +192,7 @@ def _escalate(problem: MoveProblem, settings: PlanSettings, rng: np.random.Gener
         if found is not None and found.trajectory.duration < before:
             best, outcome, level = found, found_outcome, n_ctrl
         warm = result.x if found is None else _inner(found)
-        if best is not None and (best.trajectory.duration <= lower_bound * (1 + 1e-9) or
+        if best is not None and (at_lower_bound(best.trajectory.duration, lower_bound, problem.move.limits.dt) or
                                  best.trajectory.duration <= target * (1 + ESCALATE_ABOVE_ESTIMATE) or
                                  best.trajectory.duration > before * (1 - ESCALATE_MIN_GAIN)):
             break  # good enough, or the finer level no longer pays
@@ -269,9 +205,8 @@ def _polish(searched: Escalation, settings: PlanSettings, rng: np.random.Generat
     spline follows tight turns better, and a local search keeps the shape, as a colony may not. The
     fastest that verifies is kept if it is faster."""
     best = searched.best
-    # a duration is a whole number of periods: within one of the straight line's time it is at the bound
-    at_bound = best is not None and best.trajectory.duration <= lower_bound + searched.problem.move.limits.dt
-    if best is None or settings.polish_evaluations <= 0 or at_bound:
+    if best is None or settings.polish_evaluations <= 0 or \
+            at_lower_bound(best.trajectory.duration, lower_bound, searched.problem.move.limits.dt):
         return searched
     level = MoveProblem(searched.problem.move, searched.level, settings.order, searched.problem.bounds,
                         settings.check_points, searched.problem.grid.settings, knots=best.knots)
@@ -377,5 +312,4 @@ def seed_words(seed: np.random.SeedSequence) -> list[int]:
 
 def failed_plan(move: Move, seed: np.random.SeedSequence, why: str) -> MovePlan:
     """A move whose computation never finished (its worker died, twice)."""
-    return MovePlan(move=move.name, feasible=False, outcome=Outcome.FAILED, trajectory=None, control_points=None,
-                    verification=None, evaluations=0, iterations=0, wall_s=0.0, seed=seed_words(seed), failure=why)
+    return MovePlan(move=move.name, outcome=Outcome.FAILED, best=None, seed=seed_words(seed), failure=why)

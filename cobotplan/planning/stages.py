@@ -11,7 +11,6 @@
              reported result is the fastest of them and the search's.
 """
 from dataclasses import dataclass, replace
-from enum import Enum
 from typing import Callable
 
 import numpy as np
@@ -19,21 +18,15 @@ import numpy as np
 from cobotplan.optimize.abc import ABCSettings, abc_minimize
 from cobotplan.optimize.local_es import LocalESSettings, local_es
 from cobotplan.optimize.neldermead import refine
-from cobotplan.optimize.result import OptimizeResult, Status, deb_better
+from cobotplan.optimize.result import Status, deb_better
 from cobotplan.optimize.termination import Termination
 from cobotplan.model.cell import Move
 from cobotplan.planning.problem import MoveProblem
+from cobotplan.planning.results import Candidate, Outcome, Stage, StageResult, Verified
 from cobotplan.profile.setpoints import Trajectory, interpolate
 from cobotplan.verification.checks import VerifyReport, verify_trajectory
 
 IterationCallback = Callable[[int, float, bool], None]  # (cycle, best time [s], feasible)
-
-
-class Stage(str, Enum):
-    SEARCH = "search"
-    REPAIRED = "repaired"
-    DENSIFIED = "densified"
-    POLISHED = "polished"
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -41,52 +34,6 @@ class SearchSettings:
     restarts: int
     abc: ABCSettings
     nelder_mead_evaluations: int
-
-
-@dataclass(frozen=True, kw_only=True)
-class StageResult:
-    """One stage: its best ABC run and the Nelder-Mead refinement of it (None at the lower bound).
-
-    nfev and nit count this stage and the stages before it (prior_nfev, prior_nit: those stages and this
-    stage's restarts that were not kept)."""
-
-    stage: Stage
-    problem: MoveProblem              # the problem this stage solved (densify changes it)
-    search: OptimizeResult
-    refinement: OptimizeResult | None
-    prior_nfev: int = 0
-    prior_nit: int = 0
-
-    @property
-    def improved(self) -> bool:
-        r = self.refinement
-        return r is not None and r.feasible and r.fun < self.search.fun
-
-    @property
-    def x(self) -> np.ndarray:
-        return self.refinement.x if self.improved else self.search.x
-
-    @property
-    def fun(self) -> float:
-        return self.refinement.fun if self.improved else self.search.fun
-
-    @property
-    def feasible(self) -> bool:
-        return self.search.feasible
-
-    @property
-    def nfev(self) -> int:
-        return self.prior_nfev + self.search.nfev + (self.refinement.nfev if self.refinement else 0)
-
-    @property
-    def nit(self) -> int:
-        return self.prior_nit + self.search.nit
-
-    @property
-    def warm_start(self) -> list[np.ndarray]:
-        """The best point and the final colony: where a follow-up search starts."""
-        pop = self.search.population
-        return [self.x] + (list(pop) if pop is not None else [])
 
 
 def search(problem: MoveProblem, settings: SearchSettings, termination: Termination, rng: np.random.Generator,
@@ -125,16 +72,6 @@ def densify(previous: StageResult, settings: SearchSettings, termination: Termin
                   stage=Stage.DENSIFIED, prior=previous)
 
 
-@dataclass(frozen=True)
-class Verified:
-    """A trajectory with the path it follows, checked at every setpoint."""
-
-    trajectory: Trajectory
-    control_points: np.ndarray      # a B-spline's control points (with knots), or a polyline's points
-    report: VerifyReport
-    knots: np.ndarray | None = None  # None: control_points is a polyline (the path passes through it)
-
-
 LOCAL_CHECK_PAD_M = 1e-4     # the local stages' margin pad, with 8x check points (MoveProblem.padded)
 LOCAL_ES = LocalESSettings(initial_step=5e-4, max_step=2e-3)  # a verified path needs nudges, not jumps
 
@@ -152,76 +89,11 @@ def verify_move(move: Move, traj: Trajectory) -> VerifyReport:
     return verify_trajectory(traj, move.limits, move.keepouts, move.start, move.end)
 
 
-def follow_move(move: Move, traj: Trajectory, q_start: np.ndarray | None = None, q_end: np.ndarray | None = None,
-                rest: np.ndarray | None = None):
-    """The arm's joints along a trajectory, checked at every setpoint (see arm.checks); the first from
-    q_start (where the move before left the arm) or else from the start point's own pose; with q_end,
-    followed backward so that the last are q_end (where the next move starts); pulled toward rest at the
-    pace of the move's speed limit, whatever the trajectory's timing (a slowed route's joints take the
-    same path)."""
-    from cobotplan.arm.checks import follow
-
-    return follow(move.arm, traj.t, traj.xyz, move.keepouts.shapes, move.limits.v_max, q_start, q_end, rest)
-
-
-def move_sweep(move: Move, pad_m: float | None = None):
-    """The links' sweep proxy for the move's routes (arm.sweep.ArmSweep): its IK pulls as follow_move's
-    does, at the pace of the move's speed limit; every margin padded by pad_m (None: the sweep's own pad)."""
-    from cobotplan.arm.sweep import SWEEP_PAD_M, ArmSweep
-
-    return ArmSweep(move.arm, move.keepouts.shapes, move.limits.v_max, SWEEP_PAD_M if pad_m is None else pad_m)
-
-
-def start_pose_blocked(move: Move) -> str | None:
-    """Why no route of the move can be followed from its start point's own pose (see arm.checks); None: clear."""
-    from cobotplan.arm.checks import start_pose_blocked as blocked
-
-    return blocked(move.arm, move.start, move.keepouts.shapes)
-
-
 def timed(problem: MoveProblem, x: np.ndarray) -> Verified:
     """The setpoints of the path x, checked at every one."""
     path = problem.path(x)
     traj = interpolate(path, problem.grid.profile(path.ctrl, problem.move.limits))
     return Verified(traj, path.ctrl, verify_move(problem.move, traj), path.knots)
-
-
-class Outcome(str, Enum):
-    """How a move's reported trajectory was found."""
-
-    VERIFIED = "verified"                     # the search's best, verified at every setpoint
-    REPAIRED = "repaired"                     # the search's best collided between checks; its local repair won
-    DENSIFIED = "densified"                   # ... and the densified search beat the repair (or the repair failed)
-    FALLBACK_STRAIGHT = "fallback-straight"   # no search result verified; the straight line did
-    FALLBACK_MANUAL = "fallback-manual"       # no search result verified; the manual route did, fastest
-    FALLBACK_ROADMAP = "fallback-roadmap"     # no search result verified; the roadmap route did, fastest
-    FALLBACK_KNOWN = "fallback-known-route"   # no search result verified; another planner's route did, fastest
-    MANUAL_FASTER = "manual-faster"           # the search verified, but the manual route was faster
-    ROADMAP_FASTER = "roadmap-faster"         # the search verified, but the roadmap route was faster
-    STRAIGHT_FASTER = "straight-faster"       # the search verified, but the straight line was faster
-    KNOWN_FASTER = "known-route-faster"       # the search verified, but another planner's route was faster
-    ARM_REPAIRED = "arm-repaired"             # a link kept the arm off the faster routes; a search that sees the links won
-    INFEASIBLE = "infeasible"                 # nothing verified: no trajectory
-    ARM_INFEASIBLE = "arm-infeasible"         # the tool's routes verified, but the arm can follow none of them
-    FAILED = "failed"                         # the computation never finished (see MovePlan.failure)
-
-    @property
-    def faster(self) -> "Outcome":
-        """The outcome of this fallback route when it beat a verified search result (any other: itself)."""
-        return {Outcome.FALLBACK_STRAIGHT: Outcome.STRAIGHT_FASTER, Outcome.FALLBACK_MANUAL: Outcome.MANUAL_FASTER,
-                Outcome.FALLBACK_ROADMAP: Outcome.ROADMAP_FASTER,
-                Outcome.FALLBACK_KNOWN: Outcome.KNOWN_FASTER}.get(self, self)
-
-
-@dataclass(frozen=True)
-class Candidate:
-    outcome: Outcome   # FALLBACK_STRAIGHT, FALLBACK_MANUAL, FALLBACK_ROADMAP, FALLBACK_KNOWN or ARM_REPAIRED
-    found: Verified
-
-    @property
-    def level(self) -> int:
-        """The control-point count reported with it: a fallback route is not a search result (0)."""
-        return len(self.found.control_points) if self.outcome is Outcome.ARM_REPAIRED else 0
 
 
 def candidate_routes(problem: MoveProblem, manual: Trajectory, manual_report: VerifyReport,

@@ -5,6 +5,16 @@ import numpy as np
 
 # A trajectory holds at most this many setpoints (33 min at 1 kHz; its CSV about 0.3 GB).
 MAX_SETPOINTS = 2 * 10**6
+# A limit a profile shape does not keep (trapezoidal: jerk; rectangular: acceleration and jerk). Finite, so
+# the kernels' arithmetic stays finite; read as unbounded from UNBOUNDED_FROM on, far below it, so that
+# the limits of a time stretch (a / k^2, j / k^3) still read as unbounded.
+UNBOUNDED = 1e300
+UNBOUNDED_FROM = 1e200
+
+
+def unbounded(limit: float) -> bool:
+    """A limit that stands for none (UNBOUNDED, or a stretch of it)."""
+    return limit >= UNBOUNDED_FROM
 
 
 @dataclass(frozen=True)

@@ -19,7 +19,7 @@ from cobotplan.profile._evaluate import sample_profile
 from cobotplan.profile._plan import plan_profile
 from cobotplan.profile._sampling import sample_path
 from cobotplan.profile._vlimit import binding_component, vlim_component
-from cobotplan.profile.types import PlanStatus, ProfilerSettings, Segmentation, VLimitComponent
+from cobotplan.profile.types import PlanStatus, ProfilerSettings, SegmentBinding, Segmentation, VLimitComponent
 
 _GL_X, _GL_W = gauss_legendre(3)  # short pieces up to critical points
 
@@ -52,7 +52,7 @@ class Segment:
     v_end: float
     t_cruise: float
     duration: float
-    binding: str  # the limit that shapes it: v_max, cap (V_lim), a_max or j_max
+    binding: SegmentBinding  # the limit that shapes it
 
 
 @dataclass(frozen=True)
@@ -82,13 +82,13 @@ class Profile:
             v0, vp, v1, tc, a = self.node_v[i], self.seg_vp[i], self.node_v[i + 1], self.seg_tc[i], self.seg_a[i]
             dur = _scurve.segment_duration(v0, vp, v1, tc, a, lim.j_max)
             if vp >= lim.v_max * (1 - 1e-12):
-                binding = "v_max"
+                binding = SegmentBinding.V_MAX
             elif self.seg_cap[i] < lim.v_max and vp >= self.seg_cap[i] * (1 - 1e-12) or a < lim.a_max * (1 - 1e-12):
-                binding = "cap"  # capped by V_lim, or a change spread over its cell at V_lim's pace
+                binding = SegmentBinding.CAP  # capped by V_lim, or a change spread over its cell at V_lim's pace
             elif max(vp - v0, vp - v1) * lim.j_max >= lim.a_max**2:
-                binding = "a_max"
+                binding = SegmentBinding.A_MAX
             else:
-                binding = "j_max"
+                binding = SegmentBinding.J_MAX
             out.append(Segment(float(self.node_s[i]), float(self.node_s[i + 1]), float(v0), float(vp),
                                float(v1), float(tc), float(dur), binding))
         return out

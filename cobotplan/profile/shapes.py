@@ -12,7 +12,7 @@ from enum import Enum
 
 import numpy as np
 
-from cobotplan.profile.limits import Limits
+from cobotplan.profile.limits import UNBOUNDED, Limits
 from cobotplan.path.base import GeometricPath
 from cobotplan.profile._vlimit import CENTRIPETAL_ACC, CHORD, vlim_component
 from cobotplan.profile.setpoints import Trajectory, interpolate, periods_for
@@ -128,8 +128,7 @@ def honoured_limits(shape: ProfileShape, lim: Limits) -> Limits:
     """The limits a shape promises to keep; the others are unbounded for it by definition."""
     if shape is ProfileShape.SCURVE:
         return lim
-    big = 1e300
-    return lim.replace(j_max=big, **({"a_max": big} if shape is ProfileShape.RECTANGULAR else {}))
+    return lim.replace(j_max=UNBOUNDED, **({"a_max": UNBOUNDED} if shape is ProfileShape.RECTANGULAR else {}))
 
 
 def motion_indicators(traj: Trajectory) -> dict:

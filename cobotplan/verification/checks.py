@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from cobotplan.geometry.shapes import KeepOuts
-from cobotplan.profile.limits import Limits
+from cobotplan.profile.limits import Limits, unbounded
 
 EPS = np.finfo(float).eps
 
@@ -206,11 +206,11 @@ def _motion_checks(chords: np.ndarray, sag: np.ndarray, m: Motion, limits: Limit
     out.append(Check("v column: speed of s", _peak(v_err), v_lim, _peak(v_err) <= v_lim, "m/s"))
     ends = max(abs(float(v[0])), abs(float(v[-1])))
     out.append(Check("v column: at rest at both ends", ends, v_lim, ends <= v_lim, "m/s"))
-    if limits.a_max < 1e200:  # a shape that limits acceleration writes a meaningful a column
+    if not unbounded(limits.a_max):  # a shape that limits acceleration writes a meaningful a column
         a_err = np.abs(a[1:-1] - (v[2:] - v[:-2]) / (2 * dt)) if v.size > 2 else np.zeros(0)
         a_lim = min(2 * limits.a_max, limits.j_max * dt) * (1 + tol.tangential_acc) + noise.acc(1)
         out.append(Check("a column: rate of v", _peak(a_err), a_lim, _peak(a_err) <= a_lim, "m/s^2"))
-    if limits.j_max < 1e200:
+    if not unbounded(limits.j_max):
         # j only against its limit: between two setpoints the profile may switch jerk twice (a phase
         # shorter than a period), so the rate of a cannot pin j down; a is checked against v above
         peak_j = _peak(j)

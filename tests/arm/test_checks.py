@@ -3,8 +3,9 @@ import numpy as np
 import pytest
 
 from arm.common import PACE_M_S, gen3, over_wrist_lamp, rest_to_rest
-from cobotplan.arm.checks import (START_POSE_TRIES, _SCATTERED, _START_POSES, check_joints, follow, start_pose,
-                                   start_pose_blocked)
+from cobotplan.arm.checks import check_joints
+from cobotplan.arm.follow import follow
+from cobotplan.arm.poses import START_POSE_TRIES, _SCATTERED, _START_POSES, start_pose, start_pose_blocked
 from cobotplan.arm.clearance import link_clearance
 from cobotplan.geometry.shapes import KeepOuts, Role, Shape, ShapeKind
 

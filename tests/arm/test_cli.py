@@ -184,7 +184,8 @@ def test_profile_with_an_arm_writes_the_joints_beside_and_refuses_what_the_arm_c
 
 
 def test_profile_with_an_arm_starts_in_another_pose_where_the_elbow_meets_a_lamp_from_the_first(tmp_path):
-    from cobotplan.arm.checks import check_joints, pose_jump, start_pose
+    from cobotplan.arm.checks import check_joints
+    from cobotplan.arm.poses import pose_jump, start_pose
     from cobotplan.model.cell import load_cell
 
     cell = copy.deepcopy(ARM_MINI)
@@ -210,7 +211,8 @@ def test_profile_with_an_arm_starts_in_another_pose_where_the_elbow_meets_a_lamp
 def test_profile_with_an_arm_passes_a_post_through_a_pose_along_the_path(tmp_path):
     """At profile's default (slow) limits no slowing is needed, but from no start pose does the upper arm
     get past the post: the joints written start in a pose IK backward from one along the path arrives in."""
-    from cobotplan.arm.checks import SAME_POSE_RAD, check_joints, other_start_poses, pose_jump, start_pose
+    from cobotplan.arm.checks import check_joints
+    from cobotplan.arm.poses import SAME_POSE_RAD, other_start_poses, pose_jump, start_pose
     from cobotplan.model.cell import load_cell
 
     cell_file, path, out = tmp_path / "posts.yaml", tmp_path / "route.csv", tmp_path / "prof.csv"
@@ -270,7 +272,7 @@ def test_the_cycle_page_carries_the_arm_skeleton(optimised, tmp_path):
 
 
 def test_the_pose_change_between_consecutive_moves_is_reported_from_the_joints_files(optimised):
-    from cobotplan.arm.checks import pose_jump
+    from cobotplan.arm.poses import pose_jump
 
     arm = gen3()
     summary = json.loads((optimised / "summary.json").read_text())

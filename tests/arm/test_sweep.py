@@ -6,7 +6,7 @@ import pytest
 from scipy.spatial import ConvexHull
 
 from arm.common import PACE_M_S, gen3
-from cobotplan.arm.checks import follow
+from cobotplan.arm.follow import follow
 from cobotplan.arm.clearance import link_clearance
 from cobotplan.arm.surface import CLUSTER_POINTS, SURFACE_SPACING_M, link_clouds, surface_points
 from cobotplan.arm.sweep import ArmSweep

@@ -10,7 +10,7 @@ import pytest
 from typer.testing import CliRunner
 
 from cobotplan.cli import app
-from support import BATCH_ARGS, result_files
+from support import SHORT_ARGS, SHORT_MOVES, move_files
 
 pytestmark = pytest.mark.slow  # end-to-end runs: `pytest -m "not slow"` skips them
 
@@ -39,10 +39,10 @@ def cluster():
 
 
 def test_same_results_as_the_local_backend(cluster, batch_runs, tmp_path):
-    res = CliRunner().invoke(app, ["optimize", *BATCH_ARGS, "-o", str(tmp_path), "--backend", "dask",
+    res = CliRunner().invoke(app, ["optimize", *SHORT_ARGS, "-o", str(tmp_path), "--backend", "dask",
                                    "--scheduler", cluster.scheduler_address])
     assert res.exit_code == 0, res.output
-    assert result_files(tmp_path) == result_files(batch_runs["2"])
+    assert move_files(tmp_path) == move_files(batch_runs["2"])
 
 
 def test_scheduler_from_the_environment(cluster, tmp_path, monkeypatch):
@@ -73,8 +73,7 @@ class Recorder:
 def _options():
     from cobotplan.jobs.optimize import BatchOptions
 
-    return BatchOptions(seed=11, iterations=1500, moves=("A1-2", "A2-3", "A6-7", "B4-5", "B6-7"), timing=False,
-                        figures=False)
+    return BatchOptions(seed=11, iterations=1500, moves=tuple(SHORT_MOVES.split(",")), timing=False, figures=False)
 
 
 def test_progress_arrives_from_the_workers(cluster, tmp_path):
@@ -108,8 +107,8 @@ def test_a_worker_killed_mid_move_loses_nothing(cluster, batch_runs, tmp_path):
                           _options(), view)
     client.close()
     assert killed
-    assert runs[0].ok and sorted(view.done) == ["A1-2", "A2-3", "A6-7", "B4-5", "B6-7"]
-    assert result_files(tmp_path) == result_files(batch_runs["2"])  # rescheduled moves: the same results
+    assert runs[0].ok and sorted(view.done) == sorted(SHORT_MOVES.split(","))
+    assert move_files(tmp_path) == move_files(batch_runs["2"])  # rescheduled moves: the same results
 
 
 def test_no_scheduler_is_bad_input(monkeypatch):

@@ -1,4 +1,5 @@
-"""Same seed, same bytes: across --jobs values and across runs."""
+"""Same seed, same bytes: across --jobs values and runs (batch_runs: two fresh runs, each in its own process
+pool, with --jobs 1 and 2), backends (test_dask.py) and a resume (test_resume.py)."""
 import pytest
 from support import result_files
 
@@ -11,19 +12,6 @@ def test_byte_identical_across_jobs(batch_runs):
     assert any(name.startswith("trajectories/") for name in one)
     for name in one:
         assert one[name] == two[name], name
-
-
-def test_byte_identical_across_runs(batch_runs, tmp_path):
-    """A fresh run (no cache) in a new process pool gives the same bytes again."""
-    from typer.testing import CliRunner
-
-    from cobotplan.cli import app
-    from support import BATCH_ARGS
-
-    res = CliRunner().invoke(app, ["optimize", *BATCH_ARGS, "-o", str(tmp_path), "--jobs", "2"])
-    assert res.exit_code == 0, res.output
-    again, first = result_files(tmp_path), result_files(batch_runs["2"])
-    assert again == first
 
 
 def test_cache_reused_and_force_recomputes(batch_runs, tmp_path):

@@ -8,15 +8,15 @@ import sys
 import time
 from pathlib import Path
 
-from support import BATCH_ARGS, BATCH_MOVES, result_files
+from support import BATCH_ARGS, SHORT_ARGS, SHORT_MOVES, move_files, result_files
 
 pytestmark = pytest.mark.slow  # end-to-end runs: `pytest -m "not slow"` skips them
 
-N_MOVES = len(BATCH_MOVES.split(","))
+N_MOVES = len(SHORT_MOVES.split(","))
 
 
 def _start(out):
-    return subprocess.Popen([sys.executable, "-m", "cobotplan", "optimize", *BATCH_ARGS, "-o", str(out),
+    return subprocess.Popen([sys.executable, "-m", "cobotplan", "optimize", *SHORT_ARGS, "-o", str(out),
                              "--jobs", "2"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                             start_new_session=True)
 
@@ -44,13 +44,13 @@ def test_killed_run_resumes_to_identical_results(batch_runs, tmp_path):
     assert not (tmp_path / "report.csv").exists()
     stamps = {p.name: p.stat().st_mtime_ns for p in finished}
 
-    res = subprocess.run([sys.executable, "-m", "cobotplan", "optimize", *BATCH_ARGS, "-o", str(tmp_path),
+    res = subprocess.run([sys.executable, "-m", "cobotplan", "optimize", *SHORT_ARGS, "-o", str(tmp_path),
                           "--jobs", "2"], capture_output=True, text=True)
     assert res.returncode == 0, res.stderr[-2000:]
     assert {p.name: p.stat().st_mtime_ns for p in finished} == stamps  # finished moves were not recomputed
     assert len(entries()) == N_MOVES
     assert not list(tmp_path.rglob("*.tmp"))  # no partial files left
-    assert result_files(tmp_path) == result_files(batch_runs["2"])
+    assert move_files(tmp_path) == move_files(batch_runs["2"])
 
 
 def test_stale_temporaries_of_a_killed_write_are_swept(batch_runs, tmp_path):
@@ -107,10 +107,10 @@ def test_a_local_worker_killed_mid_move_loses_nothing(batch_runs, tmp_path):
         def finished(self, task, plan):
             pass
 
-    options = BatchOptions(seed=11, iterations=1500, moves=tuple(BATCH_MOVES.split(",")), timing=False,
+    options = BatchOptions(seed=11, iterations=1500, moves=tuple(SHORT_MOVES.split(",")), timing=False,
                            figures=False)
     runs = optimise_cells([(load_cell("configs/paper_cell.yaml"), tmp_path)], LocalRunner(2), options,
                           KillOnFirstProgress())
     assert killed
     assert runs[0].ok
-    assert result_files(tmp_path) == result_files(batch_runs["2"])
+    assert move_files(tmp_path) == move_files(batch_runs["2"])

@@ -28,6 +28,7 @@ def test_a_path_that_doubles_back_stops_at_each_cusp(tmp_path, shape):
         assert (v[1:-1] < 1e-9).sum() >= 2  # at rest at the two reversals
 
 
+@pytest.mark.slow   # a long random walk: in make test, not in make test-fast
 def test_a_long_random_walk_verifies(tmp_path):
     rng = np.random.default_rng(3)
     pts = np.cumsum(rng.normal(0.0, 0.01, (400, 3)), axis=0)

@@ -1,14 +1,10 @@
-import copy
-
 import numpy as np
 import pytest
 import yaml
 from typer.testing import CliRunner
 
-from cobotplan.model.cell import build_cell, load_cell
+from cobotplan.model.cell import load_cell
 from cobotplan.cli import app
-from cobotplan.config.cell_schema import CellConfig
-from cobotplan.errors import InputError
 
 PAPER = "configs/paper_cell.yaml"
 STRAIGHT = {"A1-2": 0.4601, "A3-4": 0.8617, "A4-5": 0.7632, "A5-6": 0.1000, "B1-2": 0.4601, "B2-3": 0.7632,

@@ -1,9 +1,9 @@
-"""When the joints cost a move enough time that the pace search (planning.arm_pace) is worth running."""
+"""When the joints cost a move enough time that the pace search (planning.arm.pace) is worth running."""
 from types import SimpleNamespace
 
-from cobotplan.planning.arm_choice import ArmChoice, joints_cost_time
-from cobotplan.planning.arm_pace import PACE_REPAIR_ABOVE
-from cobotplan.planning.stages import Outcome, Verified
+from cobotplan.planning.arm.choice import ArmChoice, joints_cost_time
+from cobotplan.planning.arm.pace import PACE_REPAIR_ABOVE
+from cobotplan.planning.results import Outcome, Verified
 
 
 def _route(duration_s: float) -> Verified:

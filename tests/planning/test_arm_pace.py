@@ -7,8 +7,9 @@ import pytest
 from cobotplan.batch.tasks import plan_settings
 from cobotplan.config.cell_schema import CellConfig
 from cobotplan.model.cell import build_cell
-from cobotplan.planning.arm_pace import joint_stretch
-from cobotplan.planning.plan import Outcome, plan_move
+from cobotplan.planning.arm.pace import joint_stretch
+from cobotplan.planning.plan import plan_move
+from cobotplan.planning.results import Outcome
 from cobotplan.planning.stages import verify_move
 from tests.arm.common import ARM_MINI
 
@@ -56,12 +57,12 @@ def test_a_move_the_arm_follows_only_slowed_gets_a_faster_route_it_follows_and_n
     seed = np.random.SeedSequence(1)
     without = plan_move(move, fast_mini.bounds, replace(settings, pace_repair_evaluations=0), seed)
     paced = plan_move(move, fast_mini.bounds, replace(settings, pace_repair_evaluations=4000), seed)
-    assert without.feasible and without.arm_stretch > 1.1
+    assert without.feasible and without.stretch > 1.1
     assert paced.feasible and paced.outcome is Outcome.ARM_REPAIRED
     # slowing only where the joints bind already gains most (1.848 -> 1.623 s); the search still beats it
     assert paced.time_s < without.time_s
-    assert paced.arm_stretch < without.arm_stretch
-    assert paced.arm_report.ok and verify_move(move, paced.trajectory).ok
+    assert paced.stretch < without.stretch
+    assert paced.arm.report.ok and verify_move(move, paced.trajectory).ok
 
 
 def test_a_route_whose_elbow_meets_a_lamp_gets_one_past_it_that_the_arm_follows():
@@ -77,4 +78,4 @@ def test_a_route_whose_elbow_meets_a_lamp_gets_one_past_it_that_the_arm_follows(
                             arm_repair_evaluations=0, other_start_poses=0)
     plan = plan_move(lit.moves[0], lit.bounds, settings, np.random.SeedSequence(5))
     assert plan.feasible and plan.outcome is Outcome.ARM_REPAIRED, plan.outcome_text
-    assert plan.arm_report.ok and verify_move(lit.moves[0], plan.trajectory).ok
+    assert plan.arm.report.ok and verify_move(lit.moves[0], plan.trajectory).ok

@@ -24,12 +24,12 @@ def test_an_escalated_plan_is_verified_and_no_slower_than_any_known_route():
     plan = plan_move(move, WALL.bounds, settings, np.random.SeedSequence(4))
     assert plan.feasible and verify_move(move, plan.trajectory).ok
     # a level, or a level with every span split in two by the polish (n + n - 3 for cubics)
-    assert plan.n_control_points in (0,) + AUTO_CONTROL_POINTS + tuple(2 * n - 3 for n in AUTO_CONTROL_POINTS)
-    assert plan.time_s >= plan.lower_bound_s * (1 - 1e-9)
-    assert plan.manual_verification.ok and plan.time_s <= plan.manual.duration
-    assert np.isfinite(plan.route_estimate_s) and plan.route_estimate_s >= plan.lower_bound_s * (1 - 1e-9)
-    if plan.n_control_points > AUTO_CONTROL_POINTS[0]:  # it escalated: the first level was not good enough
-        assert plan.knots is not None and plan.control_points.shape[0] == plan.n_control_points
+    assert plan.search.level in (0,) + AUTO_CONTROL_POINTS + tuple(2 * n - 3 for n in AUTO_CONTROL_POINTS)
+    assert plan.time_s >= plan.bounds.lower_bound_s * (1 - 1e-9)
+    assert plan.manual.verification.ok and plan.time_s <= plan.manual.trajectory.duration
+    assert np.isfinite(plan.bounds.route_estimate_s) and plan.bounds.route_estimate_s >= plan.bounds.lower_bound_s * (1 - 1e-9)
+    if plan.search.level > AUTO_CONTROL_POINTS[0]:  # it escalated: the first level was not good enough
+        assert plan.best.knots is not None and plan.best.control_points.shape[0] == plan.search.level
     # what the bends cost: against a straight move as long as the path, profiled on its own
     from cobotplan.path.bspline import BSpline
     from cobotplan.profile.profiler import profile_path
@@ -61,4 +61,4 @@ sequences:
     plan = plan_move(cell.moves[0], cell.bounds, plan_settings(cell, iterations=300), np.random.SeedSequence(14))
     assert plan.feasible and verify_move(cell.moves[0], plan.trajectory).ok
     assert plan.trajectory.xyz[:, 0].max() > 0.583 + 0.039 + 0.02  # east of the east post
-    assert plan.route_length_m < 0.40
+    assert plan.bounds.route_length_m < 0.40

@@ -10,9 +10,12 @@ from cobotplan.config.cell_schema import CellConfig
 from cobotplan.model.cell import build_cell
 from cobotplan.optimize.abc import ABCSettings
 from cobotplan.path.bspline import BSpline
-from cobotplan.planning.plan import Outcome, PlanSettings, follow_move, plan_move
-from cobotplan.planning.retime import too_fast, try_slowing
-from cobotplan.planning.stages import Candidate, Verified, verify_move
+from cobotplan.planning.arm.chain import follow_routes
+from cobotplan.planning.arm.motion import follow_move
+from cobotplan.planning.plan import PlanSettings, plan_move
+from cobotplan.planning.arm.retime import try_slowing
+from cobotplan.planning.results import Candidate, Outcome, Verified
+from cobotplan.planning.stages import verify_move
 from cobotplan.profile.profiler import profile_path
 from cobotplan.verification.checks import Check
 from tests.arm.common import ARM_MINI
@@ -30,7 +33,7 @@ def test_a_straight_move_too_fast_for_the_joints_is_slowed_until_the_arm_follows
     fast = manual_trajectory(move.route, move.limits)
     report = verify_move(move, fast)
     motion = follow_move(move, fast)
-    assert report.ok and not motion.report.ok and too_fast(motion.report)
+    assert report.ok and not motion.report.ok and motion.report.too_fast
     slowed = try_slowing(move, Verified(fast, move.route, report), Outcome.FALLBACK_MANUAL, cell.bounds, motion,
                           follow_move).slowed
     assert slowed is not None and slowed.stretch > 1.0
@@ -63,7 +66,7 @@ def test_a_route_whose_joints_are_within_their_limits_is_not_slowed():
     checks = [Check(JOINT_SPEED_CHECK, 0.9, 1.001, True, ""),
               Check("link clearance shortfall", 0.04, 1e-9, False, "m")]
     report = ArmReport(checks, 90.0, 50.0, 0.05, -0.04, "setpoint 3: link within a shape's margin")
-    assert not too_fast(report)  # time does not move a link out of a shape
+    assert not report.too_fast  # time does not move a link out of a shape
 
 
 def test_stretched_limits_are_a_uniform_time_stretch():
@@ -88,7 +91,7 @@ def slowed_plan():
 def test_the_plan_reports_the_slowed_route_and_its_stretch_where_it_was_arm_infeasible(slowed_plan):
     cell, plan = slowed_plan
     move, settings = cell.moves[0], SMALL_SEARCH
-    assert plan.feasible and plan.arm_stretch > 1.0 and plan.arm_report.ok
+    assert plan.feasible and plan.stretch > 1.0 and plan.arm.report.ok
     assert verify_move(move, plan.trajectory).ok
     assert "slowed" in plan.outcome_text
     unslowed = plan_move(replace(move, arm=None), cell.bounds, settings, np.random.SeedSequence(2))
@@ -101,7 +104,7 @@ def test_a_slowed_plans_bends_are_measured_against_a_straight_move_slowed_alike(
     cell, plan = slowed_plan
     line = BSpline(np.linspace([0.0, 0.0, 0.0], [plan.trajectory.s[-1], 0.0, 0.0], 8))
     unslowed = profile_path(line, cell.moves[0].limits).duration
-    assert plan.straight_of_path_s == pytest.approx(plan.arm_stretch * unslowed, rel=0.01)
+    assert plan.straight_of_path_s == pytest.approx(plan.stretch * unslowed, rel=0.01)
 
 
 def test_a_joint_jump_is_not_slowed_into_an_endless_motion():
@@ -151,8 +154,8 @@ def test_a_route_too_fast_for_the_joints_whose_elbow_meets_a_lamp_says_both():
 
 def test_a_link_in_a_margin_as_timed_is_named_after_a_joint_failing_first():
     """Slowing cannot clear a link: where a joint fails first, the failure names the link as timed too."""
-    from cobotplan.arm.checks import JointMotion
-    from cobotplan.planning.retime import Slowing, why_not_followed
+    from cobotplan.arm.follow import JointMotion
+    from cobotplan.planning.arm.retime import Slowing, why_not_followed
 
     joint = "setpoint 3 (t = 0.003 s): joint_4 acceleration / limit 1.02 > 1.01 "
     link = "setpoint 9 (t = 0.009 s): link forearm_link_0 within lamp's margin by up to 0.002 m"
@@ -166,14 +169,14 @@ def test_a_link_in_a_margin_as_timed_is_named_after_a_joint_failing_first():
 def test_a_baseline_the_arm_cannot_follow_says_what_slowing_and_the_other_poses_met(monkeypatch):
     """compare's baselines get the plan's failure text: the first failure and the lamp as timed, the lamp
     once slowed, and that no other start pose helped (here none is offered)."""
-    from cobotplan.planning import chain
+    from cobotplan.planning.arm import follow
 
     lit = _lamp_where_the_elbow_passes()
     move = lit.moves[0]
     fast = manual_trajectory(move.route, move.limits)
     routes = {move.name: Candidate(Outcome.FALLBACK_MANUAL, Verified(fast, move.route, verify_move(move, fast)))}
-    monkeypatch.setattr(chain, "from_other_poses", lambda *args, **kwargs: None)
-    plan = chain.follow_routes((move,), routes, lit.bounds)[move.name]
+    monkeypatch.setattr(follow, "from_other_poses", lambda *args, **kwargs: None)
+    plan = follow_routes((move,), routes, lit.bounds)[move.name]
     assert not plan.feasible and plan.outcome is Outcome.ARM_INFEASIBLE
     as_timed, slowed = plan.failure.split("; slowed x")
     assert as_timed.startswith("setpoint ") and "lamp" in as_timed, plan.failure
@@ -181,7 +184,7 @@ def test_a_baseline_the_arm_cannot_follow_says_what_slowing_and_the_other_poses_
 
 
 def test_a_plan_the_arm_follows_from_no_pose_says_the_other_poses_were_tried(monkeypatch):
-    from cobotplan.planning import arm_choice
+    from cobotplan.planning.arm import choice as arm_choice
 
     lit = _lamp_where_the_elbow_passes()
     monkeypatch.setattr(arm_choice, "from_other_poses", lambda *args, **kwargs: None)
@@ -200,13 +203,13 @@ def _straight_spline_route(move, bounds):
 
 
 def test_joint_caps_keep_every_joint_under_its_speed_limit_at_the_setpoints_where_they_would_bind():
-    from cobotplan.planning.retime import CAP_MARGIN, joint_caps
+    from cobotplan.planning.arm.retime import CAP_MARGIN, joint_caps
 
     cell = _fast_cell()
     move = cell.moves[0]
     route = _straight_spline_route(move, cell.bounds)
     motion = follow_move(move, route.trajectory)
-    assert too_fast(motion.report)
+    assert motion.report.too_fast
     caps = joint_caps(move.arm, route.trajectory, motion.joints, move.limits.v_max)
     assert caps is not None and caps.v_m_s.min() < move.limits.v_max
     # an independent look: each joint's rate per metre from the setpoints themselves, times the cap there
@@ -247,7 +250,7 @@ def test_a_polyline_route_is_capped_too_but_the_manual_route_with_its_rests_only
     run = baseline_run("roadmap", move, np.vstack([move.start, 0.5 * (move.start + move.end), move.end]), cell.bounds)
     route = Verified(run.trajectory, run.waypoints, run.verification)   # knots None: a polyline
     motion = follow_move(move, route.trajectory)
-    assert too_fast(motion.report)
+    assert motion.report.too_fast
     capped = try_slowing(move, route, Outcome.FALLBACK_ROADMAP, cell.bounds, motion, follow_move).slowed
     uniform = try_slowing(move, route, Outcome.FALLBACK_ROADMAP, cell.bounds, motion, follow_move, caps=False).slowed
     assert capped.capped and capped.found.trajectory.duration < uniform.found.trajectory.duration

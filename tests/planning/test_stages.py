@@ -9,9 +9,11 @@ from cobotplan.baselines.manual import manual_trajectory
 from cobotplan.config.cell_schema import CellConfig
 from cobotplan.model.cell import build_cell
 from cobotplan.optimize.abc import ABCSettings
-from cobotplan.planning.plan import Outcome, PlanSettings, plan_move
+from cobotplan.planning.plan import PlanSettings, plan_move
+from cobotplan.planning.results import Outcome
 from cobotplan.planning.problem import MoveProblem
-from cobotplan.planning.stages import Stage, candidate_routes, refine_locally, timed, verify_move
+from cobotplan.planning.results import Stage
+from cobotplan.planning.stages import candidate_routes, refine_locally, timed, verify_move
 
 
 def _cell(obstacles, waypoints=(), check_points=50):
@@ -43,7 +45,7 @@ def test_a_path_colliding_between_check_points_is_densified_never_reported():
     assert straight.violations[0] == 0.0  # the coarse check sees nothing: the search would stop at once
     plan = plan_move(move, cell.bounds, _settings(cell, 300), np.random.SeedSequence(3))
     assert plan.outcome is Outcome.DENSIFIED and plan.feasible
-    assert plan.verification.ok and verify_move(move, plan.trajectory).ok
+    assert plan.best.report.ok and verify_move(move, plan.trajectory).ok
     assert plan.time_s > straight.times[0]  # it went around the plate
 
 
@@ -90,11 +92,11 @@ def test_a_search_result_that_fails_verification_is_never_reported(waypoints, ou
     move = cell.moves[0]
     settings = replace(_settings(cell, 300), densify_attempts=0, repair_evaluations=0)
     plan = plan_move(move, cell.bounds, settings, np.random.SeedSequence(3))
-    assert plan.outcome in outcomes and plan.verification.ok and verify_move(move, plan.trajectory).ok
+    assert plan.outcome in outcomes and plan.best.report.ok and verify_move(move, plan.trajectory).ok
     if plan.outcome is Outcome.FALLBACK_MANUAL:
         assert plan.trajectory is plan.manual
-    if plan.manual_verification.ok:
-        assert plan.time_s <= plan.manual.duration
+    if plan.manual.verification.ok:
+        assert plan.time_s <= plan.manual.trajectory.duration
 
 
 def test_a_path_grazing_an_obstacle_is_pushed_clear_by_the_local_repair():
@@ -124,13 +126,13 @@ def test_the_polish_only_ever_speeds_a_result_up_and_keeps_a_fixed_count(levels)
     settings = replace(_settings(cell, 300), control_points=levels)
     plain = plan_move(move, cell.bounds, replace(settings, polish_evaluations=0), np.random.SeedSequence(5))
     polished = plan_move(move, cell.bounds, replace(settings, polish_evaluations=4000), np.random.SeedSequence(5))
-    assert plain.feasible and polished.verification.ok and verify_move(move, polished.trajectory).ok
+    assert plain.feasible and polished.best.report.ok and verify_move(move, polished.trajectory).ok
     assert polished.time_s <= plain.time_s
-    assert polished.evaluations > plain.evaluations
+    assert polished.search.evaluations > plain.search.evaluations
     if len(levels) == 1:
-        assert polished.n_control_points in (0, 8)
+        assert polished.search.level in (0, 8)
     elif polished.time_s < plain.time_s:
-        assert polished.n_control_points == 2 * plain.n_control_points - 3  # a knot in each of its n - 3 spans
+        assert polished.search.level == 2 * plain.search.level - 3  # a knot in each of its n - 3 spans
 
 
 class _Counted(MoveProblem):

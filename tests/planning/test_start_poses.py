@@ -1,14 +1,15 @@
 """A route a link blocks from its start pose, followed from another pose: at the start, or along the route."""
-import numpy as np
 import pytest
 
-from cobotplan.arm.checks import SAME_POSE_RAD, check_joints, other_start_poses, pose_jump, start_pose
+from cobotplan.arm.checks import check_joints
+from cobotplan.arm.poses import SAME_POSE_RAD, other_start_poses, pose_jump, start_pose
 from cobotplan.baselines.fit import baseline_run
 from cobotplan.config.cell_schema import CellConfig
 from cobotplan.model.cell import build_cell
-from cobotplan.planning.arm_repair import link_blocked
-from cobotplan.planning.stages import Outcome, Verified, follow_move, verify_move
-from cobotplan.planning.start_poses import from_other_poses, through_poses_along
+from cobotplan.planning.arm.motion import follow_move
+from cobotplan.planning.results import Outcome, Verified
+from cobotplan.planning.stages import verify_move
+from cobotplan.planning.arm.start_poses import from_other_poses, through_poses_along
 from tests.arm.common import POSTS, POSTS_ROUTE
 
 @pytest.fixture(scope="module")
@@ -35,7 +36,7 @@ def _followed_and_checked(move, slowed):
 
 def test_a_route_no_start_pose_leads_round_a_post_is_followed_through_a_pose_at_the_post(blocked_route):
     cell, move, found = blocked_route
-    assert link_blocked(follow_move(move, found.trajectory).report)   # from the start point's own pose
+    assert follow_move(move, found.trajectory).report.link_blocked   # from the start point's own pose
     slowed = through_poses_along(move, found, Outcome.FALLBACK_ROADMAP, cell.bounds)
     assert slowed is not None
     joints = _followed_and_checked(move, slowed)
@@ -68,4 +69,4 @@ def test_a_pose_the_screen_finds_blocked_is_blocked_at_every_setpoint(blocked_ro
     assert skipped   # the post blocks some start poses deeply
     for pose in skipped:
         motion = follow_move(move, traj, q_start=pose.joints, rest=pose.joints)
-        assert link_blocked(motion.report) and motion.report.min_link_clearance_m < -(SCREEN_BLOCKED_M - SWEEP_PAD_M)
+        assert motion.report.link_blocked and motion.report.min_link_clearance_m < -(SCREEN_BLOCKED_M - SWEEP_PAD_M)

@@ -13,6 +13,8 @@ from cobotplan.profile.limits import Limits
 from cobotplan.profile.profiler import profile_path
 from cobotplan.profile.setpoints import interpolate
 
+pytestmark = pytest.mark.slow  # IPOPT solves: in make test, not in make test-fast
+
 FREE = BoundsConfig(x=(-2.0, 2.0), y=(-2.0, 2.0), z=(-2.0, 2.0))
 # the collocation's discretisation error, relative (measured: at most 1e-5 above the profiler here)
 TIME_TOLERANCE = 1e-4

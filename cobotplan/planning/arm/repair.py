@@ -18,10 +18,11 @@ from cobotplan.optimize.local_es import LocalESSettings, local_es
 from cobotplan.optimize.problem import Evaluation
 from cobotplan.path._kernels import eval_grid, grid_basis
 from cobotplan.planning.problem import MoveProblem
-from cobotplan.planning.stages import LOCAL_CHECK_PAD_M, Outcome, Verified, follow_move, move_sweep, timed
+from cobotplan.planning.arm.motion import follow_move, move_sweep
+from cobotplan.planning.results import Outcome, Verified
+from cobotplan.planning.stages import LOCAL_CHECK_PAD_M, timed
 
 if TYPE_CHECKING:
-    from cobotplan.arm.checks import ArmReport
     from cobotplan.arm.sweep import ArmSweep
 
 ARM_SAMPLES = 24                 # path points the arm's IK tracks per candidate
@@ -31,13 +32,6 @@ ARM_REPAIR_LEVEL = 12            # control points of a polyline route's fit
 ARM_REPAIR_PASSES = 3            # each from the last's result, padded by what it missed
 # a link is centimetres off: bigger steps than the polish's nudges, more coordinates changed at once
 ARM_ES = LocalESSettings(initial_step=1e-2, max_step=5e-2, mutation_share=0.5)
-
-
-def link_blocked(report: "ArmReport") -> bool:
-    """A link enters a shape's margin somewhere along the route (a change of path can help)."""
-    from cobotplan.arm.checks import LINK_CLEARANCE_CHECK
-
-    return any(not c.ok and c.name == LINK_CLEARANCE_CHECK for c in report.checks)
 
 
 class ArmAwareProblem:
@@ -82,7 +76,7 @@ def repair_for_arm(move: Move, starts: list[Verified], problem: MoveProblem, bou
     slowed where a joint is too fast, as the plan will; where the arm still fails, the search runs again
     from it, with the margins padded further by what the proxy missed."""
     from cobotplan.arm.sweep import SWEEP_PAD_M
-    from cobotplan.planning.retime import try_slowing
+    from cobotplan.planning.arm.retime import try_slowing
 
     found, nfev = [], 0
     for route in starts[:ARM_REPAIR_STARTS]:
@@ -100,7 +94,7 @@ def repair_for_arm(move: Move, starts: list[Verified], problem: MoveProblem, bou
             if motion.report.ok:
                 break
             slowing = try_slowing(move, candidate, Outcome.ARM_REPAIRED, bounds, motion, follow_move)
-            if slowing.slowed is not None or not link_blocked(slowing.last.report):
+            if slowing.slowed is not None or not slowing.last.report.link_blocked:
                 break
             x, budget = result.x, evaluations // 2
             pad += max(-slowing.last.report.min_link_clearance_m, 0.0) + SWEEP_PAD_M

@@ -27,14 +27,16 @@ from cobotplan.baselines.fit import baseline_run
 from cobotplan.baselines.manual import manual_trajectory
 from cobotplan.model.cell import Move
 from cobotplan.path.bspline import BSpline
-from cobotplan.planning.stages import Outcome, Verified, verify_move
+from cobotplan.planning.results import Outcome, Verified
+from cobotplan.planning.stages import verify_move
 from cobotplan.profile.limits import Limits, SpeedCaps
 from cobotplan.profile.profiler import profile_path
 from cobotplan.profile.types import ProfilerSettings
 from cobotplan.profile.setpoints import Trajectory, interpolate
 
 if TYPE_CHECKING:
-    from cobotplan.arm.checks import ArmReport, JointMotion
+    from cobotplan.arm.checks import ArmReport
+    from cobotplan.arm.follow import JointMotion
     from cobotplan.arm.model import Arm
 
 MAX_STRETCHES = 4        # re-profiles tried before the route is given up
@@ -65,13 +67,6 @@ class Slowed:
     capped: bool = False     # slowed only where the joints need it (joint_caps), not all along
 
 
-def too_fast(report: "ArmReport") -> bool:
-    """A joint goes over its speed or acceleration limit: a slower motion along the same path may not."""
-    from cobotplan.arm.checks import JOINT_ACCELERATION_CHECK, JOINT_SPEED_CHECK
-
-    return any(not c.ok and c.name in (JOINT_SPEED_CHECK, JOINT_ACCELERATION_CHECK) for c in report.checks)
-
-
 def stretch_needed(report: "ArmReport") -> float:
     """The stretch that brings the peak joint speed and acceleration to their limits, with the margin."""
     return max(report.peak_speed_pct / 100.0, math.sqrt(report.peak_acceleration_pct / 100.0), 1.0) * STRETCH_MARGIN
@@ -86,13 +81,13 @@ class Slowing:
     stretch: float           # of that last motion
 
 
-def why_not_followed(motion: "JointMotion", slowing: Slowing) -> str:
+def why_not_followed(motion: "JointMotion", slowing: Slowing | None) -> str:
     """Why the arm cannot follow a route: its first failure as timed, and a link in a margin as timed where
     that is not the first (no slowing clears it), and where slowing it showed what else blocks it, that too."""
     text = str(motion.report.first_failure)
     if motion.report.link_failure not in (None, motion.report.first_failure):
         text += f", and {motion.report.link_failure}"
-    if slowing.slowed is None and slowing.last is not motion:
+    if slowing is not None and slowing.slowed is None and slowing.last is not motion:
         text += f"; slowed x{slowing.stretch:.4f}, {slowing.last.report.first_failure}"
     return text
 
@@ -107,7 +102,7 @@ def try_slowing(move: Move, found: Verified, outcome: Outcome, bounds: np.ndarra
     speed caps along the path (slowed only where they bind)."""
     capped = _capped(move, found, outcome, bounds, motion, follow, start_stretch) if caps and outcome not in MANUAL else None
     # a uniform stretch takes at least its first k times as long (nearly: the chord error does not scale)
-    if capped is not None and too_fast(motion.report) and \
+    if capped is not None and motion.report.too_fast and \
             capped.found.trajectory.duration <= UNIFORM_SKIP * stretch_needed(motion.report) * found.trajectory.duration:
         return Slowing(capped, capped.motion, capped.stretch)
     uniform = _stretched(move, found, outcome, bounds, motion, follow, start_stretch)
@@ -120,7 +115,7 @@ def try_slowing(move: Move, found: Verified, outcome: Outcome, bounds: np.ndarra
 def _stretched(move: Move, found: Verified, outcome: Outcome, bounds: np.ndarray, motion: "JointMotion",
                follow: Callable[[Move, Trajectory], "JointMotion"], start_stretch: float) -> Slowing:
     """found slowed as a uniform time stretch, further while a joint is still too fast."""
-    if not too_fast(motion.report):
+    if not motion.report.too_fast:
         return Slowing(None, motion, start_stretch)
     return _until_followed(move, found, outcome, bounds, motion, follow, start_stretch * stretch_needed(motion.report),
                            start_stretch, None, None)
@@ -147,7 +142,7 @@ def _until_followed(move: Move, found: Verified, outcome: Outcome, bounds: np.nd
             stretch = k if caps is None else traj.duration / as_found
             return Slowing(Slowed(Verified(traj, found.control_points, report, found.knots), motion, stretch,
                                   capped=caps is not None), motion, motion_k)
-        if not too_fast(motion.report):
+        if not motion.report.too_fast:
             break
         k *= stretch_needed(motion.report)
     return Slowing(None, motion, motion_k)
@@ -191,7 +186,7 @@ def _capped(move: Move, found: Verified, outcome: Outcome, bounds: np.ndarray, m
             follow: Callable[[Move, Trajectory], "JointMotion"], start_stretch: float) -> Slowed | None:
     """found profiled under the move's limits and the joints' speed caps (joint_caps), stretched uniformly
     on top while a joint is still too fast; None where that fails a check or needs MAX_STRETCHES."""
-    caps = joint_caps(move.arm, found.trajectory, motion.joints, move.limits.v_max) if too_fast(motion.report) else None
+    caps = joint_caps(move.arm, found.trajectory, motion.joints, move.limits.v_max) if motion.report.too_fast else None
     if caps is None:
         return None
     as_found = found.trajectory.duration / start_stretch   # the route's own time, unslowed

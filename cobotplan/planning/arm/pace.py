@@ -1,6 +1,6 @@
 """Routes the arm follows only slowed, reshaped so that its joints need less slowing.
 
-Slowing (planning.retime) keeps the path the tool's search chose and stretches its time until no joint
+Slowing (planning.arm.retime) keeps the path the tool's search chose and stretches its time until no joint
 is too fast. At fast limits that can cost more than a longer path would: near a singular pose the
 joints turn fast for a small motion of the tool, however straight it is. Where the fastest route
 the arm follows takes more than PACE_REPAIR_ABOVE times the fastest route on which a joint was too fast
@@ -19,9 +19,11 @@ import numpy as np
 
 from cobotplan.model.cell import Move
 from cobotplan.optimize.problem import Evaluation
-from cobotplan.planning.arm_repair import ARM_ES, ArmAwareProblem, repair_start
+from cobotplan.planning.arm.repair import ARM_ES, ArmAwareProblem, repair_start
 from cobotplan.planning.problem import MoveProblem
-from cobotplan.planning.stages import LOCAL_CHECK_PAD_M, Verified, move_sweep, timed
+from cobotplan.planning.arm.motion import move_sweep
+from cobotplan.planning.results import Verified
+from cobotplan.planning.stages import LOCAL_CHECK_PAD_M, timed
 
 if TYPE_CHECKING:
     from cobotplan.arm.sweep import ArmSweep

@@ -23,11 +23,10 @@ from dataclasses import replace
 import numpy as np
 
 from cobotplan.model.cell import Move
-from cobotplan.planning.plan import MovePlan
-from cobotplan.planning.arm_repair import link_blocked
-from cobotplan.planning.retime import try_slowing, why_not_followed
-from cobotplan.planning.stages import Candidate, Outcome, Verified, follow_move
-from cobotplan.planning.start_poses import from_other_poses, no_other_pose
+from cobotplan.planning.arm.follow import follow_route
+from cobotplan.planning.arm.motion import follow_move
+from cobotplan.planning.arm.start_poses import OTHER_START_POSES
+from cobotplan.planning.results import ArmMotion, Candidate, MovePlan, Outcome
 
 SAME_POINT_M = 1e-9   # a move continues the previous one where it starts within this of its end
 
@@ -47,13 +46,13 @@ def chain_sequences(moves: tuple[Move, ...], plans: list[MovePlan], bounds: np.n
             move = by_name[plan.move]
             if move.arm is None or not continues(before, plan):
                 continue
-            chained = _either_pull(move, plan, bounds, q_start=before.joints[-1])
+            chained = _either_pull(move, plan, bounds, q_start=before.arm.joints[-1])
             if chained is not None and chained.time_s <= plan.time_s:
                 out[order[pos]] = chained
                 continue
             # no chain forward, or one slowed more than the move's own pose needs: the moves before may
             # end in its own pose instead, where that makes the sequence faster
-            back = _backward(by_name, out, order[:pos], plan.joints[0], bounds)
+            back = _backward(by_name, out, order[:pos], plan.arm.joints[0], bounds)
             if chained is not None and (not back or _total(back.values()) + plan.time_s >=
                                         _total(out[i] for i in back) + chained.time_s):
                 out[order[pos]] = chained
@@ -70,35 +69,26 @@ def _total(plans) -> float:
 def follow_routes(moves: tuple[Move, ...], routes: dict[str, Candidate], bounds: np.ndarray) -> dict[str, MovePlan]:
     """Per move with a route the tool can take (a baseline's), the arm along it: followed from the move's
     start pose, slowed where a joint is too fast, else, where a link blocks it, from other start poses
-    (planning.start_poses), then chained through each sequence like the optimum.
+    (planning.arm.start_poses), then chained through each sequence like the optimum.
     A route the arm cannot follow gets no trajectory and its failing motion (outcome ARM_INFEASIBLE)."""
     plans = []
     for move in moves:
         route = routes.get(move.name)
         if route is None:
             continue
-        found, motion, stretch, capped = route.found, follow_move(move, route.found.trajectory), 1.0, False
-        failure = None
-        if not motion.report.ok:   # slowed, else (a link blocked) from another start pose, as the plan does
-            slowing = try_slowing(move, found, route.outcome, bounds, motion, follow_move)
-            slowed, failure = slowing.slowed, why_not_followed(motion, slowing)
-            if slowed is None and (link_blocked(motion.report) or link_blocked(slowing.last.report)):
-                slowed = from_other_poses(move, found, route.outcome, bounds)
-                failure += no_other_pose(move, found)
-            if slowed is not None:
-                found, motion, stretch, capped, failure = slowed.found, slowed.motion, slowed.stretch, slowed.capped, None
-        ok = motion.report.ok
-        plans.append(MovePlan(move=move.name, feasible=ok, outcome=route.outcome if ok else Outcome.ARM_INFEASIBLE,
-                              trajectory=found.trajectory if ok else None, control_points=found.control_points,
-                              knots=found.knots, verification=found.report, evaluations=0, iterations=0, wall_s=0.0,
-                              joints=motion.joints, arm_report=motion.report, arm_stretch=stretch, arm_capped=capped,
-                              failure=failure))
+        # slowed, else (a link blocked) from another start pose, as the plan does
+        followed = follow_route(move, route.found, route.outcome, bounds, other_poses=OTHER_START_POSES)
+        taken = followed.taken
+        arm = ArmMotion(taken.motion.joints, taken.motion.report, taken.stretch, taken.capped) if taken else \
+            ArmMotion(followed.first.joints, followed.first.report)
+        plans.append(MovePlan(move=move.name, outcome=route.outcome if taken else Outcome.ARM_INFEASIBLE,
+                              best=taken.found if taken else None, arm=arm, failure=followed.failure))
     return {p.move: p for p in chain_sequences(moves, plans, bounds)}
 
 
 def continues(before: MovePlan | None, plan: MovePlan) -> bool:
     """plan starts, with joints, where before ended, with joints (a transition the arm makes at rest)."""
-    return (before is not None and before.joints is not None and plan.joints is not None
+    return (before is not None and before.arm is not None and plan.arm is not None
             and plan.trajectory is not None and before.trajectory is not None
             and float(np.linalg.norm(before.trajectory.xyz[-1] - plan.trajectory.xyz[0])) <= SAME_POINT_M)
 
@@ -115,7 +105,7 @@ def _backward(by_name: dict[str, Move], plans: list[MovePlan], earlier: list[int
         if back is None:
             return {}
         found[earlier[k]] = back
-        q_end = back.joints[0]
+        q_end = back.arm.joints[0]
         if k == 0 or not continues(plans[earlier[k - 1]], plan):
             break
     return found
@@ -139,23 +129,21 @@ def _followed(move: Move, plan: MovePlan, bounds: np.ndarray, q_start: np.ndarra
     def following(m: Move, traj):
         return follow_move(m, traj, q_start=q_start, q_end=q_end, rest=rest)
 
-    motion = following(move, plan.trajectory)
-    if motion.report.ok:
-        return _joined(move, replace(plan, joints=motion.joints, arm_report=motion.report), q_start, q_end)
-    found = Verified(plan.trajectory, plan.control_points, plan.verification, plan.knots)
-    slowing = try_slowing(move, found, plan.outcome, bounds, motion, following, start_stretch=plan.arm_stretch)
-    if slowing.slowed is None:
+    followed = follow_route(move, plan.best, plan.outcome, bounds, following=following, start_stretch=plan.stretch)
+    if not followed.ok:
         return None
-    slowed = slowing.slowed
-    return _joined(move, replace(plan, trajectory=slowed.found.trajectory, verification=slowed.found.report,
-                                 joints=slowed.motion.joints, arm_report=slowed.motion.report,
-                                 arm_stretch=slowed.stretch, arm_capped=slowed.capped), q_start, q_end)
+    if followed.first.report.ok:   # as it was timed: its stretch stays
+        return _joined(move, replace(plan, arm=replace(plan.arm, joints=followed.first.joints,
+                                                       report=followed.first.report)), q_start, q_end)
+    slowed = followed.taken
+    return _joined(move, replace(plan, best=slowed.found, arm=ArmMotion(slowed.motion.joints, slowed.motion.report,
+                                                                        slowed.stretch, slowed.capped)), q_start, q_end)
 
 
 def _joined(move: Move, plan: MovePlan, q_start: np.ndarray | None, q_end: np.ndarray | None) -> MovePlan | None:
     """plan where its joints meet q_start or q_end within one setpoint's step (the IK's first solution can
     land in another pose than the one it started from); else None."""
-    from cobotplan.arm.checks import pose_jump
+    from cobotplan.arm.poses import pose_jump
 
-    given, met = (q_start, plan.joints[0]) if q_start is not None else (q_end, plan.joints[-1])
+    given, met = (q_start, plan.arm.joints[0]) if q_start is not None else (q_end, plan.arm.joints[-1])
     return None if pose_jump(move.arm, given, met).rad > move.arm.max_joint_step_rad else plan

@@ -12,12 +12,12 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from cobotplan.model.cell import Move
-from cobotplan.planning.arm_repair import link_blocked
-from cobotplan.planning.retime import Slowed, Slowing, try_slowing
-from cobotplan.planning.stages import Outcome, Verified, follow_move, move_sweep
+from cobotplan.planning.arm.retime import Slowed, Slowing, try_slowing
+from cobotplan.planning.arm.motion import follow_move, move_sweep
+from cobotplan.planning.results import Outcome, Verified
 
 if TYPE_CHECKING:
-    from cobotplan.arm.checks import JointMotion
+    from cobotplan.arm.follow import JointMotion
 
 OTHER_START_POSES = 12   # tried per route, the clearest first
 # where no start pose serves, poses along the route (arm.via):
@@ -26,10 +26,10 @@ VIA_SLOWED = 3            # of those whose links then pass clear, the clearest t
 
 
 def followed(move: Move, found: Verified, outcome: Outcome, bounds: np.ndarray, pose: np.ndarray | None = None,
-             rest: np.ndarray | None = None, motion: "JointMotion | None" = None) -> Slowing:
+             rest: np.ndarray | None = None, motion: "JointMotion | None" = None, slow: bool = True) -> Slowing:
     """found as the arm follows it from pose, the IK pulled toward rest (None: pose itself; pose None: the
-    start point's own pose), slowed where a joint is too fast; Slowing.slowed is what the arm follows
-    (stretch 1: as it is). motion: found as already followed so."""
+    start point's own pose), slowed where a joint is too fast (unless slow is False); Slowing.slowed is
+    what the arm follows (stretch 1: as it is). motion: found as already followed so."""
     toward = pose if rest is None else rest
 
     def following(m: Move, traj):
@@ -38,15 +38,17 @@ def followed(move: Move, found: Verified, outcome: Outcome, bounds: np.ndarray, 
     motion = following(move, found.trajectory) if motion is None else motion
     if motion.report.ok:
         return Slowing(Slowed(found, motion, 1.0), motion, 1.0)
+    if not slow:
+        return Slowing(None, motion, 1.0)
     return try_slowing(move, found, outcome, bounds, motion, following)
 
 
 def from_other_poses(move: Move, found: Verified, outcome: Outcome, bounds: np.ndarray,
-                     poses: int = OTHER_START_POSES) -> Slowed | None:
+                     poses: int = OTHER_START_POSES, slow: bool = True) -> Slowed | None:
     """The fastest of found as the arm follows it from each of `poses` other start poses (slowed where need
     be; those the arm sweep's screen finds blocked are not followed), else through a pose along it; None
     where it follows it from none."""
-    from cobotplan.arm.checks import other_start_poses
+    from cobotplan.arm.poses import other_start_poses
     from cobotplan.arm.via import SCREEN_BLOCKED_M, screened_depth
 
     traj, best = found.trajectory, None
@@ -54,11 +56,12 @@ def from_other_poses(move: Move, found: Verified, outcome: Outcome, bounds: np.n
     for pose in other_start_poses(move.arm, move.start, move.keepouts.shapes)[:poses]:
         if screened_depth(sweep, traj.xyz, pose.joints, pose.joints) > SCREEN_BLOCKED_M:
             continue   # a link is deep in a margin on the way: slowing will not clear it
-        best = _faster(best, followed(move, found, outcome, bounds, pose.joints).slowed)
-    return best if best is not None or poses <= 0 else through_poses_along(move, found, outcome, bounds)
+        best = _faster(best, followed(move, found, outcome, bounds, pose.joints, slow=slow).slowed)
+    return best if best is not None or poses <= 0 else through_poses_along(move, found, outcome, bounds, slow)
 
 
-def through_poses_along(move: Move, found: Verified, outcome: Outcome, bounds: np.ndarray) -> Slowed | None:
+def through_poses_along(move: Move, found: Verified, outcome: Outcome, bounds: np.ndarray,
+                        slow: bool = True) -> Slowed | None:
     """found as the arm follows it from the start pose of a pose along it (arm.via), pulled toward that pose:
     of the VIA_FOLLOWED shallowest by the screen, one the arm follows as timed wins at once; else the
     VIA_SLOWED whose links pass clearest are slowed, and the fastest kept."""
@@ -70,10 +73,10 @@ def through_poses_along(move: Move, found: Verified, outcome: Outcome, bounds: n
         motion = follow_move(move, traj, q_start=pose.start, rest=pose.via)
         if motion.report.ok:
             return Slowed(found, motion, 1.0)
-        if not link_blocked(motion.report):
+        if not motion.report.link_blocked:
             clear.append((motion.report.min_link_clearance_m, pose, motion))
     best = None
-    for _, pose, motion in sorted(clear, key=lambda c: -c[0])[:VIA_SLOWED]:
+    for _, pose, motion in sorted(clear, key=lambda c: -c[0])[:VIA_SLOWED if slow else 0]:
         best = _faster(best, followed(move, found, outcome, bounds, pose.start, rest=pose.via, motion=motion).slowed)
     return best
 

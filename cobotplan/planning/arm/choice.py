@@ -2,10 +2,10 @@
 
 The search's best and every candidate route (straight line, manual, roadmap, known routes) are ranked
 by time. Without an arm the fastest wins. With one, each is followed in turn (slowed where a joint is
-too fast, planning.retime); where the joints make the fastest the arm follows more than 5 % slower than
-a route they were too fast on, a local search for a route they need slowed less runs (planning.arm_pace);
-where a link blocks faster routes, a local search for a route it does not block (planning.arm_repair),
-then other start poses of the redundant joint (planning.start_poses). A path the tool can take but the
+too fast, planning.arm.retime); where the joints make the fastest the arm follows more than 5 % slower than
+a route they were too fast on, a local search for a route they need slowed less runs (planning.arm.pace);
+where a link blocks faster routes, a local search for a route it does not block (planning.arm.repair),
+then other start poses of the redundant joint (planning.arm.start_poses). A path the tool can take but the
 arm cannot never wins.
 """
 from dataclasses import dataclass, replace
@@ -14,14 +14,13 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from cobotplan.model.cell import Move
-from cobotplan.planning.arm_repair import link_blocked, repair_for_arm
-from cobotplan.planning.retime import too_fast, try_slowing, why_not_followed
-from cobotplan.planning.stages import Candidate, Outcome, Verified, follow_move
-from cobotplan.planning.start_poses import from_other_poses, no_other_pose
+from cobotplan.planning.arm.repair import repair_for_arm
+from cobotplan.planning.arm.follow import follow_route
+from cobotplan.planning.results import Candidate, Escalation, Outcome, Ranked, Verified, ranked_routes
+from cobotplan.planning.arm.start_poses import from_other_poses, no_other_pose
 
 if TYPE_CHECKING:
     from cobotplan.arm.checks import ArmReport
-    from cobotplan.planning.plan import Escalation
 
 
 @dataclass(frozen=True)
@@ -41,78 +40,67 @@ class ArmChoice:
     nfev: int = 0                   # objective evaluations the arm repairs spent
 
 
-def ranked_routes(searched: "Escalation", candidates) -> list[tuple[Verified, Outcome, int]]:
-    """(route, outcome, control-point level) of the search's best and every candidate, fastest first."""
-    ranked = ([(searched.best, searched.outcome, searched.level)] if searched.best is not None else [])
-    ranked += [(c.found, c.outcome, c.level) for c in candidates]
-    return sorted(ranked, key=lambda r: r[0].trajectory.duration)
-
-
 # link-blocked routes tried from other start poses: the fastest few, and every route a baseline takes (so
 # that compare's baselines, which get other poses too, never beat the optimum by them)
 OTHER_POSE_ROUTES = 3
 BASELINE_ROUTE_OUTCOMES = (Outcome.FALLBACK_MANUAL, Outcome.FALLBACK_KNOWN)
 
 
-def follow_from_other_poses(move: Move, searched: "Escalation", candidates, blocked, bounds: np.ndarray,
+def follow_from_other_poses(move: Move, searched: Escalation, candidates, blocked, bounds: np.ndarray,
                              poses: int) -> ArmChoice | None:
     """The fastest of the blocked routes (the OTHER_POSE_ROUTES fastest, and the baselines' routes) as the
-    arm follows it from one of `poses` other start poses (planning.start_poses), slowed where need be;
+    arm follows it from one of `poses` other start poses (planning.arm.start_poses), slowed where need be;
     None where it follows none of them so."""
-    tried = [r for r in ranked_routes(searched, candidates) if any(r[0] is b for b in blocked)]
-    tried = tried[:OTHER_POSE_ROUTES] + [r for r in tried[OTHER_POSE_ROUTES:] if r[1] in BASELINE_ROUTE_OUTCOMES]
+    tried = [r for r in ranked_routes(searched, candidates) if any(r.found is b for b in blocked)]
+    tried = tried[:OTHER_POSE_ROUTES] + [r for r in tried[OTHER_POSE_ROUTES:] if r.outcome in BASELINE_ROUTE_OUTCOMES]
     best = None
-    for found, outcome, level in tried:
-        slowed = from_other_poses(move, found, outcome, bounds, poses)
+    for r in tried:
+        slowed = from_other_poses(move, r.found, r.outcome, bounds, poses)
         if slowed is not None and (best is None or slowed.found.trajectory.duration < best.best.trajectory.duration):
-            beat_search = searched.best is not None and found is not searched.best
-            best = ArmChoice(slowed.found, outcome.faster if beat_search else outcome, level,
+            beat_search = searched.best is not None and r.found is not searched.best
+            best = ArmChoice(slowed.found, r.outcome.faster if beat_search else r.outcome, r.level,
                              joints=slowed.motion.joints, report=slowed.motion.report, stretch=slowed.stretch,
                              capped=slowed.capped)
     return best
 
 
-def follow_fastest(move: Move, searched: "Escalation", candidates, bounds: np.ndarray) -> ArmChoice:
+def follow_fastest(move: Move, searched: Escalation, candidates, bounds: np.ndarray) -> ArmChoice:
     """The search's best and every candidate route, fastest first; with an arm, the fastest it can follow,
-    where a route on which a joint moves too fast counts slowed until the arm can follow it (retime).
+    where a route on which a joint moves too fast counts slowed until the arm can follow it (follow_route).
     A path the tool can take but the arm cannot never wins."""
     ranked = ranked_routes(searched, candidates)
 
-    def named(found, outcome, level) -> ArmChoice:
-        beat_search = searched.best is not None and found is not searched.best and \
-            found.trajectory.duration < searched.best.trajectory.duration
-        return ArmChoice(found, outcome.faster if beat_search else outcome, level)
+    def named(r: Ranked, faster_only: bool = True) -> ArmChoice:
+        beat_search = searched.best is not None and r.found is not searched.best and \
+            (not faster_only or r.found.trajectory.duration < searched.best.trajectory.duration)
+        return ArmChoice(r.found, r.outcome.faster if beat_search else r.outcome, r.level)
 
     if move.arm is None:
-        return named(*ranked[0]) if ranked else ArmChoice(None, searched.outcome, 0)
-    failure, fastest_slowed, blocked, fast = None, None, [], []
-    for found, outcome, level in ranked:
-        if fastest_slowed is not None and found.trajectory.duration >= fastest_slowed[0].found.trajectory.duration:
+        return named(ranked[0]) if ranked else ArmChoice(None, searched.outcome, 0)
+    failure, fastest, blocked, fast = None, None, [], []
+    for r in ranked:
+        if fastest is not None and r.found.trajectory.duration >= fastest[0].found.trajectory.duration:
             break  # no route this slow can beat the fastest slowed one
-        motion = follow_move(move, found.trajectory)
-        if motion.report.ok:
-            return replace(named(found, outcome, level), joints=motion.joints, report=motion.report,
+        followed = follow_route(move, r.found, r.outcome, bounds)
+        if followed.first.report.ok:   # followed as timed
+            return replace(named(r), joints=followed.first.joints, report=followed.first.report,
                            blocked=tuple(blocked), too_fast=tuple(fast))
-        slowing = try_slowing(move, found, outcome, bounds, motion, follow_move)
-        slowed, last = slowing.slowed, slowing.last
         if failure is None:
-            failure = f"the arm cannot follow the fastest route ({outcome.value}): {why_not_followed(motion, slowing)}"
-        # a link in a margin, as it is or once slowed (the IK's pull then moves the links): another path can help
-        if (link_blocked(motion.report) or link_blocked(last.report)) and outcome is not Outcome.ARM_REPAIRED:
-            blocked.append(found)
-        if too_fast(motion.report) and outcome is not Outcome.ARM_REPAIRED:
-            fast.append(found)
-        if slowed is not None and (fastest_slowed is None or
-                                   slowed.found.trajectory.duration < fastest_slowed[0].found.trajectory.duration):
-            fastest_slowed = (slowed, found, outcome, level)
-    if fastest_slowed is not None:
-        slowed, found, outcome, level = fastest_slowed
+            failure = f"the arm cannot follow the fastest route ({r.outcome.value}): {followed.failure}"
+        if followed.link_blocked and r.outcome is not Outcome.ARM_REPAIRED:
+            blocked.append(r.found)
+        if followed.too_fast and r.outcome is not Outcome.ARM_REPAIRED:
+            fast.append(r.found)
+        slowed = followed.taken
+        if slowed is not None and (fastest is None or slowed.found.trajectory.duration < fastest[0].found.trajectory.duration):
+            fastest = (slowed, r)
+    if fastest is not None:
+        slowed, r = fastest
         # a fallback route that won here beat every followable version of a verified search result
-        beat_search = searched.best is not None and found is not searched.best
-        return ArmChoice(slowed.found, outcome.faster if beat_search else outcome, level, joints=slowed.motion.joints,
-                         report=slowed.motion.report, stretch=slowed.stretch, capped=slowed.capped,
-                         blocked=tuple(b for b in blocked if b.trajectory.duration < slowed.found.trajectory.duration),
-                         too_fast=tuple(fast))
+        return replace(named(r, faster_only=False), best=slowed.found, joints=slowed.motion.joints,
+                       report=slowed.motion.report, stretch=slowed.stretch, capped=slowed.capped,
+                       blocked=tuple(b for b in blocked if b.trajectory.duration < slowed.found.trajectory.duration),
+                       too_fast=tuple(fast))
     return ArmChoice(None, Outcome.ARM_INFEASIBLE if ranked else searched.outcome, 0, failure=failure,
                      blocked=tuple(blocked), too_fast=tuple(fast))
 
@@ -120,24 +108,24 @@ def follow_fastest(move: Move, searched: "Escalation", candidates, bounds: np.nd
 def joints_cost_time(arm: ArmChoice) -> bool:
     """A joint was too fast on a route, and the route the arm follows (that one slowed, or a slower one
     followed as timed) takes more than PACE_REPAIR_ABOVE times it, or none serves: worth the pace search."""
-    from cobotplan.planning.arm_pace import PACE_REPAIR_ABOVE
+    from cobotplan.planning.arm.pace import PACE_REPAIR_ABOVE
 
     if not arm.too_fast:
         return False
     return arm.best is None or arm.best.trajectory.duration > PACE_REPAIR_ABOVE * arm.too_fast[0].trajectory.duration
 
 
-def choose_for_arm(move: Move, searched: "Escalation", candidates: list[Candidate], bounds: np.ndarray, *,
+def choose_for_arm(move: Move, searched: Escalation, candidates: list[Candidate], bounds: np.ndarray, *,
                    repair_evaluations: int, pace_evaluations: int, dense_check_points: int, other_start_poses: int,
                    repair_rng: np.random.Generator, pace_rng: np.random.Generator) -> ArmChoice:
     """The fastest route the arm follows (follow_fastest); where it takes more than PACE_REPAIR_ABOVE times
     the fastest route on which a joint was too fast (it is that route slowed, or a slower one), or none
-    serves and a joint was too fast, also the routes that need less slowing (planning.arm_pace,
+    serves and a joint was too fast, also the routes that need less slowing (planning.arm.pace,
     pace_evaluations per start, 0: none); where a link blocks faster ones, also the arm repair's routes
     (repair_evaluations per start, 0: none; both join candidates) and the blocked routes from other start
     poses (other_start_poses of them, 0: none). A failure says why none serves. The move's start pose
     is clear (plan_move searches no move whose start pose has a link in a margin)."""
-    from cobotplan.planning.arm_pace import repair_for_pace
+    from cobotplan.planning.arm.pace import repair_for_pace
 
     arm = follow_fastest(move, searched, candidates, bounds)
     nfev = 0
