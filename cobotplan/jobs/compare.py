@@ -39,7 +39,7 @@ from cobotplan.output.report import (
 )
 from cobotplan.planning.arm.chain import follow_routes
 from cobotplan.planning.results import Candidate, MovePlan, Outcome, Verified, slowed_text
-from cobotplan.output.summary import CompareSummary, ReportRow
+from cobotplan.output.summary import CompareSummary, ReportRow, ShapeIndicators, Table3
 from cobotplan.profile.setpoints import COLUMNS
 from cobotplan.profile.shapes import ProfileShape, motion_indicators, shaped_trajectory
 
@@ -240,14 +240,14 @@ def _write_trajectories(layout: ResultsLayout, trajectories: dict, joints: dict,
     return written
 
 
-def _table3(cell: Cell, run, shape_move: str | None) -> dict:
+def _table3(cell: Cell, run, shape_move: str | None) -> Table3 | None:
     """Default move: the first whose optimal path curves (a manual route with waypoints), else the first."""
     if shape_move is None:
         curved = [m.name for m in cell.moves if m.waypoints.size]
         shape_move = curved[0] if curved else run.plans[0].move
     plan = next((p for p in run.plans if p.move == shape_move), None)
     if plan is None or plan.best is None:
-        return {}
+        return None
     from cobotplan.path.bspline import BSpline
 
     move = next(m for m in cell.moves if m.name == plan.move)
@@ -258,5 +258,5 @@ def _table3(cell: Cell, run, shape_move: str | None) -> dict:
     shapes = {}
     for shape in ProfileShape:
         traj = shaped_trajectory(path, move.limits, shape)
-        shapes[shape.value] = {"duration_s": traj.duration, **motion_indicators(traj)}
-    return {"move": plan.move, "shapes": shapes}
+        shapes[shape.value] = ShapeIndicators(duration_s=traj.duration, **motion_indicators(traj))
+    return Table3(move=plan.move, shapes=shapes)

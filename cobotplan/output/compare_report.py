@@ -6,7 +6,7 @@ from cobotplan.output import paper
 from cobotplan.output.files import write_atomic, write_json
 from cobotplan.output.layout import ResultsLayout
 from cobotplan.output.report import ARM_COLUMNS, rows_csv, rows_markdown
-from cobotplan.output.summary import CompareSummary, ReportRow
+from cobotplan.output.summary import CompareSummary, ReportRow, Table3
 
 COMPARE_COLUMNS = ("move", "method", "time_s", "length_m", "smoothness_deg", "min_clearance_m", "evaluations",
                    "wall_s", "feasible", "waypoint_length_m", "waypoint_smoothness_deg", "control_points",
@@ -26,14 +26,14 @@ def write_compare_reports(layout: ResultsLayout, cell: Cell, rows: list[ReportRo
     write_atomic(layout.compare_report_md, _markdown(cell, rows, summary, figures))
 
 
-def _table3_csv(table3: dict, with_paper: bool) -> str:
+def _table3_csv(table3: Table3 | None, with_paper: bool) -> str:
     """The paper's columns stay (one header for every cell) and are empty unless the cell is the paper's."""
     lines = ["move,indicator,profile,vel_mm_s,acc_mm_s2,jerk_mm_s3,paper_vel_mm_s,paper_acc_mm_s2,paper_jerk_mm_s3"]
-    for shape, ind in table3.get("shapes", {}).items():
+    for shape, ind in (table3.shapes if table3 is not None else {}).items():
         for k in ("max", "S"):
-            ours = [f"{ind[f'{k}_{q}']:.6g}" for q in ("vel_mm_s", "acc_mm_s2", "jerk_mm_s3")]
+            ours = [f"{ind.of(k, q):.6g}" for q in ("vel_mm_s", "acc_mm_s2", "jerk_mm_s3")]
             theirs = [f"{x:.6g}" for x in paper.TABLE3[(k, shape)]] if with_paper else ["", "", ""]
-            lines.append(",".join([table3["move"], k, shape] + ours + theirs))
+            lines.append(",".join([table3.move, k, shape] + ours + theirs))
     return "\n".join(lines) + "\n"
 
 
@@ -61,17 +61,17 @@ def _markdown(cell: Cell, rows: list[ReportRow], summary: CompareSummary, figure
             f"{m} ([paths](figures/{m}_paths.png), [kinematics](figures/{m}_kinematics.png))" for m in moves)
             + "; [the whole cycle in a browser](cycle.html), with every method's paths to switch on."]
     t3 = summary.table3
-    if t3:
-        lines += ["", f"## Profile shapes on {t3['move']} (Table 3 analogue; ours from setpoint differences"
+    if t3 is not None:
+        lines += ["", f"## Profile shapes on {t3.move} (Table 3 analogue; ours from setpoint differences"
                       + (", the paper's measured on a Kinova Gen3)" if with_paper else ")"), "",
                   "| profile | duration [s] | max v [mm/s] | max a [mm/s^2] | max j [mm/s^3] | S v | S a | S j |"
                   + (" paper max v | paper max a | paper max j |" if with_paper else ""),
                   "|---|---|---|---|---|---|---|---|" + ("---|---|---|" if with_paper else "")]
-        for shape, ind in t3["shapes"].items():
+        for shape, ind in t3.shapes.items():
             p = paper.TABLE3[("max", shape)]
-            lines.append(f"| {shape} | {ind['duration_s']:.3f} | {ind['max_vel_mm_s']:.2f} | {ind['max_acc_mm_s2']:.2f} "
-                         f"| {ind['max_jerk_mm_s3']:.2f} | {ind['S_vel_mm_s']:.3f} | {ind['S_acc_mm_s2']:.3f} | "
-                         f"{ind['S_jerk_mm_s3']:.2f} |" + (f" {p[0]} | {p[1]} | {p[2]} |" if with_paper else ""))
+            lines.append(f"| {shape} | {ind.duration_s:.3f} | {ind.max_vel_mm_s:.2f} | {ind.max_acc_mm_s2:.2f} "
+                         f"| {ind.max_jerk_mm_s3:.2f} | {ind.S_vel_mm_s:.3f} | {ind.S_acc_mm_s2:.3f} | "
+                         f"{ind.S_jerk_mm_s3:.2f} |" + (f" {p[0]} | {p[1]} | {p[2]} |" if with_paper else ""))
     return "\n".join(lines) + "\n"
 
 

@@ -126,7 +126,7 @@ class CompareSummary(_Json):
     all_feasible: dict[str, bool]
     verification: VerificationSummary
     rrt: dict | None
-    table3: dict
+    table3: "Table3 | None"    # None: no move to show the shapes on
     trajectories: list[str]    # the baselines' files, relative to the results directory
     _OMIT_NONE = ("paper",)
 
@@ -259,3 +259,28 @@ class CellCheck(_Json):
     @property
     def has_arm(self) -> bool:
         return any(m.arm_start_pose_from_home is not None for m in self.moves)
+
+
+@dataclass(frozen=True, kw_only=True)
+class ShapeIndicators(_Json):
+    """Table 3's indicators of one profile shape on a move, from its setpoints (profile.shapes.motion_indicators)."""
+
+    duration_s: float
+    max_vel_mm_s: float
+    S_vel_mm_s: float        # smoothness: RMS of the change between consecutive samples
+    max_acc_mm_s2: float
+    S_acc_mm_s2: float
+    max_jerk_mm_s3: float
+    S_jerk_mm_s3: float
+
+    def of(self, indicator: str, quantity: str) -> float:
+        """indicator max or S, quantity vel_mm_s, acc_mm_s2 or jerk_mm_s3."""
+        return getattr(self, f"{indicator}_{quantity}")
+
+
+@dataclass(frozen=True, kw_only=True)
+class Table3(_Json):
+    """`compare`'s Table 3 analogue: the three profile shapes on one move's optimal path."""
+
+    move: str
+    shapes: dict[str, ShapeIndicators]   # by ProfileShape value

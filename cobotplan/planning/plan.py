@@ -185,12 +185,13 @@ def _escalate(problem: MoveProblem, settings: PlanSettings, rng: np.random.Gener
         seeds = _seeds(problem, routes, known_routes, warm, rng)
         # a finer level starts from the coarser one's result: the finer levels share half the budget
         iterations = settings.iterations if k == 0 else max(settings.iterations // (2 * (len(settings.control_points) - 1)), 1)
-        found, found_outcome, result = _search_level(problem, settings, replace(termination, max_iterations=iterations),
-                                                     rng, local_rng, seeds, reporter)
+        searched = _search_level(problem, settings, replace(termination, max_iterations=iterations), rng, local_rng,
+                                 seeds, reporter)
+        found, result = searched.found, searched.stage
         nfev, nit, history = nfev + result.nfev, nit + result.nit, history + result.search.history
         before = best.trajectory.duration if best is not None else np.inf
         if found is not None and found.trajectory.duration < before:
-            best, outcome, level = found, found_outcome, n_ctrl
+            best, outcome, level = found, searched.outcome, n_ctrl
         warm = result.x if found is None else _inner(found)
         if best is not None and (at_lower_bound(best.trajectory.duration, lower_bound, problem.move.limits.dt) or
                                  best.trajectory.duration <= target * (1 + ESCALATE_ABOVE_ESTIMATE) or
@@ -259,27 +260,33 @@ def _seeds(problem: MoveProblem, routes: tuple[Route, ...], known_routes, warm: 
         seeds += [np.clip(snug[0] + rng.normal(0.0, ROUTE_PERTURBATION_M, snug[0].shape), problem.lower,
                           problem.upper) for _ in range(ROUTE_PERTURBATIONS)]
     return seeds
+@dataclass(frozen=True)
+class LevelResult:
+    """One control-point level's search: its verified result (None: none verified) and the stage it came from,
+    which counts every evaluation of the level."""
+
+    found: Verified | None
+    outcome: Outcome          # INFEASIBLE with None
+    stage: StageResult
 
 
-def _search_level(problem, settings: PlanSettings, termination, rng, local_rng, seeds, reporter):
+def _search_level(problem, settings: PlanSettings, termination, rng, local_rng, seeds, reporter) -> LevelResult:
     """Search; if its best collides between check points, both repair it locally (local_rng: the colony's
-    stream stays as it was) and densify the search, and keep the faster that verifies.
-    Returns (the verified result or None, its outcome (INFEASIBLE with None), its stage; the stage counts
-    every evaluation)."""
+    stream stays as it was) and densify the search, and keep the faster that verifies."""
     result: StageResult = search(problem, settings.search, termination, rng, seeds,
                                  reporter(Stage.SEARCH, termination.max_iterations))
     if not result.feasible:
-        return None, Outcome.INFEASIBLE, result
+        return LevelResult(None, Outcome.INFEASIBLE, result)
     found = timed(result.problem, result.x)
     if found.report.ok:
-        return found, Outcome.VERIFIED, result
+        return LevelResult(found, Outcome.VERIFIED, result)
     dense = settings.dense_check_points
     stages, verified = [], []
     if settings.repair_evaluations > 0:
         stages.append(refine_locally(result.problem, result.x, local_rng, check_points=dense,
                                      evaluations=settings.repair_evaluations, stage=Stage.REPAIRED, prior=result))
         if stages[-1].feasible:
-            verified.append((timed(stages[-1].problem, stages[-1].x), Outcome.REPAIRED, stages[-1]))
+            verified.append(LevelResult(timed(stages[-1].problem, stages[-1].x), Outcome.REPAIRED, stages[-1]))
     last = result
     for _ in range(settings.densify_attempts):
         last = densify(last, settings.search, termination, rng, check_points=dense,
@@ -288,14 +295,14 @@ def _search_level(problem, settings: PlanSettings, termination, rng, local_rng, 
         stages.append(last)
         if not last.feasible:
             break
-        verified.append((timed(last.problem, last.x), Outcome.DENSIFIED, last))
-        if verified[-1][0].report.ok:
+        verified.append(LevelResult(timed(last.problem, last.x), Outcome.DENSIFIED, last))
+        if verified[-1].found.report.ok:
             break
-    verified = [v for v in verified if v[0].report.ok]
+    verified = [v for v in verified if v.found.report.ok]
     if not verified:
-        return None, Outcome.INFEASIBLE, _counting(last, stages, result)
-    best, outcome, stage = min(verified, key=lambda v: v[0].trajectory.duration)
-    return best, outcome, _counting(stage, stages, result)
+        return LevelResult(None, Outcome.INFEASIBLE, _counting(last, stages, result))
+    best = min(verified, key=lambda v: v.found.trajectory.duration)
+    return replace(best, stage=_counting(best.stage, stages, result))
 
 
 def _counting(chosen: StageResult, stages: list[StageResult], base: StageResult) -> StageResult:
