@@ -17,24 +17,14 @@ $(PY):
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
 
-$(RUN_STAMP): pyproject.toml | $(PY)
-	$(PY) -m pip install --quiet -e .
-	touch $@
-
-$(RRT_STAMP): pyproject.toml | $(PY)
-	$(PY) -m pip install --quiet -e '.[rrt]'
-	touch $@
-
-$(TEST_STAMP): pyproject.toml | $(PY)
-	$(PY) -m pip install --quiet -e '.[test]'
-	touch $@
-
-$(BENCH_STAMP): pyproject.toml | $(PY)
-	$(PY) -m pip install --quiet -e '.[test,bench]'
-	touch $@
-
-$(DOCS_STAMP): pyproject.toml | $(PY)
-	$(PY) -m pip install --quiet -e '.[docs]'
+# one stamp per set of extras, each installed on top of the last: run is the runtime alone
+EXTRAS_run   :=
+EXTRAS_rrt   := rrt
+EXTRAS_test  := test
+EXTRAS_bench := test,bench
+EXTRAS_docs  := docs
+$(VENV)/.installed-%: pyproject.toml | $(PY)
+	$(PY) -m pip install --quiet -e '.$(if $(EXTRAS_$*),[$(EXTRAS_$*)])'
 	touch $@
 
 run: $(RUN_STAMP)

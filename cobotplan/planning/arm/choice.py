@@ -127,22 +127,25 @@ def choose_for_arm(move: Move, searched: Escalation, candidates: list[Candidate]
     is clear (plan_move searches no move whose start pose has a link in a margin)."""
     from cobotplan.planning.arm.pace import repair_for_pace
 
+    def joined(found: list, arm: ArmChoice) -> ArmChoice:
+        """An arm search's routes join the candidates, and the race is run again (none found: arm as it was)."""
+        if not found:
+            return arm
+        candidates.extend(Candidate(Outcome.ARM_REPAIRED, f) for f in found)
+        return follow_fastest(move, searched, candidates, bounds)
+
     arm = follow_fastest(move, searched, candidates, bounds)
     nfev = 0
     if pace_evaluations > 0 and joints_cost_time(arm):
         paced = repair_for_pace(move, list(arm.too_fast), searched.problem, pace_rng, dense_check_points,
                                 pace_evaluations)
         nfev += paced.nfev
-        if paced.found:
-            candidates += [Candidate(Outcome.ARM_REPAIRED, found) for found in paced.found]
-            arm = follow_fastest(move, searched, candidates, bounds)
+        arm = joined(paced.found, arm)
     if arm.blocked and repair_evaluations > 0:
         repair = repair_for_arm(move, list(arm.blocked), searched.problem, bounds, repair_rng, dense_check_points,
                                 repair_evaluations)
         nfev += repair.nfev
-        if repair.found:
-            candidates += [Candidate(Outcome.ARM_REPAIRED, found) for found in repair.found]
-            arm = follow_fastest(move, searched, candidates, bounds)
+        arm = joined(repair.found, arm)
     if arm.blocked and other_start_poses > 0:
         # a link meets a shape on a faster route from the start pose: the elbow may pass the other side
         other = follow_from_other_poses(move, searched, candidates, arm.blocked, bounds, other_start_poses)
