@@ -17,14 +17,15 @@ $(PY):
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
 
-# one stamp per set of extras, each installed on top of the last: run is the runtime alone
+# one stamp per set of extras, each installed on top of the last: run is the runtime alone. No .pyc
+# compiled at install (half the install time): Python compiles what it imports, on first import
 EXTRAS_run   :=
 EXTRAS_rrt   := rrt
 EXTRAS_test  := test
 EXTRAS_bench := test,bench
 EXTRAS_docs  := docs
 $(VENV)/.installed-%: pyproject.toml | $(PY)
-	$(PY) -m pip install --quiet -e '.$(if $(EXTRAS_$*),[$(EXTRAS_$*)])'
+	$(PY) -m pip install --quiet --no-compile -e '.$(if $(EXTRAS_$*),[$(EXTRAS_$*)])'
 	touch $@
 
 run: $(RUN_STAMP)
