@@ -1,4 +1,5 @@
 """YAML loading with one-line errors that name the field and the value."""
+import re
 from pathlib import Path
 
 import yaml
@@ -31,6 +32,10 @@ def _mapping(loader: _SAFE_LOADER, node: yaml.MappingNode, deep: bool = False):
 
 
 _UniqueKeyLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _mapping)
+# YAML 1.1 (PyYAML) reads 5e-06 as a string: a float needs a dot there. Users write floats the YAML 1.2 way,
+# as every JSON and C parser reads them: a mantissa without a dot is a float too where an exponent follows.
+_UniqueKeyLoader.add_implicit_resolver("tag:yaml.org,2002:float", re.compile(r"^[-+]?[0-9][0-9_]*[eE][-+]?[0-9]+$"),
+                                       list("-+0123456789"))
 
 
 def load_yaml(path: Path) -> dict:

@@ -15,6 +15,7 @@ from cobotplan.output.cycle_page import CycleScene, cycle_page
 from cobotplan.output.files import read_table, write_atomic
 from cobotplan.output.meshes import shape_mesh
 from cobotplan.output.layout import METHODS, Method, ResultsLayout
+from cobotplan.output.results_dir import check_outputs
 
 FRAME_RATE_HZ = 50.0
 
@@ -102,5 +103,6 @@ def load_scene(results: Path, methods: tuple[str, ...] = (Method.OPTIMAL,)) -> C
 def write_cycle_page(results: Path, out: Path | None = None, methods: tuple[str, ...] = (Method.OPTIMAL,)) -> Path:
     """cycle.html (default: in the results directory) for the methods given (the first one moves)."""
     target = Path(out) if out is not None else ResultsLayout(results).cycle_page
+    check_outputs({"-o": target}, page=True)
     write_atomic(target, cycle_page(load_scene(results, methods)))
     return target

@@ -176,11 +176,14 @@ def profile_job(request: ProfileRequest) -> ProfileResult:
     trajectory that fails a check is never written (InputError, exit 2)."""
     from cobotplan.output.files import check_output, table_csv, write_atomic
     from cobotplan.output.report import arm_figures, write_joints_table
+    from cobotplan.output.results_dir import check_outputs
     from cobotplan.profile.setpoints import COLUMNS
 
-    for target in (request.output, request.plot, request.joints_output):
+    outputs = {"-o": request.output, "--plot": request.plot, "-o's joints file": request.joints_output}
+    for target in outputs.values():
         if target is not None:
             check_output(target, request.inputs)
+    check_outputs(outputs)
     cell = arm_for(request.arm_cell) if request.arm_cell else None
     run = run_profile(path_from_csv(request.path_csv, request.through), request.limits, request.shape)
     if request.output and not run.verification.ok:

@@ -312,7 +312,9 @@ def _markdown(cell: Cell, rows: list[ReportRow], totals, summary: CellSummary, f
                       f"more than one setpoint's step ({cell.arm.max_joint_step_rad:g} rad): the arm must reconfigure "
                       "at rest there, a motion no trajectory here covers or checks: "
                   + (", ".join(f"{m} ({j.joint} {j.rad:.3f} rad)" for m, j in big.items()) if big else "none") + "."]
-    lines += ["", "| method | " + " | ".join(sorted({s for t in totals.values() for s in t})) + " | cycle |", "|---|---|---|---|"]
-    for method, t in totals.items():
-        lines.append(f"| {method} | " + " | ".join(f"{t[s]:.3f}" for s in sorted(t)) + f" | {sum(t.values()):.3f} |")
+    sequences = sorted({s for t in totals.values() for s in t})
+    lines += ["", "| method | " + " | ".join(sequences) + " | cycle |", "|" + "---|" * (len(sequences) + 2)]
+    for method, t in totals.items():   # a method without a sequence's moves leaves its cell empty
+        lines.append(f"| {method} | " + " | ".join(f"{t[s]:.3f}" if s in t else "" for s in sequences)
+                     + f" | {sum(t.values()):.3f} |")
     return "\n".join(lines) + "\n"

@@ -140,3 +140,29 @@ def _manifest(root: Path) -> set[str]:
         return set()
     # only plain relative paths inside root: a damaged manifest never points outside it
     return {n for n in names if isinstance(n, str) and n and not Path(n).is_absolute() and ".." not in Path(n).parts}
+
+
+def results_owner(path: Path) -> Path | None:
+    """The results directory whose file list names path as one of its run's own files, or None."""
+    path = real_path(path).resolve()
+    for parent in path.parents:
+        if (parent / MANIFEST_NAME).is_file() and path.relative_to(parent).as_posix() in _manifest(parent):
+            return parent
+    return None
+
+
+def check_outputs(targets: dict[str, Path | None], page: bool = False) -> None:
+    """The outputs of one command (by option): never the same file twice, never a file a results directory
+    lists as its own (with page, a page over a page: animate rewrites cycle.html)."""
+    seen: dict[Path, str] = {}
+    for option, target in targets.items():
+        if target is None:
+            continue
+        resolved = real_path(target).resolve()
+        if resolved in seen:
+            raise OutputError(option, str(target), f"is also {seen[resolved]}'s output: every output its own file")
+        seen[resolved] = option
+        owner = results_owner(target)
+        if owner is not None and not (page and resolved.suffix == ".html"):
+            raise OutputError(option, str(target), f"is a file of the results directory {owner}: refusing to "
+                                                   "replace it")
