@@ -228,6 +228,7 @@ class _Chain:
 # Reading a URDF with its meshes takes a fraction of a second: once per file version and tool frame and
 # process, whatever cell, directory or limits use it (a fuzzed or batch run loads one arm many times).
 _CHAINS: dict[tuple[str, str, str], _Chain] = {}
+MAX_URDF_BYTES = 64 * 2**20   # a URDF is text; its meshes are files of their own
 
 
 def _urdf_location(cfg: ArmConfig, cell_dir: Path | None, field_name: str) -> tuple[Path, list[str]]:
@@ -239,7 +240,11 @@ def _urdf_location(cfg: ArmConfig, cell_dir: Path | None, field_name: str) -> tu
     urdf = Path(cfg.urdf).expanduser()
     if not urdf.is_absolute() and cell_dir is not None:
         urdf = cell_dir / urdf
-    if not urdf.is_file():
+    try:
+        found = urdf.is_file()
+    except OSError as exc:   # a name too long for the file system, a loop of links...
+        raise InputError(f"{field_name}.urdf", cfg.urdf, f"cannot be looked up ({exc.strerror or exc})") from None
+    if not found:
         raise InputError(f"{field_name}.urdf", cfg.urdf,
                          f"neither a shipped model ({', '.join(sorted(SHIPPED))}) nor a URDF file")
     # package:// meshes: any ancestor of the URDF may be the directory holding the package
@@ -248,7 +253,13 @@ def _urdf_location(cfg: ArmConfig, cell_dir: Path | None, field_name: str) -> tu
 
 def _chain(cfg: ArmConfig, tool_frame: str | None, cell_dir: Path | None, field_name: str) -> _Chain:
     urdf, package_dirs = _urdf_location(cfg, cell_dir, field_name)
-    key = (str(urdf), hashlib.sha256(urdf.read_bytes()).hexdigest()[:16], str(tool_frame))
+    try:
+        if urdf.stat().st_size > MAX_URDF_BYTES:
+            raise InputError(f"{field_name}.urdf", cfg.urdf, f"larger than {MAX_URDF_BYTES >> 20} MiB: not a URDF")
+        text = urdf.read_bytes()
+    except OSError as exc:   # unreadable: a device, /proc/self/mem, no permission
+        raise InputError(f"{field_name}.urdf", cfg.urdf, f"cannot be read ({exc.strerror or exc})") from None
+    key = (str(urdf), hashlib.sha256(text).hexdigest()[:16], str(tool_frame))
     if key not in _CHAINS:
         _CHAINS[key] = _read_chain(urdf, key[1], package_dirs, tool_frame, cfg.urdf, field_name)
     return _CHAINS[key]
@@ -258,7 +269,7 @@ def _read_chain(urdf: Path, sha256: str, package_dirs: list[str], tool_frame: st
                 field_name: str) -> _Chain:
     """Read the URDF, keep the revolute chain from the base to the tool frame, build the link hulls."""
     import pinocchio as pin
-    from scipy.spatial import ConvexHull
+    from scipy.spatial import ConvexHull, QhullError
 
     try:
         full, collision = pin.buildModelsFromUrdf(str(urdf), package_dirs=package_dirs,
@@ -301,7 +312,11 @@ def _read_chain(urdf: Path, sha256: str, package_dirs: list[str], tool_frame: st
             points = np.array(shape.convex.points())
         else:
             continue   # primitives in a URDF's collision: not used by the shipped models
-        vertices = points[ConvexHull(points).vertices]
+        try:
+            vertices = points[ConvexHull(points).vertices]
+        except QhullError:   # flat or degenerate: no hull to keep clear
+            raise InputError(f"{field_name}.urdf", given, f"the collision mesh of link {g.name} has no volume "
+                                                          f"({len(points)} points, flat or degenerate)") from None
         placement = g.placement.homogeneous
         in_joint = vertices @ placement[:3, :3].T + placement[:3, 3]
         links.append(LinkHull(g.name, joint, placement, vertices, float(np.max(np.linalg.norm(in_joint, axis=1)))))

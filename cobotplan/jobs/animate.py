@@ -32,7 +32,11 @@ def _arm_skeleton(cell, traj_file: Path, idx: np.ndarray) -> dict:
     joints_path = ResultsLayout.joints_beside(traj_file)
     if cell.arm is None or not joints_path.is_file():
         return {}
-    q = read_joints(joints_path, cell.arm.joint_names)[1][idx]
+    q = read_joints(joints_path, cell.arm.joint_names)[1]
+    if len(q) <= idx[-1]:   # cut short: not the joints of this trajectory
+        raise InputError(str(joints_path), len(q), f"has fewer rows than its trajectory's {idx[-1] + 1}: not a "
+                                                   "joints file of this run")
+    q = q[idx]
     points = cell.arm.frames(q)[:, :, :3, 3]
     base = np.broadcast_to(np.asarray(cell.arm.base_xyz, float), (len(q), 1, 3))
     chain = np.concatenate([base, points], axis=1)

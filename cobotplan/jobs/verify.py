@@ -9,10 +9,12 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+from pydantic import ValidationError
 
 from cobotplan.errors import InputError
 from cobotplan.output.files import read_table
 from cobotplan.output.layout import OPTIMAL, ResultsLayout
+from cobotplan.output.summary import WrittenSummary
 from cobotplan.profile.limits import Limits
 from cobotplan.verification.checks import Check, Motion, VerifyReport, verify_setpoints
 
@@ -95,32 +97,25 @@ def verify_joints(trajectory: Path, t: np.ndarray, xyz: np.ndarray, move) -> lis
     return check_joints(move.arm, t, joints, xyz, move.keepouts.shapes).checks
 
 
-def read_summary(path: Path) -> dict | None:
-    """A summary.json that cobotplan wrote (None if there is none)."""
+def read_summary(path: Path) -> WrittenSummary | None:
+    """A summary.json that cobotplan wrote, its fields checked by type (None if there is none)."""
     if not path.is_file():
         return None
     try:
-        data = json.loads(path.read_text())
-    except (OSError, ValueError):
-        raise InputError(str(path), str(path), "is not a summary.json that cobotplan wrote") from None
-    if not isinstance(data, dict) or "cell_hash" not in data:
-        raise InputError(str(path), str(path), "is not a summary.json that cobotplan wrote")
-    return data
+        return WrittenSummary.model_validate(json.loads(path.read_text()))
+    except (OSError, ValueError) as exc:   # unreadable, not JSON, or a field of the wrong type
+        where = ""
+        if isinstance(exc, ValidationError):
+            error = exc.errors()[0]
+            where = f": {'.'.join(str(p) for p in error['loc'])} {error['msg'].lower()}"
+        raise InputError(str(path), str(path), f"is not a summary.json that cobotplan wrote{where}") from None
 
 
-def _listed(summary: dict, compare: dict | None) -> set[str]:
-    """The trajectory files the summaries say the run wrote (relative paths)."""
-    listed = {m["trajectory"] for m in summary.get("moves", {}).values() if isinstance(m, dict) and m.get("trajectory")}
-    if compare is not None:
-        listed |= set(compare.get("trajectories", []))
-    return listed
-
-
-def recorded_cell(summary: dict):
+def recorded_cell(summary: WrittenSummary):
     """The cell summary.json names, if the file is still there and hashes the same; else (None, reason)."""
     from cobotplan.model.cell import load_cell
 
-    path = summary.get("cell_file")
+    path = summary.cell_file
     if not path:
         return None, "summary.json records no cell file"
     if not Path(path).is_file():
@@ -129,7 +124,7 @@ def recorded_cell(summary: dict):
         cell = load_cell(Path(path))
     except InputError as exc:
         return None, f"the recorded cell file no longer loads ({exc})"
-    if cell.fingerprint() != summary.get("cell_hash"):
+    if cell.fingerprint() != summary.cell_hash:
         return None, f"the cell file {path} changed since the run (its hash differs)"
     return cell, None
 
@@ -152,12 +147,13 @@ def verify_target(target: Path, cell_yaml: Path | None, limits: Limits | None) -
         if summary is None:
             raise InputError(str(target), str(target), "has no summary.json: not a cobotplan results directory")
         compare = read_summary(layout.compare_summary)
-        listed, found = _listed(summary, compare), {str(f.relative_to(target)) for f in files}
+        listed = summary.listed | (compare.listed if compare is not None else set())
+        found = {str(f.relative_to(target)) for f in files}
         problems += [f"{name}: listed in summary.json but missing" for name in sorted(listed - found)]
         problems += [f"{name}: not listed in summary.json" for name in sorted(found - listed)]
         if cell is None:
             cell, reason = recorded_cell(summary)
-            source = summary.get("cell_file") if cell is not None else None
+            source = summary.cell_file if cell is not None else None
             if cell is None:
                 skipped.append(f"{CELL_CHECKS}: {reason}; give --cell")
     elif cell is None:

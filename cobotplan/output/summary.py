@@ -2,6 +2,8 @@
 from dataclasses import dataclass, field, fields
 from enum import Enum
 
+from pydantic import BaseModel, ConfigDict
+
 from cobotplan.output.layout import Method
 
 
@@ -284,3 +286,27 @@ class Table3(_Json):
 
     move: str
     shapes: dict[str, ShapeIndicators]   # by ProfileShape value
+
+
+# Read back: a summary.json on disk is untrusted input (a results folder may come from someone else, or be
+# edited): the fields that verify and animate rely on are checked by type, the rest is ignored.
+class _ReadBack(BaseModel):
+    model_config = ConfigDict(extra="ignore", strict=True)
+
+
+class WrittenMove(_ReadBack):
+    trajectory: str | None = None
+
+
+class WrittenSummary(_ReadBack):
+    """summary.json (and compare/summary.json) as verify and animate read it back."""
+
+    cell_hash: str
+    cell_file: str | None = None
+    moves: dict[str, WrittenMove] = {}
+    trajectories: list[str] = []   # compare's: the baselines' files
+
+    @property
+    def listed(self) -> set[str]:
+        """The trajectory files the summary says the run wrote (relative paths)."""
+        return {m.trajectory for m in self.moves.values() if m.trajectory} | set(self.trajectories)
