@@ -231,6 +231,44 @@ _CHAINS: dict[tuple[str, str, str], _Chain] = {}
 MAX_URDF_BYTES = 64 * 2**20   # a URDF is text; its meshes are files of their own
 
 
+PRIMITIVE_SIDES = 32   # a cylinder's or a sphere's hull: its circle in this many sides
+
+
+def _round_points(sides: int) -> np.ndarray:
+    """Unit-sphere points (latitude rings), scaled so that their hull holds the unit ball: by the hull's
+    smallest distance from the centre to a face."""
+    from scipy.spatial import ConvexHull
+
+    rings = [(0.0, 0.0, 1.0), (0.0, 0.0, -1.0)]
+    for lat in np.linspace(-np.pi / 2, np.pi / 2, sides // 2 + 1)[1:-1]:
+        for lon in np.linspace(0.0, 2 * np.pi, sides, endpoint=False):
+            rings.append((np.cos(lat) * np.cos(lon), np.cos(lat) * np.sin(lon), np.sin(lat)))
+    points = np.array(rings)
+    inradius = float(np.min(-ConvexHull(points).equations[:, 3]))
+    return points / inradius
+
+
+def primitive_hull(shape) -> np.ndarray | None:
+    """The points whose convex hull holds a URDF collision primitive (coal's Box, Cylinder, Sphere or
+    Capsule), in its own frame: the box's corners exactly, the round ones by a circumscribed polytope, so
+    the link check stays conservative. None: another kind."""
+    kind = type(shape).__name__
+    if kind == "Box":
+        h = np.asarray(shape.halfSide, float)
+        return np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]) * h
+    if kind == "Cylinder":
+        angles = np.linspace(0.0, 2 * np.pi, PRIMITIVE_SIDES, endpoint=False)
+        r = shape.radius / np.cos(np.pi / PRIMITIVE_SIDES)   # the polygon's sides touch the circle
+        ring = np.column_stack([r * np.cos(angles), r * np.sin(angles)])
+        return np.vstack([np.column_stack([ring, np.full(len(ring), z)]) for z in (-shape.halfLength, shape.halfLength)])
+    if kind in ("Sphere", "Capsule"):
+        ball = _round_points(PRIMITIVE_SIDES) * shape.radius
+        if kind == "Sphere":
+            return ball
+        return np.vstack([ball + (0.0, 0.0, z) for z in (-shape.halfLength, shape.halfLength)])
+    return None
+
+
 def _urdf_location(cfg: ArmConfig, cell_dir: Path | None, field_name: str) -> tuple[Path, list[str]]:
     """The URDF file (resolved) and the directories its package:// meshes may be under."""
     shipped = SHIPPED.get(cfg.urdf)
@@ -311,7 +349,11 @@ def _read_chain(urdf: Path, sha256: str, package_dirs: list[str], tool_frame: st
             shape.buildConvexRepresentation(False)
             points = np.array(shape.convex.points())
         else:
-            continue   # primitives in a URDF's collision: not used by the shipped models
+            points = primitive_hull(shape)
+            if points is None:
+                raise InputError(f"{field_name}.urdf", given, f"the collision geometry of link {g.name} is a "
+                                                              f"{type(shape).__name__}: only meshes, boxes, "
+                                                              "cylinders, spheres and capsules are checked")
         try:
             vertices = points[ConvexHull(points).vertices]
         except QhullError:   # flat or degenerate: no hull to keep clear
@@ -320,6 +362,9 @@ def _read_chain(urdf: Path, sha256: str, package_dirs: list[str], tool_frame: st
         placement = g.placement.homogeneous
         in_joint = vertices @ placement[:3, :3].T + placement[:3, 3]
         links.append(LinkHull(g.name, joint, placement, vertices, float(np.max(np.linalg.norm(in_joint, axis=1)))))
+    if not links:   # nothing to check: never let the links pass unchecked
+        raise InputError(f"{field_name}.urdf", given, "no moving link has collision geometry: the arm's links "
+                                                      "could not be checked against the cell")
     tool = model.frames[model.getFrameId(tool_frame)].placement.homogeneous
     return _Chain(urdf, sha256, names, placements, axes, continuous, tool, lower, upper,
                   np.asarray(model.velocityLimit, float).copy(), tuple(links))
