@@ -36,8 +36,15 @@ class ProfileRun:
         return self.profiles[0] if len(self.profiles) == 1 else None
 
 
+# A path a profile takes: at most this many points (a spline's basis grows with them: a million-row CSV
+# asked for 1.9 GiB), none closer than this to the next (points a few 1e-11 m apart bend the spline
+# through them into loops the profiler crawls round for minutes: no robot resolves a micrometre)
+MAX_PATH_POINTS = 20_000
+MIN_POINT_GAP_M = 1e-6
+
+
 def path_from_csv(csv: Path, through: bool, order: int = 4) -> BSpline:
-    pts = read_points(csv)
+    pts = read_points(csv, max_rows=MAX_PATH_POINTS)
     field = str(csv)
     if not through and pts.shape[0] < order:
         raise InputError(field, pts.shape[0], f"need at least {order} control points for order {order}")
@@ -49,9 +56,10 @@ def path_from_csv(csv: Path, through: bool, order: int = 4) -> BSpline:
         raise InputError(f"{field} line {r + 2} column {'xyz'[c]}", float(pts[r, c]),
                          f"beyond +-{MAX_COORDINATE_M:g} m: not a robot path in metres")
     gaps = np.linalg.norm(np.diff(pts, axis=0), axis=1)
-    if np.any(gaps <= 1e-12):
-        k = int(np.argmax(gaps <= 1e-12))
-        raise InputError(f"{field} rows {k + 1},{k + 2}", pts[k].tolist(), "consecutive points coincide")
+    if np.any(gaps < MIN_POINT_GAP_M):
+        k = int(np.argmax(gaps < MIN_POINT_GAP_M))
+        raise InputError(f"{field} rows {k + 1},{k + 2}", pts[k].tolist(),
+                         f"consecutive points coincide (closer than {MIN_POINT_GAP_M:g} m)")
     path = BSpline.through(pts, order) if through else BSpline(pts, order)
     if path.length <= 1e-9:
         raise InputError(field, path.length, "the path has zero length")

@@ -168,9 +168,10 @@ def table_csv(columns, rows: np.ndarray) -> str:
 _NUMBER = re.compile(r"\s*[+-]?((\d+\.?\d*|\.\d+)([eE][+-]?\d+)?|nan|inf|infinity)\s*", re.IGNORECASE)
 
 
-def read_table(path: Path, required: tuple[str, ...], optional: tuple[str, ...] = ()) -> dict[str, np.ndarray]:
+def read_table(path: Path, required: tuple[str, ...], optional: tuple[str, ...] = (),
+               max_rows: int | None = None) -> dict[str, np.ndarray]:
     """Read a numeric CSV with a header; every problem is an InputError naming the file. The optional
-    columns are returned when the header has them."""
+    columns are returned when the header has them; more than max_rows data rows are refused as they come."""
     path = Path(path)
     field = str(path)
     if not path.is_file():
@@ -193,6 +194,8 @@ def read_table(path: Path, required: tuple[str, ...], optional: tuple[str, ...] 
     idx = [header.index(c) for c in wanted]
     values = []
     for lineno, row in enumerate(reader, start=2):
+        if max_rows is not None and len(values) >= max_rows:
+            raise InputError(field, f"{len(lines) - 1:,} rows", f"more than {max_rows:,} rows: split or thin it")
         if len(row) != len(header) or not all(_NUMBER.fullmatch(x) for x in row):
             raise InputError(f"{field} line {lineno}", ",".join(row)[:60],
                              f"not a row of {len(header)} plain numbers")
@@ -207,6 +210,6 @@ def read_table(path: Path, required: tuple[str, ...], optional: tuple[str, ...] 
     return {c: arr[:, i] for i, c in enumerate(wanted)}
 
 
-def read_points(path: Path) -> np.ndarray:
-    t = read_table(path, ("x", "y", "z"))
+def read_points(path: Path, max_rows: int | None = None) -> np.ndarray:
+    t = read_table(path, ("x", "y", "z"), max_rows=max_rows)
     return np.column_stack([t["x"], t["y"], t["z"]])
