@@ -9,6 +9,7 @@ user put there is touched.
 """
 import errno
 import fcntl
+import hashlib
 import json
 import os
 from contextlib import contextmanager
@@ -40,9 +41,11 @@ def results_lock(root: Path):
             _held[key][1] -= 1
         return
     lock = root / LOCK_NAME
-    try:
-        fd = os.open(lock, os.O_RDWR | os.O_CREAT, 0o644)
+    try:   # never through a symlink: a planted one would have the pid written over what it points to
+        fd = os.open(lock, os.O_RDWR | os.O_CREAT | os.O_NOFOLLOW, 0o644)
     except OSError as exc:
+        if exc.errno == errno.ELOOP:
+            raise OutputError(str(lock), str(lock), "is a symbolic link, not cobotplan's lock: remove it") from None
         raise OutputError(str(root), str(root), f"cannot be locked ({exc.strerror or exc})") from None
     try:
         fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
@@ -95,7 +98,7 @@ def _prune_up(directory: Path, stop: Path) -> None:
 class Session:
     root: Path
     exclude: tuple[str, ...]
-    written: set[Path] = field(default_factory=set)
+    written: dict[Path, str] = field(default_factory=dict)   # relative path -> sha256 of what was written
     removed: list[str] = field(default_factory=list)   # relative paths of stale files this run removed
 
     def record(self, path: Path) -> None:
@@ -104,10 +107,10 @@ class Session:
         except ValueError:
             return
         if rel.parts and rel.parts[0] not in self.exclude and rel.name != MANIFEST_NAME:
-            self.written.add(rel)
+            self.written[rel] = _sha256(Path(path))
 
-    def files(self) -> list[str]:
-        return sorted(str(p) for p in self.written)
+    def files(self) -> dict[str, str]:
+        return {str(p): self.written[p] for p in sorted(self.written)}
 
 
 @contextmanager
@@ -122,24 +125,50 @@ def results_session(root: Path, exclude: tuple[str, ...] = ()):
     finally:
         unlisten(session.record)
     previous = _manifest(root)
-    for rel in sorted(previous - set(session.files())):
+    current = session.files()
+    for rel in sorted(set(previous) - set(current)):
         stale = root / rel
-        if stale.is_file() and not stale.is_symlink():
+        # only a file this tool wrote: inside root through no symlink, and still the bytes it wrote
+        if _inside(stale, root) and stale.is_file() and _sha256(stale) == previous[rel]:
             stale.unlink()
             session.removed.append(rel)
             _prune_up(stale.parent, root)
     if session.written or previous:
-        write_atomic(root / MANIFEST_NAME, json.dumps(session.files(), indent=1) + "\n")
+        write_atomic(root / MANIFEST_NAME, json.dumps(current, indent=1) + "\n")
 
 
-def _manifest(root: Path) -> set[str]:
+def _sha256(path: Path) -> str:
+    h = hashlib.sha256()
+    with open(path, "rb") as fh:
+        for block in iter(lambda: fh.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def _inside(path: Path, root: Path) -> bool:
+    """path lies under root, and neither it nor a folder between them is a symlink."""
+    rel = path.relative_to(root)
+    step = root
+    for part in rel.parts:
+        step = step / part
+        if step.is_symlink():
+            return False
+    return True
+
+
+def _manifest(root: Path) -> dict[str, str]:
+    """The files the last run recorded, with their hashes ({} where there is no manifest, or an older one
+    without hashes: nothing unverified is ever removed)."""
     f = root / MANIFEST_NAME
     try:
         names = json.loads(f.read_text())
     except (OSError, ValueError):
-        return set()
+        return {}
+    if not isinstance(names, dict):
+        return {}
     # only plain relative paths inside root: a damaged manifest never points outside it
-    return {n for n in names if isinstance(n, str) and n and not Path(n).is_absolute() and ".." not in Path(n).parts}
+    return {n: h for n, h in names.items() if isinstance(n, str) and isinstance(h, str) and n
+            and not Path(n).is_absolute() and ".." not in Path(n).parts}
 
 
 def results_owner(path: Path) -> Path | None:
