@@ -96,6 +96,15 @@ def arm_for(cell_yaml: Path):
     return cell
 
 
+def out_of_reach(arm, traj: Trajectory) -> float:
+    """How far the trajectory's path leaves the arm's reach, tool pointing down (0: it does not) [m]: IK
+    tracked along it every centimetre (arm.reach.route_reach)."""
+    from cobotplan.arm.reach import ROUTE_SAMPLE_M, route_reach
+
+    marks = np.searchsorted(traj.s, np.arange(0.0, float(traj.s[-1]), ROUTE_SAMPLE_M))
+    return route_reach(arm, traj.xyz[np.unique(np.append(marks, len(traj.s) - 1))])
+
+
 def follow_arm(cell, traj: Trajectory, limits: Limits):
     """IK and every joint-space check at every setpoint (links against every obstacle and safety area),
     through planning.arm.follow_route as the optimiser's routes are: from the start point's pose, else
@@ -197,6 +206,11 @@ def profile_job(request: ProfileRequest) -> ProfileResult:
     if request.output and not run.verification.ok:
         raise InputError("-o", str(request.output), "the profiler could not make a trajectory that passes the checks "
                                                     f"({'; '.join(run.verification.failures())}): nothing written")
+    if cell is not None:   # out of reach, the IK would jump and a joint's speed take the blame
+        out_by = out_of_reach(cell.arm, run.trajectory)
+        if out_by > 0.0:
+            raise InputError("--arm", str(request.arm_cell), f"the path leaves the arm's reach, tool pointing down, "
+                                                             f"by up to {out_by:.4g} m: nothing written")
     motion = follow_arm(cell, run.trajectory, request.limits) if cell else None
     if motion is not None and request.output and not motion.report.ok:
         raise InputError("--arm", str(request.arm_cell), f"the arm cannot follow the trajectory "

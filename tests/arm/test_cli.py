@@ -174,12 +174,12 @@ def test_profile_with_an_arm_writes_the_joints_beside_and_refuses_what_the_arm_c
     q = np.column_stack([joints[n] for n in arm.joint_names])
     k = len(q) // 2
     assert np.linalg.norm(pinocchio_tool_pose(q[k])[:3, 3] - [traj["x"][k], traj["y"][k], traj["z"][k]]) < 1e-8
-    # out beyond the reach shell, tool down: the arm cannot follow from any pose, nothing is written
-    # (over the base's axis it can now, from another start pose of its seventh joint)
+    # out beyond the reach shell, tool down: the arm cannot follow from any pose, and the failure says so
+    # (not a joint's acceleration, as the IK jumps); nothing is written
     over = tmp_path / "over.csv"
     over.write_text("x,y,z\n0.5,0.0,0.3\n0.65,0.0,0.3\n0.8,0.0,0.3\n0.95,0.0,0.3\n")
     res = invoke("profile", over, "--arm", cell, "-o", tmp_path / "over_out.csv")
-    refused(res, "--arm", "the arm cannot follow")
+    refused(res, "--arm", "leaves the arm's reach")
     assert not (tmp_path / "over_out.csv").exists() and not (tmp_path / "over_out.joints.csv").exists()
 
 

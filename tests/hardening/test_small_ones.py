@@ -1,7 +1,7 @@
 """The small defects of issue 40's class 10: floats written without a dot, and report.md's tables."""
 import json
 
-from hardening.common import MINI, invoke, mini_cell
+from hardening.common import MINI, invoke, mini_cell, refused
 
 
 def test_a_float_without_a_dot_is_a_number_in_every_yaml(tmp_path):
@@ -41,3 +41,18 @@ def test_report_md_tables_have_as_many_columns_in_every_row(tmp_path):
         for table in tables:
             widths = {line.count("|") - line.count("\\|") for line in table}
             assert len(widths) == 1, table
+
+
+def test_a_path_out_of_the_arm_s_reach_is_named_so_not_as_a_joint_s_acceleration(tmp_path):
+    import yaml
+
+    from tests.arm.common import ARM_MINI
+
+    cell = tmp_path / "arm.yaml"
+    cell.write_text(yaml.safe_dump(ARM_MINI))
+    (tmp_path / "far.csv").write_text("x,y,z\n0.5,0,0.3\n0.8,0.2,0.3\n1.1,0.3,0.3\n")
+    for output in ((), ("-o", tmp_path / "o.csv")):
+        line = refused(invoke("profile", tmp_path / "far.csv", "--through", "--arm", cell, *output), "--arm",
+                       "leaves the arm's reach")
+        assert "acceleration" not in line
+    assert not (tmp_path / "o.csv").exists()
