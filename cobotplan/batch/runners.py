@@ -73,6 +73,40 @@ class _Drain:
         self.thread.join(timeout=2 * self.period + 1)
 
 
+ORPHAN_POLL_S = 0.5
+
+
+def _die_with_parent() -> None:
+    """In a worker or the progress Manager, at start: exit once the process that started it is gone (killed
+    with SIGKILL, it cannot stop its children itself). A daemon thread watches the parent's pid, where
+    PR_SET_PDEATHSIG would fire when the parent's spawning thread ends, not the parent."""
+    import os
+    import threading
+    import time
+
+    parent = os.getppid()
+
+    def watch():
+        while True:
+            time.sleep(ORPHAN_POLL_S)
+            if os.getppid() != parent:   # re-parented: the parent is dead
+                os._exit(1)
+
+    threading.Thread(target=watch, daemon=True, name="cobotplan-orphan-watch").start()
+
+
+def _progress_manager():
+    """The Manager whose queue carries the workers' progress: spawned, not forked, so that it never
+    inherits the results lock's descriptor (a forked child held the lock after its parent died), and it
+    dies with this process."""
+    import multiprocessing
+    from multiprocessing.managers import SyncManager
+
+    manager = SyncManager(ctx=multiprocessing.get_context("spawn"))
+    manager.start(_die_with_parent)
+    return manager
+
+
 def _drain_local(queue) -> list:
     out = []
     while True:
@@ -130,16 +164,18 @@ class LocalRunner:
                 sink = (lambda m, *rest, label=t.label: progress(label, *rest)) if progress else None
                 yield Outcome(t, run_task(t, sink))
             return
-        import multiprocessing
+        from joblib import Parallel, parallel_config
 
-        from joblib import Parallel
-
-        manager = multiprocessing.Manager() if progress else None
+        manager = _progress_manager() if progress else None
         queue = manager.Queue() if manager else None
         drain = _Drain(lambda: _drain_local(queue), progress) if queue is not None else None
+
+        def parallel():   # the loky workers die with this process too
+            with parallel_config(backend="loky", initializer=_die_with_parent):
+                return Parallel(n_jobs=self.jobs, return_as="generator_unordered")
+
         try:
-            yield from _joblib_batches(tasks, lambda: Parallel(n_jobs=self.jobs, return_as="generator_unordered"),
-                                       queue, drain)
+            yield from _joblib_batches(tasks, parallel, queue, drain)
         finally:
             if manager:
                 manager.shutdown()
