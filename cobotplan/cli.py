@@ -169,7 +169,7 @@ def _runner(backend: "Backend", jobs: int, scheduler: Optional[str], scheduler_t
         if not address:
             raise InputError("--scheduler", "", "the dask backend needs --scheduler tcp://host:port "
                                                 "or DASK_SCHEDULER_ADDRESS")
-        return DaskRunner(address, connect_timeout_s=scheduler_timeout)
+        return DaskRunner(address, connect_timeout_s=scheduler_timeout).connect()   # bad address: before any display
     if scheduler:
         raise InputError("--scheduler", scheduler, "only with --backend dask")
     return LocalRunner(jobs)

@@ -74,6 +74,7 @@ class _Drain:
 
 
 ORPHAN_POLL_S = 0.5
+CONNECT_GRACE_S = 0.5   # past --scheduler-timeout, before a scheduler that never answers is given up
 
 
 def _die_with_parent() -> None:
@@ -187,15 +188,46 @@ class DaskRunner:
     def __init__(self, scheduler: str, connect_timeout_s: float = 20.0):
         self.scheduler = scheduler
         self.connect_timeout_s = connect_timeout_s
+        self._client = None
+
+    def connect(self) -> "DaskRunner":
+        """Connect now (the CLI does, before its progress display starts); run() uses this client, or
+        connects itself."""
+        if self._client is None:
+            self._client = self._connect()
+        return self
+
+    def _connect(self):
+        """The client, or one line naming the address: within the timeout, whatever answers there (a port
+        that accepts and stays silent hung the handshake; one that answers garbage had dask read a frame
+        length of 3 EiB)."""
+        from distributed import Client
+
+        box: dict = {}
+
+        def connect():
+            try:
+                box["client"] = Client(self.scheduler, timeout=f"{self.connect_timeout_s}s")
+            except BaseException as exc:  # noqa: BLE001 - reported below, in one line
+                box["error"] = exc
+
+        thread = threading.Thread(target=connect, daemon=True, name="cobotplan-dask-connect")
+        thread.start()
+        thread.join(self.connect_timeout_s + CONNECT_GRACE_S)
+        if thread.is_alive():
+            raise InputError("--scheduler", self.scheduler, f"did not answer within {self.connect_timeout_s:g} s")
+        error = box.get("error")
+        if isinstance(error, (OSError, TimeoutError, ValueError)):
+            raise InputError("--scheduler", self.scheduler, f"cannot connect ({error.__class__.__name__})")
+        if error is not None:
+            raise InputError("--scheduler", self.scheduler, f"is not a dask scheduler ({error.__class__.__name__})")
+        return box["client"]
 
     def run(self, tasks: list[Task], progress: ProgressCallback | None) -> Iterator[Outcome]:
-        from distributed import Client, Queue
+        from distributed import Queue
         from joblib import Parallel, parallel_config
 
-        try:
-            client = Client(self.scheduler, timeout=f"{self.connect_timeout_s}s")
-        except (OSError, TimeoutError, ValueError) as exc:
-            raise InputError("--scheduler", self.scheduler, f"cannot connect ({exc.__class__.__name__})") from None
+        client, self._client = self._client or self._connect(), None
         with client, parallel_config(backend="dask"):
             queue = Queue(client=client) if progress else None
             drain = _Drain(lambda: queue.get(batch=True), progress) if queue is not None else None

@@ -123,3 +123,50 @@ def test_unreachable_scheduler_is_bad_input(tmp_path):
                                    "--scheduler-timeout", "1"])
     assert res.exit_code == 2 and "--scheduler" in res.stderr
     assert not (tmp_path / "report.csv").exists()
+
+
+def _listener(answer: bytes | None):
+    """A loopback port that accepts connections and stays silent (answer None) or answers garbage."""
+    import socket
+
+    server = socket.socket()
+    server.bind(("127.0.0.1", 0))
+    server.listen(8)
+    accepted = []
+
+    def serve():
+        while True:
+            try:
+                conn, _ = server.accept()
+            except OSError:
+                return
+            accepted.append(conn)
+            if answer is not None:
+                try:
+                    conn.sendall(answer)
+                except OSError:
+                    pass
+
+    threading.Thread(target=serve, daemon=True).start()
+    return server, accepted
+
+
+@pytest.mark.parametrize("answer", [None, b"HTTP/1.1 200 OK\r\n\r\n" + b"\xff" * 64], ids=["silent", "garbage"])
+def test_a_port_that_is_no_scheduler_is_bad_input_within_the_timeout(tmp_path, answer):
+    """A port that accepts and never answers hung past 150 s; one that answers garbage had dask read a frame
+    length of 3 EiB. Both: one line naming the address, exit 2, within the timeout."""
+    import time
+
+    server, accepted = _listener(answer)
+    address = f"tcp://127.0.0.1:{server.getsockname()[1]}"
+    started = time.monotonic()
+    try:
+        res = CliRunner().invoke(app, ["optimize", "configs/paper_cell.yaml", "--moves", "A5-6", "-o", str(tmp_path / "o"),
+                                       "--backend", "dask", "--scheduler", address, "--scheduler-timeout", "2"])
+    finally:
+        server.close()
+    took = time.monotonic() - started
+    assert res.exit_code == 2 and address in res.stderr and "Traceback" not in res.output, res.output
+    assert len([ln for ln in res.stderr.splitlines() if ln.strip()]) == 1, res.stderr
+    assert accepted and took < 2 + 5, took   # it did connect; it gave up within the timeout (and imports)
+    assert not (tmp_path / "o").exists()
