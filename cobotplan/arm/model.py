@@ -366,8 +366,20 @@ def _read_chain(urdf: Path, sha256: str, package_dirs: list[str], tool_frame: st
         raise InputError(f"{field_name}.urdf", given, "no moving link has collision geometry: the arm's links "
                                                       "could not be checked against the cell")
     tool = model.frames[model.getFrameId(tool_frame)].placement.homogeneous
-    return _Chain(urdf, sha256, names, placements, axes, continuous, tool, lower, upper,
+    return _Chain(urdf, _with_meshes(sha256, collision), names, placements, axes, continuous, tool, lower, upper,
                   np.asarray(model.velocityLimit, float).copy(), tuple(links))
+
+
+def _with_meshes(urdf_sha256: str, collision) -> str:
+    """The URDF's hash with its collision meshes' bytes: an edited mesh changes the arm, and every cache key
+    that names it (an edited mesh served stale plans when only the URDF's text counted)."""
+    h = hashlib.sha256(urdf_sha256.encode())
+    for mesh in sorted({g.meshPath for g in collision.geometryObjects if getattr(g, "meshPath", "")}):
+        try:
+            h.update(mesh.encode() + b"\0" + Path(mesh).read_bytes())
+        except OSError:
+            h.update(mesh.encode() + b"\0?")   # a primitive's placeholder path, or gone: its name counts
+    return h.hexdigest()[:16]
 
 
 def load_arm(cfg: ArmConfig, cell_dir: Path | None, field_name: str = "robot.arm") -> Arm:

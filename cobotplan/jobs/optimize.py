@@ -18,7 +18,7 @@ from cobotplan.model.cell import Cell, load_cell
 from cobotplan.output.layout import Method, ResultsLayout
 from cobotplan.output.results_dir import results_lock, results_session
 from cobotplan.planning.arm.chain import chain_sequences
-from cobotplan.planning.plan import failed_plan
+from cobotplan.planning.plan import failed_plan, seed_words
 from cobotplan.planning.results import MovePlan
 from cobotplan.output.report import write_move_files, write_reports
 from cobotplan.output.summary import CellSummary, RunSettings
@@ -105,7 +105,7 @@ def _optimise(cells, runner, options: BatchOptions, view) -> list[CellRun]:
     tasks = [t for _, _, _, ts in per_cell.values() for t in ts]
     todo, hits = [], set()
     for t in tasks:
-        hit = None if options.force else caches[t.cell].get(t.key)
+        hit = None if options.force else caches[t.cell].get(t.key, t.move.name, seed_words(t.seed))
         if hit is not None:
             plans[t.key] = hit
             hits.add(t.key)
