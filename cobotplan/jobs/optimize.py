@@ -78,12 +78,13 @@ def load_batch(paths: list[Path], out_dir: Path | None, moves: tuple[str, ...] |
     return [(cells[0], Path(out_dir))] if len(cells) == 1 else [(c, Path(out_dir) / c.name) for c in cells]
 
 
-def _settings(cell: Cell, task: Task, seed: int) -> RunSettings:
-    o = cell.config.optimizer
+def _settings(cell: Cell, tasks: list[Task], seed: int, selected: bool) -> RunSettings:
+    o, task = cell.config.optimizer, tasks[0]
     return RunSettings(seed=seed, iterations=task.settings.iterations, jobs_independent=True,
                        colony_size=o.colony_size, check_points=cell.config.check_points, restarts=o.restarts,
                        nelder_mead_evaluations=o.nelder_mead_evaluations,
-                       densify_iterations=task.settings.densify_iterations)
+                       densify_iterations=task.settings.densify_iterations,
+                       moves=[t.move.name for t in tasks] if selected else None)
 
 
 def optimise_cells(cells: list[tuple[Cell, Path]], runner: Runner, options: BatchOptions,
@@ -133,7 +134,7 @@ def _optimise(cells, runner, options: BatchOptions, view) -> list[CellRun]:
         with results_session(out, exclude=(ResultsLayout.COMPARE, ResultsLayout.CACHE)) as session:
             joint_names = cell.arm.joint_names if cell.arm is not None else ()
             verification = verify_files(write_move_files(out, cell_plans, joint_names), cell)
-            summary = write_reports(out, cell, cell_plans, _settings(cell, cell_tasks[0], seed), verification,
+            summary = write_reports(out, cell, cell_plans, _settings(cell, cell_tasks, seed, options.moves is not None), verification,
                                     figures=options.figures, timing=options.timing)
             if options.figures and any(p.trajectory is not None for p in cell_plans):
                 write_cycle_page(out, ResultsLayout(out).cycle_page, (Method.OPTIMAL,))

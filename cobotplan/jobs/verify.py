@@ -165,4 +165,50 @@ def verify_target(target: Path, cell_yaml: Path | None, limits: Limits | None) -
         strays = [f for f in files if f.stem not in moves]
         problems += [f"{f.name}: no move of that name in the cell" for f in strays]
         files = [f for f in files if f.stem in moves]
+        if target.is_dir():
+            problems += summary_agrees(ResultsLayout(target), summary, cell)
     return VerifyRun(verify_files(files, cell, limits), problems, skipped, source)
+
+
+def summary_agrees(layout: ResultsLayout, summary: WrittenSummary, cell) -> list[str]:
+    """Where summary.json and the directory's files disagree, beyond the file list: a move of the cell
+    (or of the run's --moves) with no result; a file whose bytes are not those written, or whose
+    duration is not the move's time (a folder half-written by a killed run); joints that jump between
+    two moves of a sequence where summary.json reports no jump (another valid IK pose put in)."""
+    from cobotplan.arm.poses import pose_jump
+    from cobotplan.output.files import file_sha256
+    from cobotplan.output.report import read_joints
+
+    problems = []
+    asked = summary.settings.moves if summary.settings is not None and summary.settings.moves else \
+        [m.name for m in cell.moves]
+    problems += [f"{name}: a move of the run with no entry in summary.json" for name in asked
+                 if name not in summary.moves]
+    for name, entry in summary.moves.items():
+        for path, recorded in ((layout.trajectory(name), entry.trajectory_sha256),
+                               (layout.joints(name), entry.joints_sha256)):
+            if recorded is not None and path.is_file() and file_sha256(path) != recorded:
+                problems.append(f"{path.parent.name}/{path.name}: not the file the run wrote (its sha256 differs "
+                                "from summary.json's)")
+        traj = layout.trajectory(name)
+        if entry.time_s is not None and traj.is_file():
+            t = read_table(traj, ("t",))["t"]
+            if abs(float(t[-1]) - entry.time_s) > 1e-6:
+                problems.append(f"trajectories/{traj.name}: lasts {float(t[-1]):.6f} s, summary.json says "
+                                f"{entry.time_s:.6f} s")
+    if cell.arm is None:
+        return problems
+    previous: dict[str, tuple] = {}
+    for move in cell.moves:
+        entry, joints = summary.moves.get(move.name), layout.joints(move.name)
+        before = previous.get(move.sequence)
+        here = (move, read_joints(joints, cell.arm.joint_names)[1]) if entry is not None and joints.is_file() else None
+        previous[move.sequence] = here
+        if here is None or before is None or np.linalg.norm(before[0].end - move.start) > 1e-9:
+            continue
+        jump = pose_jump(cell.arm, before[1][-1], here[1][0])
+        reported = entry.arm.pose_jump_from_previous_rad if entry.arm is not None else None
+        if jump.rad > cell.arm.max_joint_step_rad and (reported is None or abs(reported - jump.rad) > 1e-9):
+            problems.append(f"joints/{joints.name}: starts {jump.rad:.4g} rad ({jump.joint}) from where "
+                            f"{before[0].name} ended, a jump summary.json does not report")
+    return problems

@@ -213,3 +213,14 @@ def read_table(path: Path, required: tuple[str, ...], optional: tuple[str, ...] 
 def read_points(path: Path, max_rows: int | None = None) -> np.ndarray:
     t = read_table(path, ("x", "y", "z"), max_rows=max_rows)
     return np.column_stack([t["x"], t["y"], t["z"]])
+
+
+def file_sha256(path: Path) -> str:
+    """The sha256 of a file's bytes (hex)."""
+    import hashlib
+
+    h = hashlib.sha256()
+    with open(path, "rb") as fh:
+        for block in iter(lambda: fh.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()

@@ -9,7 +9,7 @@ import numpy as np
 from cobotplan import __version__
 from cobotplan.model.cell import Cell
 from cobotplan.output import paper
-from cobotplan.output.files import read_table, table_csv, write_atomic, write_json
+from cobotplan.output.files import file_sha256, read_table, table_csv, write_atomic, write_json
 from cobotplan.output.quality import path_length, smoothness_deg
 from cobotplan.output.layout import Method, ResultsLayout
 from cobotplan.output.summary import ArmFigures, CellSummary, MoveSummary, ReportRow, RunSettings, VerificationSummary
@@ -239,7 +239,7 @@ def write_reports(out: Path, cell: Cell, plans: list[MovePlan], settings: RunSet
     jumps = pose_jumps(cell, plans) if cell.arm is not None else {}
     summary = CellSummary(
         cell=cell.name, cell_file=str(cell.file) if cell.file else None, cell_hash=cell.fingerprint(), settings=settings,
-        moves={p.move: _move_summary(p, jumps.get(p.move)) for p in plans},
+        moves={p.move: _move_summary(p, jumps.get(p.move), layout) for p in plans},
         sequences=totals.get(Method.OPTIMAL, {}),
         cycle_time_s=cycle.get(Method.OPTIMAL, float("nan")),
         manual_cycle_time_s=cycle.get(Method.MANUAL, float("nan")),
@@ -263,9 +263,13 @@ def write_reports(out: Path, cell: Cell, plans: list[MovePlan], settings: RunSet
 
 
 
-def _move_summary(p: MovePlan, jump) -> MoveSummary:
-    """summary.json's move: the plan's figures, its bounds and the arm's (jump: the pose change before it)."""
+def _move_summary(p: MovePlan, jump, layout: ResultsLayout) -> MoveSummary:
+    """summary.json's move: the plan's figures, its bounds and the arm's (jump: the pose change before it),
+    and the hashes of its files as written (write_move_files ran first)."""
     bounds = p.bounds
+    written = {name: file_sha256(f) for name, f in (("trajectory", layout.trajectory(p.move)),
+                                                     ("joints", layout.joints(p.move)))
+               if p.best is not None and f.is_file() and (name == "trajectory" or p.arm is not None)}
     return MoveSummary(time_s=p.time_s, feasible=p.feasible, outcome=p.outcome_text,
                        verified=bool(p.best and p.best.report.ok), evaluations=p.search.evaluations,
                        iterations=p.search.iterations, seed=p.seed,
@@ -276,7 +280,8 @@ def _move_summary(p: MovePlan, jump) -> MoveSummary:
                        gap_to_bound_pct=gap_pct(p.time_s, bounds.lower_bound_s),
                        gap_to_estimate_pct=gap_pct(p.time_s, bounds.route_estimate_s),
                        bend_cost_pct=gap_pct(p.time_s, p.straight_of_path_s),
-                       arm=arm_figures(p.arm.report, p.arm.stretch, jump, p.arm.capped) if p.arm else None)
+                       arm=arm_figures(p.arm.report, p.arm.stretch, jump, p.arm.capped) if p.arm else None,
+                       trajectory_sha256=written.get("trajectory"), joints_sha256=written.get("joints"))
 
 
 def _markdown(cell: Cell, rows: list[ReportRow], totals, summary: CellSummary, figures: bool = True,

@@ -9,14 +9,22 @@ user put there is touched.
 """
 import errno
 import fcntl
-import hashlib
 import json
 import os
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from cobotplan.output.files import OutputError, listen, make_dir, real_path, sweep_temporaries, unlisten, write_atomic
+from cobotplan.output.files import (
+    OutputError,
+    file_sha256,
+    listen,
+    make_dir,
+    real_path,
+    sweep_temporaries,
+    unlisten,
+    write_atomic,
+)
 
 LOCK_NAME = ".cobotplan.lock"
 MANIFEST_NAME = ".cobotplan-files.json"
@@ -107,7 +115,7 @@ class Session:
         except ValueError:
             return
         if rel.parts and rel.parts[0] not in self.exclude and rel.name != MANIFEST_NAME:
-            self.written[rel] = _sha256(Path(path))
+            self.written[rel] = file_sha256(Path(path))
 
     def files(self) -> dict[str, str]:
         return {str(p): self.written[p] for p in sorted(self.written)}
@@ -129,20 +137,12 @@ def results_session(root: Path, exclude: tuple[str, ...] = ()):
     for rel in sorted(set(previous) - set(current)):
         stale = root / rel
         # only a file this tool wrote: inside root through no symlink, and still the bytes it wrote
-        if _inside(stale, root) and stale.is_file() and _sha256(stale) == previous[rel]:
+        if _inside(stale, root) and stale.is_file() and file_sha256(stale) == previous[rel]:
             stale.unlink()
             session.removed.append(rel)
             _prune_up(stale.parent, root)
     if session.written or previous:
         write_atomic(root / MANIFEST_NAME, json.dumps(current, indent=1) + "\n")
-
-
-def _sha256(path: Path) -> str:
-    h = hashlib.sha256()
-    with open(path, "rb") as fh:
-        for block in iter(lambda: fh.read(1 << 20), b""):
-            h.update(block)
-    return h.hexdigest()
 
 
 def _inside(path: Path, root: Path) -> bool:

@@ -48,6 +48,7 @@ class RunSettings(_Json):
     restarts: int
     nelder_mead_evaluations: int
     densify_iterations: int
+    moves: list[str] | None = None   # the moves asked for (--moves); None: every move of the cell
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -70,7 +71,9 @@ class MoveSummary(_Json):
     gap_to_estimate_pct: float
     bend_cost_pct: float       # the time over a straight move as long as the path, slowed alike: what its bends cost
     arm: "ArmFigures | None" = None   # the arm's figures along the trajectory: peaks as % of limits, manipulability
-    _OMIT_NONE = ("arm",)
+    trajectory_sha256: str | None = None   # of the trajectory file as written: verify holds the file to it
+    joints_sha256: str | None = None       # ... and of its joints file
+    _OMIT_NONE = ("arm", "trajectory_sha256", "joints_sha256")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -294,8 +297,20 @@ class _ReadBack(BaseModel):
     model_config = ConfigDict(extra="ignore", strict=True)
 
 
+class WrittenArm(_ReadBack):
+    pose_jump_from_previous_rad: float | None = None
+
+
 class WrittenMove(_ReadBack):
     trajectory: str | None = None
+    time_s: float | None = None
+    trajectory_sha256: str | None = None
+    joints_sha256: str | None = None
+    arm: WrittenArm | None = None
+
+
+class WrittenSettings(_ReadBack):
+    moves: list[str] | None = None
 
 
 class WrittenSummary(_ReadBack):
@@ -303,6 +318,7 @@ class WrittenSummary(_ReadBack):
 
     cell_hash: str
     cell_file: str | None = None
+    settings: WrittenSettings | None = None
     moves: dict[str, WrittenMove] = {}
     trajectories: list[str] = []   # compare's: the baselines' files
 
