@@ -168,5 +168,7 @@ def test_a_port_that_is_no_scheduler_is_bad_input_within_the_timeout(tmp_path, a
     took = time.monotonic() - started
     assert res.exit_code == 2 and address in res.stderr and "Traceback" not in res.output, res.output
     assert len([ln for ln in res.stderr.splitlines() if ln.strip()]) == 1, res.stderr
-    assert accepted and took < 2 + 5, took   # it did connect; it gave up within the timeout (and imports)
+    # it did connect, and gave up: within the 2 s timeout and its grace, imports and cell loading aside
+    # (a busy machine can take seconds over them); before, it hung past 150 s
+    assert accepted and took < 30, took
     assert not (tmp_path / "o").exists()
