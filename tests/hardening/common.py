@@ -24,6 +24,13 @@ def mini_cell(directory: Path, filename: str = "cell.yaml", **changes) -> Path:
     return path
 
 
+def optimised_mini(root: Path, *flags: str) -> Path:
+    """The mini cell optimised into root/out (the fixtures that share one results directory)."""
+    out = Path(root) / "out"
+    assert invoke("optimize", mini_cell(root), "-o", out, *flags).exit_code == 0
+    return out
+
+
 def invoke(*args: str):
     """Run the CLI in-process; whatever happens, no traceback and a documented exit code."""
     res = CliRunner().invoke(app, [str(a) for a in args])

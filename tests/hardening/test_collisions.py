@@ -1,7 +1,7 @@
 """Outputs never collide with each other, nor with a results directory's own files (issue 40, class 9)."""
 import pytest
 
-from hardening.common import invoke, mini_cell, refused
+from hardening.common import invoke, optimised_mini, refused
 
 PATH = "x,y,z\n0.5,0,0.3\n0.4,0.1,0.3\n0.3,0.2,0.3\n0.2,0.3,0.3\n"
 
@@ -9,10 +9,7 @@ PATH = "x,y,z\n0.5,0,0.3\n0.4,0.1,0.3\n0.3,0.2,0.3\n0.2,0.3,0.3\n"
 @pytest.fixture(scope="module")
 def results(tmp_path_factory):
     """An optimised mini cell's results directory (with its cycle page)."""
-    root = tmp_path_factory.mktemp("collide")
-    out = root / "out"
-    assert invoke("optimize", mini_cell(root), "-o", out).exit_code == 0
-    return out
+    return optimised_mini(tmp_path_factory.mktemp("collide"))
 
 
 def test_profile_never_writes_its_plot_over_its_own_setpoints(tmp_path):

@@ -6,7 +6,7 @@ import struct
 import pytest
 import yaml
 
-from hardening.common import invoke, mini_cell, refused
+from hardening.common import invoke, optimised_mini, refused
 from tests.arm.common import ARM_MINI
 
 
@@ -44,9 +44,7 @@ def test_a_flat_collision_mesh_is_named_in_one_line(tmp_path):
 
 @pytest.fixture(scope="module")
 def results(tmp_path_factory):
-    root = tmp_path_factory.mktemp("summaries")
-    assert invoke("optimize", mini_cell(root), "-o", root / "r", "--no-figures").exit_code == 0
-    return root / "r"
+    return optimised_mini(tmp_path_factory.mktemp("summaries"), "--no-figures")
 
 
 @pytest.mark.parametrize("field, value", [("moves", [1, 2]), ("moves", {"S1-2": "x"}), ("cell_hash", 5),

@@ -5,7 +5,7 @@ import subprocess
 
 import pytest
 
-from hardening.common import invoke, mini_cell
+from hardening.common import invoke, optimised_mini
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 HEADLESS = ["--headless", "--no-sandbox", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
@@ -15,10 +15,7 @@ STILL_SHOTS = 5
 
 @pytest.fixture(scope="module")
 def results(tmp_path_factory):
-    base = tmp_path_factory.mktemp("page")
-    out = base / "out"
-    assert invoke("optimize", mini_cell(base), "-o", out).exit_code == 0
-    return out
+    return optimised_mini(tmp_path_factory.mktemp("page"))
 
 
 def test_optimize_writes_the_page_and_links_it(results):
