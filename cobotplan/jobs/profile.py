@@ -82,7 +82,7 @@ def run_profile(path: BSpline, limits: Limits, shape: ProfileShape = ProfileShap
         raise InputError("dt", limits.dt, f"{exc}: raise v_max or dt") from None
     honoured = honoured_limits(shape, limits)
     report = verify_trajectory(traj, honoured, start=path.start, end=path.end)
-    stops_s = tuple(float(s) for s in path.arc_length(found.u)) if found.u.size else ()
+    stops_s = tuple(float(s) for s in path.arc_length(found.breaks)) if found.breaks.size else ()
     return ProfileRun(path, tuple(profiles), traj, report, shape, stops_s)
 
 

@@ -79,10 +79,14 @@ class BSpline:
         owner, lo, hi = np.arange(a.size), a, b
         whole = gl(lo, hi)
         scale = max(float(np.abs(whole).sum()), 1e-300)
+        # |C'| is known to rounding of the control points only: on a sliver (a piece next to a cusp, far
+        # from the origin) that noise is all there is, and no number of halvings would meet rtol
+        noise = 64.0 * np.finfo(float).eps * float(np.abs(self.ctrl).max()) * (self.order - 1)
         for depth in range(40):
             mid = 0.5 * (lo + hi)
             left, right = gl(lo, mid), gl(mid, hi)
-            done = (np.abs(left + right - whole) <= rtol * scale) | (depth == 39)
+            err = np.abs(left + right - whole)
+            done = (err <= rtol * scale) | (err <= noise * (hi - lo) / self._span_at(mid)) | (depth == 39)
             np.add.at(total, owner[done], (left + right)[done])
             keep = ~done
             if not keep.any():
@@ -91,6 +95,11 @@ class BSpline:
             lo, hi = np.concatenate([lo[keep], mid[keep]]), np.concatenate([mid[keep], hi[keep]])
             whole = np.concatenate([left[keep], right[keep]])
         return total
+
+    def _span_at(self, u: np.ndarray) -> np.ndarray:
+        """The width of the knot span holding each u (C' there is a difference of control points over it)."""
+        k = np.clip(np.searchsorted(self.knots, u, side="right"), self.order, self.knots.size - self.order)
+        return self.knots[k] - self.knots[k - 1]
 
     @cached_property
     def _arc_table(self) -> tuple[np.ndarray, np.ndarray]:

@@ -146,6 +146,15 @@ def sample_path(knots, order, ctrl, u_grid, g_spans, g_basis, gl_x, gl_w, lim,
         vlim_out[i] = lim[0] if k < k_free else vlim(k, lim[0], lim[1], lim[2], lim[3], lim[4])
         if lim.shape[0] > 5:
             vlim_out[i] = min(vlim_out[i], speed_cap(u_grid[i], lim))
+    # An end with |C'| = 0 (a piece split at a cusp) has no curvature: take its neighbour's. The motion
+    # is at rest there, and a V_lim of 0 at the end sample would hold the whole first cell to 0.
+    for end, near in ((0, 1), (m - 1, m - 2)):
+        if m > 1 and kappa_out[end] == math.inf and kappa_out[near] < math.inf:
+            k = kappa_out[near]
+            kappa_out[end] = k
+            vlim_out[end] = lim[0] if k < k_free else vlim(k, lim[0], lim[1], lim[2], lim[3], lim[4])
+            if lim.shape[0] > 5:
+                vlim_out[end] = min(vlim_out[end], speed_cap(u_grid[end], lim))
     # Coarse critical points: a sample strictly lower than both neighbours.
     n_crit = 0
     for i in range(1, m - 1):

@@ -9,19 +9,8 @@ from typing import Callable
 import numpy as np
 
 from cobotplan.path.bspline import BSpline
-from cobotplan.path.cusps import cusp_parameters, split_at_cusps
+from cobotplan.path.cusps import Pieces, split_at_cusps
 from cobotplan.profile.setpoints import Trajectory
-
-
-@dataclass(frozen=True)
-class Stops:
-    pieces: tuple[BSpline, ...]
-    u: np.ndarray          # the cusps' parameters on the whole path
-
-
-def stops(path: BSpline) -> Stops:
-    cusps = cusp_parameters(path)
-    return Stops(tuple(split_at_cusps(path, cusps)), cusps)
 
 
 def join(trajectories: list[Trajectory], u_breaks: np.ndarray) -> Trajectory:
@@ -45,7 +34,7 @@ def join(trajectories: list[Trajectory], u_breaks: np.ndarray) -> Trajectory:
                       max(tr.feedrate_error for tr in trajectories), max(tr.end_gap_m for tr in trajectories))
 
 
-def timed_with_stops(path: BSpline, time_piece: Callable[[BSpline], Trajectory]) -> tuple[Trajectory, Stops]:
+def timed_with_stops(path: BSpline, time_piece: Callable[[BSpline], Trajectory]) -> tuple[Trajectory, Pieces]:
     """The path timed piece by piece, stopping at every cusp."""
-    found = stops(path)
-    return join([time_piece(p) for p in found.pieces], found.u), found
+    found = split_at_cusps(path)
+    return join([time_piece(p) for p in found.pieces], found.breaks), found

@@ -77,6 +77,29 @@ def test_cusps_are_found_where_the_path_reverses():
     assert cusps.size == 2
     for c in cusps:  # the tangent vanishes there
         assert np.linalg.norm(back_and_forth.evaluate(c, 1)) < 1e-6 * np.linalg.norm(back_and_forth.evaluate(0.5, 1))
-    assert len(split_at_cusps(back_and_forth)) == 3
+    split = split_at_cusps(back_and_forth)
+    assert len(split.pieces) == 3
+    np.testing.assert_array_equal(split.breaks, cusps)
     smooth = BSpline(np.array([[0, 0, 0], [0.1, 0.1, 0], [0.3, 0.0, 0.1], [0.4, 0.2, 0.0]], float))
     assert cusp_parameters(smooth).size == 0
+
+
+def test_a_reversal_off_the_origin_is_found_to_the_last_bit_and_its_pieces_end_at_rest():
+    """Off the origin rounding leaves |C'| at a reversal a tiny sideways vector: the cusp must still be
+    where C'.C'' changes sign, each piece must end with C' = 0, and nothing must be left between them."""
+    from scipy.spatial.transform import Rotation
+
+    from cobotplan.path.cusps import MIN_PIECE_M, split_at_cusps
+
+    rng = np.random.default_rng(7)
+    base = np.array([[0.0, 0, 0], [0.1, 0, 0], [0.2, 0, 0], [0.1, 0, 0], [0.0, 0, 0]])
+    for _ in range(20):
+        turn = Rotation.random(random_state=int(rng.integers(1 << 31))).as_matrix()
+        path = BSpline.through(base @ turn.T + rng.uniform(-1.0, 1.0, 3))
+        split = split_at_cusps(path)
+        assert split.breaks.size == 1 and abs(split.breaks[0] - 0.5) < 1e-12, split.breaks
+        left, right = split.pieces
+        np.testing.assert_array_equal(left.ctrl[-1], right.ctrl[0])
+        assert np.linalg.norm(left.evaluate(1.0, 1)) == 0.0 and np.linalg.norm(right.evaluate(0.0, 1)) == 0.0
+        assert abs(left.length + right.length - path.length) < 2 * MIN_PIECE_M
+        assert left.length == pytest.approx(0.2, abs=1e-9) and right.length == pytest.approx(0.2, abs=1e-9)
