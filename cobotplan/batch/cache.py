@@ -4,33 +4,21 @@ One file per move, named by the task's key and written atomically: a run killed 
 either a whole entry or none. Stale temporary files from a killed write are swept by the next run
 (output.files.sweep_temporaries, when it takes the results lock).
 
-A results folder may come from someone else: an entry is untrusted input. It is read by an unpickler that
-builds only the plan's own types, numpy's arrays and plain data (a crafted pickle cannot name a function
-to call), anything it cannot read is a miss, and an entry must be the plan of the move and seed its key
-was made for (one move's entry copied under another's key was served).
+A results folder may come from someone else: an entry is untrusted input. It is data only (batch.codec:
+JSON and npz, read against the plan's own types; nothing in it can run code), anything it cannot read
+is a miss, and an entry is served only if it is the plan of the move and seed its key was made for and
+its trajectory passes the move's checks again at every setpoint (one move's entry copied under another's
+key was served, and counted in the cycle twice).
 """
-import io
-import pickle
 from pathlib import Path
 
+from cobotplan.batch.codec import EntryError, dumps, loads
+from cobotplan.model.cell import Move
 from cobotplan.output.files import write_atomic
 from cobotplan.planning.results import MovePlan
+from cobotplan.planning.stages import verify_move
 
-# what a plan's pickle names besides the package's own data types: numpy's array and scalar builders
-_NUMPY = frozenset({("numpy", "dtype"), ("numpy", "ndarray")} | {
-    (f"numpy.{core}.{module}", name) for core in ("core", "_core")
-    for module, name in (("multiarray", "scalar"), ("multiarray", "_reconstruct"), ("numeric", "_frombuffer"))})
-_BUILTINS = frozenset({"list", "dict", "tuple", "set", "frozenset", "float", "int", "complex", "bool", "str",
-                       "bytes", "bytearray"})
-
-
-class _PlanUnpickler(pickle.Unpickler):
-    def find_class(self, module: str, name: str):
-        trusted = ((module, name) in _NUMPY or (module == "builtins" and name in _BUILTINS)
-                   or (module.startswith("cobotplan.") and name[:1].isupper()))   # a data type, never a function
-        if not trusted:
-            raise pickle.UnpicklingError(f"{module}.{name} is not part of a plan")
-        return super().find_class(module, name)
+SUFFIX = ".npz"
 
 
 class MoveCache:
@@ -38,20 +26,22 @@ class MoveCache:
         self.root = Path(root)
 
     def _file(self, key: str) -> Path:
-        return self.root / f"{key}.pkl"
+        return self.root / f"{key}{SUFFIX}"
 
-    def get(self, key: str, move: str | None = None, seed: list[int] | None = None) -> MovePlan | None:
-        """The plan stored under key, if it is one and (given them) the plan of this move and seed."""
+    def get(self, key: str, move: Move, seed: list[int]) -> MovePlan | None:
+        """The plan stored under key, if it is one, of this move and seed, and its trajectory still checks."""
         try:
             with open(self._file(key), "rb") as fh:
-                plan = _PlanUnpickler(io.BytesIO(fh.read())).load()
-        except Exception:  # noqa: BLE001 - unreadable, truncated, random bytes, a crafted pickle: a miss
+                header, plan = loads(fh.read())
+        except (OSError, EntryError):  # missing, unreadable, truncated, random bytes, not of this format
             return None
-        if not isinstance(plan, MovePlan):
-            return None
-        if (move is not None and plan.move != move) or (seed is not None and list(plan.seed) != list(seed)):
+        if header != {"key": key, "move": move.name, "seed": list(seed)}:
             return None   # another move's entry under this key
+        if plan.move != move.name or list(plan.seed) != list(seed):
+            return None
+        if plan.best is not None and verify_move(move, plan.best.trajectory).ok != plan.best.report.ok:
+            return None   # what it claims is not what its setpoints show
         return plan
 
     def put(self, key: str, plan: MovePlan) -> None:
-        write_atomic(self._file(key), pickle.dumps(plan, protocol=pickle.HIGHEST_PROTOCOL))
+        write_atomic(self._file(key), dumps(plan, {"key": key, "move": plan.move, "seed": list(plan.seed)}))

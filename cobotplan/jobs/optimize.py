@@ -106,7 +106,7 @@ def _optimise(cells, runner, options: BatchOptions, view) -> list[CellRun]:
     tasks = [t for _, _, _, ts in per_cell.values() for t in ts]
     todo, hits = [], set()
     for t in tasks:
-        hit = None if options.force else caches[t.cell].get(t.key, t.move.name, seed_words(t.seed))
+        hit = None if options.force else caches[t.cell].get(t.key, t.move, seed_words(t.seed))
         if hit is not None:
             plans[t.key] = hit
             hits.add(t.key)

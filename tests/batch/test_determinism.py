@@ -23,7 +23,7 @@ def test_cache_reused_and_force_recomputes(batch_runs, tmp_path):
     from support import BATCH_ARGS
 
     shutil.copytree(batch_runs["1"], tmp_path / "r")
-    cache = sorted((tmp_path / "r" / ".cache").glob("*.pkl"))
+    cache = sorted((tmp_path / "r" / ".cache").glob("*.npz"))
     assert len(cache) == 5
     stamps = {p.name: p.stat().st_mtime_ns for p in cache}
     res = CliRunner().invoke(app, ["optimize", *BATCH_ARGS, "-o", str(tmp_path / "r"), "--moves", "A1-2,A2-3"])

@@ -1,13 +1,13 @@
 """A run killed with SIGKILL part-way, then started again, finishes with the same results."""
 import pytest
 import os
-import pickle
 import signal
 import subprocess
 import sys
 import time
 from pathlib import Path
 
+from cobotplan.batch.codec import loads
 from support import BATCH_ARGS, SHORT_ARGS, SHORT_MOVES, move_files, result_files
 
 pytestmark = pytest.mark.slow  # end-to-end runs: `pytest -m "not slow"` skips them
@@ -34,13 +34,13 @@ def _kill_when(proc, predicate, timeout=120.0):
 
 def test_killed_run_resumes_to_identical_results(batch_runs, tmp_path):
     cache = tmp_path / ".cache"
-    entries = lambda: list(cache.glob("*.pkl")) if cache.is_dir() else []
+    entries = lambda: list(cache.glob("*.npz")) if cache.is_dir() else []
     proc = _start(tmp_path)
     assert _kill_when(proc, lambda: len(entries()) >= 1), "the run ended before it could be killed"
     finished = entries()
     assert 1 <= len(finished) < N_MOVES  # killed part-way: some moves done, some not
     for p in finished:  # what was written is whole: atomic writes only
-        assert pickle.loads(p.read_bytes()).move
+        assert loads(p.read_bytes())[1].move
     assert not (tmp_path / "report.csv").exists()
     stamps = {p.name: p.stat().st_mtime_ns for p in finished}
 
@@ -62,7 +62,7 @@ def test_stale_temporaries_of_a_killed_write_are_swept(batch_runs, tmp_path):
     gone = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True, text=True)
     pid = int(gone.stdout)  # a writer that no longer runs
     junk = [tmp_path / "r" / "trajectories" / f".A2-3.csv{TEMP_MARKER}{pid}-abc123{TEMP_SUFFIX}",
-            tmp_path / "r" / ".cache" / f".x.pkl{TEMP_MARKER}{pid}-q{TEMP_SUFFIX}"]
+            tmp_path / "r" / ".cache" / f".x.npz{TEMP_MARKER}{pid}-q{TEMP_SUFFIX}"]
     for j in junk:
         j.write_text("half a fi")
     res = subprocess.run([sys.executable, "-m", "cobotplan", "optimize", *BATCH_ARGS, "-o", str(tmp_path / "r")],

@@ -26,7 +26,7 @@ def run(tmp_path_factory):
 
 
 def _entries(out):
-    return sorted((out / ".cache").glob("*.pkl"))
+    return sorted((out / ".cache").glob("*.npz"))
 
 
 def _rerun(cell, out, tmp_path, damage):
@@ -113,3 +113,82 @@ def test_an_edited_collision_mesh_changes_the_cell_s_key(tmp_path):
 
     assert cell_hash(1.0) == cell_hash(1.0)
     assert cell_hash(1.0) != cell_hash(1.5)
+
+
+def _rewrite(entries, change):
+    """Each entry read as the cache reads it, changed, and written back as a well-formed entry."""
+    from cobotplan.batch.codec import dumps, loads
+
+    for e in entries:
+        header, plan = loads(e.read_bytes())
+        e.write_bytes(dumps(change(plan), header))
+
+
+def test_an_entry_whose_setpoints_were_edited_is_not_served(run, tmp_path):
+    """A well-formed entry of the right move and seed whose trajectory no longer passes the move's checks
+    (one setpoint moved 1 cm) is recomputed: an entry's claims are checked against its setpoints."""
+    import dataclasses
+
+    cell, out = run
+
+    def nudge(plan):
+        traj = plan.best.trajectory
+        xyz = traj.xyz.copy()
+        xyz[xyz.shape[0] // 2] += 0.01
+        best = dataclasses.replace(plan.best, trajectory=dataclasses.replace(traj, xyz=xyz))
+        return dataclasses.replace(plan, best=best)
+
+    again = _rerun(cell, out, tmp_path, lambda entries: _rewrite(entries, nudge))
+    assert result_files(again) == result_files(out)
+
+
+def test_an_npz_that_pickles_or_names_other_types_runs_no_code(run, tmp_path):
+    """The format's own ways in: an object array (numpy would unpickle it), a type the plan's fields never
+    reach, and an array header that declares terabytes. Each is a miss; nothing runs, nothing allocates."""
+    import io
+
+    import numpy as np
+
+    from cobotplan.batch.codec import loads
+
+    cell, out = run
+    marker = tmp_path / "pwned"
+    header, _ = loads(_entries(out)[0].read_bytes())
+
+    def crafted(tree: dict, **arrays) -> bytes:
+        doc = {"format": "cobotplan-move-plan", "version": 1, "header": header, "plan": tree}
+        buf = io.BytesIO()
+        np.savez(buf, plan=np.frombuffer(json.dumps(doc).encode(), dtype=np.uint8), **arrays)
+        return buf.getvalue()
+
+    payload = np.empty(1, dtype=object)
+    payload[0] = _Payload(marker)
+    def declaring_terabytes() -> bytes:
+        import zipfile
+
+        npy = io.BytesIO()
+        np.lib.format.write_array_header_1_0(npy, {"descr": "<f8", "fortran_order": False, "shape": (10**13,)})
+        plan = io.BytesIO()
+        np.save(plan, np.frombuffer(json.dumps({"format": "cobotplan-move-plan", "version": 1, "header": header,
+                                                "plan": {"$array": "a0"}}).encode(), dtype=np.uint8))
+        buf = io.BytesIO()
+        with zipfile.ZipFile(buf, "w") as zf:
+            zf.writestr("plan.npy", plan.getvalue())
+            zf.writestr("a0.npy", npy.getvalue())
+        return buf.getvalue()
+
+    kinds = {
+        "object array": crafted({"$array": "a0"}, a0=payload),
+        "outside type": crafted({"$type": "cobotplan.output.files.ResultsSession", "f": {}}),
+        "terabytes": declaring_terabytes(),
+        "wrong field": crafted({"$type": "cobotplan.planning.results.MovePlan", "f": {"move": {"$array": "a0"}}},
+                               a0=np.zeros(3)),
+    }
+    for name, data in kinds.items():
+        def plant(entries, data=data):
+            for e in entries:
+                e.write_bytes(data)
+
+        again = _rerun(cell, out, tmp_path / name.replace(" ", "_"), plant)
+        assert not marker.exists(), name
+        assert result_files(again) == result_files(out), name
