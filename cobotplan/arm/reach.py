@@ -152,3 +152,29 @@ def route_reach(arm: Arm, route: np.ndarray) -> float:
     tilted = np.arctan2(np.hypot(zax[:, 0], zax[:, 1]), -zax[:, 2]) > 1e-6
     short[tilted & (short < 1e-6)] = 1e-6   # reached with the tool tilted: out of reach, by a hair
     return float(short.max()) if short.max() > 1e-6 else 0.0
+
+
+@dataclass(frozen=True)
+class JointTimeFloor:
+    """No motion of the arm moves the tool distance_m in less than seconds."""
+
+    seconds: float
+    bound: str       # "speed" or "acceleration": which joint limit sets the floor
+
+
+def joint_time_floor(arm: Arm, distance_m: float) -> JointTimeFloor:
+    """A lower bound on the time any rest-to-rest joint motion takes to move the tool distance_m.
+
+    A revolute joint moves the tool at most its lever arm times its travel, and no lever arm is longer
+    than the chain from the first joint to the tool point; so some joint travels at least
+    distance / (dof * chain), which takes it at least that over its speed limit and twice the root of it
+    over its acceleration limit. Far below any real motion's time: it is there to refuse limits off by
+    orders of magnitude before a run spends minutes on them."""
+    chain = float(sum(np.linalg.norm(p[:3, 3]) for p in arm.placements[1:]) + np.linalg.norm(arm.tool[:3, 3]))
+    travel = distance_m / (arm.dof * max(chain, 1e-9))
+    by_speed = travel / arm.speed_limit
+    by_acceleration = 2.0 * np.sqrt(travel / arm.acceleration_limit)
+    j = int(np.argmin(np.maximum(by_speed, by_acceleration)))   # the joint that could do it fastest
+    if by_speed[j] >= by_acceleration[j]:
+        return JointTimeFloor(float(by_speed[j]), "speed")
+    return JointTimeFloor(float(by_acceleration[j]), "acceleration")

@@ -186,6 +186,8 @@ def build_cell(cfg: CellConfig, source: str = "cell", cell_dir: Path | None = No
                     _check_point(f, label, p, keep, bounds)
             limits = shared.replace(**m.limits.model_dump()) if m.limits else shared
             _check_setpoint_count(field, np.vstack([start, wps, end]), limits)
+            if arm is not None:
+                _check_joint_time(arm, r.arm, f"{source}: robot.arm", float(np.linalg.norm(end - start)), limits)
             moves.append(Move(name, seq.name, start, end, wps, limits, keep, seq.safety_area, arm))
     if out_of_reach:   # every point and route the arm cannot reach, in one line
         first_field = next(iter(out_of_reach.values()))[0]
@@ -219,6 +221,24 @@ def _check_setpoint_count(field: str, route: np.ndarray, limits: Limits) -> None
     if seconds / limits.dt > MAX_SETPOINTS:
         raise InputError(f"{field}.limits", f"v_max={limits.v_max:g} dt={limits.dt:g}",
                          f"the route takes {seconds:.3g} s at v_max: more than {MAX_SETPOINTS:.0e} setpoints")
+
+
+def _check_joint_time(arm, cfg, field: str, distance_m: float, limits: Limits) -> None:
+    """Joint limits so low that no motion of the move fits in a trajectory's setpoints are bad input,
+    refused before any work (a joint acceleration limit of 1e-300 ran for a minute before failing)."""
+    from cobotplan.arm.reach import joint_time_floor
+
+    floor = joint_time_floor(arm, distance_m)
+    if floor.seconds / limits.dt <= MAX_SETPOINTS:
+        return
+    if floor.bound == "speed":
+        name, value = "joint_speed_scale", cfg.joint_speed_scale
+    elif cfg.joint_acceleration_limit is not None:
+        name, value = "joint_acceleration_limit", cfg.joint_acceleration_limit
+    else:
+        name, value = "joint_acceleration_scale", cfg.joint_acceleration_scale
+    raise InputError(f"{field}.{name}", value, f"the joints need at least {floor.seconds:.3g} s to move the tool "
+                                               f"{distance_m:.3g} m: more than {MAX_SETPOINTS:.0e} setpoints")
 
 
 def _point(cfg: CellConfig, ref, field: str) -> np.ndarray:

@@ -1,6 +1,9 @@
 """The small defects of issue 40's class 10: floats written without a dot, and report.md's tables."""
 import json
 
+import numpy as np
+import pytest
+
 from hardening.common import MINI, invoke, mini_cell, refused
 
 
@@ -56,3 +59,49 @@ def test_a_path_out_of_the_arm_s_reach_is_named_so_not_as_a_joint_s_acceleration
                        "leaves the arm's reach")
         assert "acceleration" not in line
     assert not (tmp_path / "o.csv").exists()
+
+
+def test_absurd_joint_limits_are_refused_before_any_work(tmp_path):
+    """joint_acceleration_limit: 1e-300 planned for a minute, then reported the moves arm-infeasible.
+    Joint limits that no motion of a move fits in a trajectory's setpoints are bad input, named."""
+    import yaml
+
+    from tests.arm.common import ARM_MINI
+
+    for name in ("joint_speed_scale", "joint_acceleration_scale", "joint_acceleration_limit"):
+        arm = {**ARM_MINI["robot"]["arm"], name: 1e-300}
+        cell = tmp_path / f"{name}.yaml"
+        cell.write_text(yaml.safe_dump({**ARM_MINI, "robot": {**ARM_MINI["robot"], "arm": arm}}))
+        for command in (("optimize", cell, "-o", tmp_path / name), ("check", cell)):
+            refused(invoke(*command), f"robot.arm.{name}", "1e-300", "setpoints")
+        assert not (tmp_path / name).exists()
+
+
+def test_the_joint_time_floor_is_below_every_planned_move(tmp_path):
+    """The floor is a true lower bound: the arm mini cell's planned moves take longer than it says any
+    motion could. (A run at a hundredth of the acceleration limits, where the joints bind, costs 20 s; the
+    floor's own scaling with the limits is checked without one.)"""
+    import yaml
+
+    from cobotplan.arm.reach import joint_time_floor
+    from cobotplan.model.cell import load_cell
+    from tests.arm.common import ARM_MINI
+
+    for scale in (1.0,):
+        arm = {**ARM_MINI["robot"]["arm"], "joint_acceleration_scale": scale}
+        path = tmp_path / f"cell{scale}.yaml"
+        path.write_text(yaml.safe_dump({**ARM_MINI, "robot": {**ARM_MINI["robot"], "arm": arm}}))
+        out = tmp_path / f"out{scale}"
+        assert invoke("optimize", path, "-o", out, "--no-figures").exit_code == 0
+        cell = load_cell(path)
+        moves = json.loads((out / "summary.json").read_text())["moves"]
+        for move in cell.moves:
+            floor = joint_time_floor(cell.arm, float(np.linalg.norm(move.end - move.start)))
+            assert 0.0 < floor.seconds < moves[move.name]["time_s"], (scale, move.name, floor)
+
+    slower = {**ARM_MINI["robot"]["arm"], "joint_acceleration_scale": 0.01}
+    path.write_text(yaml.safe_dump({**ARM_MINI, "robot": {**ARM_MINI["robot"], "arm": slower}}))
+    slow_arm = load_cell(path).arm
+    for move in cell.moves:   # bound by acceleration: a hundredth of it, ten times the floor
+        d = float(np.linalg.norm(move.end - move.start))
+        assert joint_time_floor(slow_arm, d).seconds == pytest.approx(10 * joint_time_floor(cell.arm, d).seconds)
