@@ -7,6 +7,7 @@ import numpy as np
 
 from cobotplan.config.types import MAX_COORDINATE_M
 from cobotplan.errors import InputError
+from cobotplan.geometry.shapes import KeepOuts
 from cobotplan.output.files import read_points
 from cobotplan.output.summary import CriticalPointSummary, ProfileSummary, SegmentSummary
 from cobotplan.profile.limits import Limits, unbounded
@@ -66,8 +67,10 @@ def path_from_csv(csv: Path, through: bool, order: int = 4) -> BSpline:
     return path
 
 
-def run_profile(path: BSpline, limits: Limits, shape: ProfileShape = ProfileShape.SCURVE) -> ProfileRun:
-    """The path timed with the shape, stopping at its cusps, and its setpoints verified."""
+def run_profile(path: BSpline, limits: Limits, shape: ProfileShape = ProfileShape.SCURVE,
+                keepouts: KeepOuts | None = None, bounds: np.ndarray | None = None) -> ProfileRun:
+    """The path timed with the shape, stopping at its cusps, and its setpoints verified (clear of keepouts
+    and inside bounds, where given: a cell's, with --arm)."""
     profiles: list[Profile] = []
 
     def time_piece(piece: BSpline) -> Trajectory:
@@ -81,7 +84,7 @@ def run_profile(path: BSpline, limits: Limits, shape: ProfileShape = ProfileShap
     except TooManySetpoints as exc:
         raise InputError("dt", limits.dt, f"{exc}: raise v_max or dt") from None
     honoured = honoured_limits(shape, limits)
-    report = verify_trajectory(traj, honoured, start=path.start, end=path.end)
+    report = verify_trajectory(traj, honoured, keepouts, start=path.start, end=path.end, bounds=bounds)
     stops_s = tuple(float(s) for s in path.arc_length(found.breaks)) if found.breaks.size else ()
     return ProfileRun(path, tuple(profiles), traj, report, shape, stops_s)
 
@@ -202,9 +205,10 @@ def profile_job(request: ProfileRequest) -> ProfileResult:
             check_output(target, request.inputs)
     check_outputs(outputs)
     cell = arm_for(request.arm_cell) if request.arm_cell else None
-    run = run_profile(path_from_csv(request.path_csv, request.through), request.limits, request.shape)
+    run = run_profile(path_from_csv(request.path_csv, request.through), request.limits, request.shape,
+                      *((cell.tool_keepouts, cell.bounds) if cell is not None else ()))
     if request.output and not run.verification.ok:
-        raise InputError("-o", str(request.output), "the profiler could not make a trajectory that passes the checks "
+        raise InputError("-o", str(request.output), "the trajectory does not pass its checks "
                                                     f"({'; '.join(run.verification.failures())}): nothing written")
     if cell is not None:   # out of reach, the IK would jump and a joint's speed take the blame
         out_by = out_of_reach(cell.arm, run.trajectory)

@@ -48,6 +48,9 @@ class Cell:
     robot: tuple[Shape, ...]
     file: Path | None = None   # the YAML it was loaded from (absolute), recorded in summary.json
     arm: "Arm | None" = None
+    # what the tool keeps out of with every safety area active (the obstacles and areas grown by the tool's
+    # envelope with an arm, the robot's own shapes): a path of no sequence, such as `profile --arm`'s
+    tool_keepouts: KeepOuts = KeepOuts(())
 
     @property
     def name(self) -> str:
@@ -194,7 +197,12 @@ def build_cell(cfg: CellConfig, source: str = "cell", cell_dir: Path | None = No
         listed = ", ".join(f"{what} by {short:.3g} m" for what, (_, short) in out_of_reach.items())
         raise InputError(first_field, list(out_of_reach)[0], f"out of the arm's reach with the tool pointing down: "
                                                              f"{listed}")
-    return Cell(cfg, tuple(moves), tuple(obstacles), tuple(areas.values()), robot, arm=arm)
+    every_area = tuple(areas.values())
+    if arm is not None:
+        every_area = every_area + tuple(_enveloped(a, envelope) for a in every_area)
+    tool_keepouts = KeepOuts(tuple(obstacles) + grown + robot + every_area)
+    return Cell(cfg, tuple(moves), tuple(obstacles), tuple(areas.values()), robot, arm=arm,
+                tool_keepouts=tool_keepouts)
 
 
 def _record_out_of_reach(arm, move: str, labelled, route: np.ndarray, field: str, out_of_reach: dict) -> None:

@@ -18,6 +18,9 @@ from cobotplan.profile.limits import Limits, unbounded
 EPS = np.finfo(float).eps
 
 
+CLEARANCE_CHECK = "clearance deficit"
+
+
 @dataclass(frozen=True)
 class Tolerances:
     """Relative slack for finite differences (the issue allows at most 2 %)."""
@@ -69,7 +72,14 @@ class VerifyReport:
         return all(c.ok for c in self.checks)
 
     def failures(self) -> list[str]:
-        return [f"{c.name} {c.value:.6g} > {c.limit:.6g} {c.unit}" for c in self.checks if not c.ok]
+        """Each failed check with its value and limit; a clearance deficit names the shapes it is in."""
+        out = []
+        for c in self.checks:
+            if not c.ok:
+                entered = [x["name"] for x in self.clearances if not x["ok"]] if c.name == CLEARANCE_CHECK else []
+                out.append(f"{c.name} {c.value:.6g} > {c.limit:.6g} {c.unit}"
+                           + (f" in {', '.join(entered)}" if entered else ""))
+        return out
 
 
 def _diff(x: np.ndarray, h: int) -> np.ndarray:
@@ -126,7 +136,9 @@ def _peak(values) -> float:
 
 
 def verify_setpoints(t: np.ndarray, xyz: np.ndarray, limits: Limits, keepouts: KeepOuts | None = None,
-                     start=None, end=None, tol: Tolerances = Tolerances(), motion: Motion | None = None) -> VerifyReport:
+                     start=None, end=None, tol: Tolerances = Tolerances(), motion: Motion | None = None,
+                     bounds: np.ndarray | None = None) -> VerifyReport:
+    """Every check at every setpoint; bounds ((3, 2) [m], where given): the box every setpoint stays in."""
     dt = limits.dt
     t, xyz = np.asarray(t, dtype=float), np.asarray(xyz, dtype=float)
     checks: list[Check] = []
@@ -168,17 +180,22 @@ def verify_setpoints(t: np.ndarray, xyz: np.ndarray, limits: Limits, keepouts: K
     bound("chord error", _peak(sag), limits.chord_error * (1 + tol.chord_error) + 2 * noise.position_m, "m")
     if motion is not None:
         checks += _motion_checks(chords, sag, motion, limits, tol, noise)
+    if bounds is not None and xyz.size:
+        b = np.asarray(bounds, dtype=float)
+        outside = float(np.max(np.maximum(b[:, 0] - xyz, xyz - b[:, 1])))
+        bound("outside the bounds", max(outside, 0.0), tol.endpoint_m, "m")
     clear: list[dict] = []
     if keepouts is not None and keepouts.shapes:
         clear = keepouts.clearance_report(xyz)
         worst = min(c["min_distance_m"] - c["margin_m"] for c in clear)
-        checks.append(Check("clearance deficit", max(-worst, 0.0), tol.clearance_m, worst >= -tol.clearance_m, "m"))
+        checks.append(Check(CLEARANCE_CHECK, max(-worst, 0.0), tol.clearance_m, worst >= -tol.clearance_m, "m"))
     return VerifyReport(checks, clear)
 
 
-def verify_trajectory(traj, limits: Limits, keepouts: KeepOuts | None = None, start=None, end=None) -> VerifyReport:
+def verify_trajectory(traj, limits: Limits, keepouts: KeepOuts | None = None, start=None, end=None,
+                      bounds: np.ndarray | None = None) -> VerifyReport:
     """A Trajectory in memory: its positions and its s, v, a, j columns, as `verify` reads them on disk."""
-    return verify_setpoints(traj.t, traj.xyz, limits, keepouts, start, end, motion=motion_of(traj))
+    return verify_setpoints(traj.t, traj.xyz, limits, keepouts, start, end, motion=motion_of(traj), bounds=bounds)
 
 
 def _motion_checks(chords: np.ndarray, sag: np.ndarray, m: Motion, limits: Limits, tol: Tolerances,

@@ -105,3 +105,24 @@ def test_the_joint_time_floor_is_below_every_planned_move(tmp_path):
     for move in cell.moves:   # bound by acceleration: a hundredth of it, ten times the floor
         d = float(np.linalg.norm(move.end - move.start))
         assert joint_time_floor(slow_arm, d).seconds == pytest.approx(10 * joint_time_floor(cell.arm, d).seconds)
+
+
+def test_profile_arm_keeps_the_tool_out_of_the_cell_s_robot_keep_outs_and_inside_its_bounds(tmp_path):
+    """`profile --arm` checked the links but not the tool's own path against what `optimize` applies: the
+    robot's keep-out around its base and the cell's bounds. Both paths below were written."""
+    import yaml
+
+    from tests.arm.common import ARM_MINI
+
+    cases = {
+        "robot keep-out": ({"robot": {**ARM_MINI["robot"], "min_distance": 0.5}}, "0.5,0,0.3\n0.0,0.5,0.3\n"),
+        "outside the bounds": ({"bounds": {"x": [-1.0, 0.55]}}, "0.5,0,0.3\n0.6,0.15,0.3\n0.45,0.3,0.25\n"),
+    }
+    for needle, (change, rows) in cases.items():
+        cell, csv, out = tmp_path / "cell.yaml", tmp_path / "path.csv", tmp_path / "o.csv"
+        cell.write_text(yaml.safe_dump({**ARM_MINI, **change}))
+        csv.write_text("x,y,z\n" + rows)
+        refused(invoke("profile", csv, "--through", "--arm", cell, "-o", out), "-o", needle, "nothing written")
+        assert not out.exists()
+        res = invoke("profile", csv, "--through", "--arm", cell, "--json")
+        assert res.exit_code == 1 and json.loads(res.output)["verified"] is False, res.output
