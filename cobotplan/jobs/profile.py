@@ -207,14 +207,14 @@ def profile_job(request: ProfileRequest) -> ProfileResult:
     cell = arm_for(request.arm_cell) if request.arm_cell else None
     run = run_profile(path_from_csv(request.path_csv, request.through), request.limits, request.shape,
                       *((cell.tool_keepouts, cell.bounds) if cell is not None else ()))
-    if request.output and not run.verification.ok:
-        raise InputError("-o", str(request.output), "the trajectory does not pass its checks "
-                                                    f"({'; '.join(run.verification.failures())}): nothing written")
     if cell is not None:   # out of reach, the IK would jump and a joint's speed take the blame
         out_by = out_of_reach(cell.arm, run.trajectory)
         if out_by > 0.0:
             raise InputError("--arm", str(request.arm_cell), f"the path leaves the arm's reach, tool pointing down, "
                                                              f"by up to {out_by:.4g} m: nothing written")
+    if request.output and not run.verification.ok:
+        raise InputError("-o", str(request.output), "the trajectory does not pass its checks "
+                                                    f"({'; '.join(run.verification.failures())}): nothing written")
     motion = follow_arm(cell, run.trajectory, request.limits) if cell else None
     if motion is not None and request.output and not motion.report.ok:
         raise InputError("--arm", str(request.arm_cell), f"the arm cannot follow the trajectory "
