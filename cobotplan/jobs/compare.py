@@ -205,7 +205,8 @@ def _report(cell: Cell, out: Path, run, rows, trajectories, joints, options: Com
         verification=verification_summary(verification, expected),
         rrt=cell.config.rrt.model_dump() if options.rrt else None,
         table3=_table3(cell, run, options.shape_move),
-        trajectories=[str(f.relative_to(out)) for f in written])
+        trajectories=[str(f.relative_to(out)) for f in written],
+        failed_baselines=[str(v.file.relative_to(out)) for v in verification if expected(v)])
     write_compare_reports(layout, cell, rows, summary, options.figures)
     if options.figures:
         write_compare_figures(cell, layout.compare_figures, trajectories)

@@ -5,7 +5,7 @@ nothing else. The cell comes from --cell, or else from the path summary.json rec
 still hashes the same. What cannot be checked is named, and fails the run: a pass means every check ran.
 """
 import json
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -30,6 +30,7 @@ class VerifiedFile:
     method: str
     report: VerifyReport
     skipped: tuple[str, ...] = ()   # checks that could not run on this file
+    reported_failed: bool = False   # a baseline compare reports infeasible: a failing check is its reason
 
     @property
     def label(self) -> str:
@@ -49,7 +50,12 @@ class VerifyRun:
 
     @property
     def ok(self) -> bool:
-        return all(f.ok for f in self.files) and not self.problems and not self.skipped
+        return all(f.ok or f.reported_failed for f in self.files) and not self.problems and not self.skipped
+
+    @property
+    def ran_ok(self) -> bool:
+        """Every check that ran passed (or failed where compare reports the baseline infeasible)."""
+        return all(f.report.ok or f.reported_failed for f in self.files) and not self.problems
 
 
 def trajectory_files(target: Path) -> list[Path]:
@@ -135,7 +141,7 @@ def verify_target(target: Path, cell_yaml: Path | None, limits: Limits | None) -
         raise InputError("--limits", "", "only without --cell: the cell gives every move its limits")
     if not target.exists():
         raise InputError(str(target), str(target), "no such file or directory")
-    cell, source, skipped, problems = None, None, [], []
+    cell, source, skipped, problems, reported_failed = None, None, [], [], set()
     if cell_yaml is not None:
         from cobotplan.model.cell import load_cell
 
@@ -148,6 +154,7 @@ def verify_target(target: Path, cell_yaml: Path | None, limits: Limits | None) -
             raise InputError(str(target), str(target), "has no summary.json: not a cobotplan results directory")
         compare = read_summary(layout.compare_summary)
         listed = summary.listed | (compare.listed if compare is not None else set())
+        reported_failed = set(compare.failed_baselines) & set(compare.trajectories) if compare is not None else set()
         found = {str(f.relative_to(target)) for f in files}
         problems += [f"{name}: listed in summary.json but missing" for name in sorted(listed - found)]
         problems += [f"{name}: not listed in summary.json" for name in sorted(found - listed)]
@@ -167,7 +174,9 @@ def verify_target(target: Path, cell_yaml: Path | None, limits: Limits | None) -
         files = [f for f in files if f.stem in moves]
         if target.is_dir():
             problems += summary_agrees(ResultsLayout(target), summary, cell)
-    return VerifyRun(verify_files(files, cell, limits), problems, skipped, source)
+    checked = [replace(v, reported_failed=str(v.file.relative_to(target)) in reported_failed) if target.is_dir()
+               else v for v in verify_files(files, cell, limits)]
+    return VerifyRun(checked, problems, skipped, source)
 
 
 def summary_agrees(layout: ResultsLayout, summary: WrittenSummary, cell) -> list[str]:

@@ -144,7 +144,7 @@ def verify_table(run) -> None:
     for r in run.files:
         for c in r.report.checks:
             t.add_row(escape(r.label), c.name, f"{c.value:.6g} {c.unit}", f"{c.limit:.6g}",
-                      "ok" if c.ok else "[red]FAIL[/red]")
+                      "ok" if c.ok else "fails, as reported" if r.reported_failed else "[red]FAIL[/red]")
         for what in r.skipped:
             t.add_row(escape(r.label), escape(what), "", "", "[red]SKIPPED[/red]")
     console.print(t)
@@ -154,8 +154,13 @@ def verify_table(run) -> None:
         err_console.print(f"[red]FAIL[/red] {escape(problem)}", highlight=False, soft_wrap=True)
     for what in run.skipped:
         err_console.print(f"[red]not checked[/red]: {escape(what)}", highlight=False, soft_wrap=True)
-    ran_ok = all(f.report.ok for f in run.files) and not run.problems
-    verdict = "all checks passed" if run.ok else \
+    ran_ok = run.ran_ok
+    reported = [r.label for r in run.files if r.reported_failed and not r.report.ok]
+    if reported:
+        console.print("baselines compare reports infeasible, failing as reported: " + escape(", ".join(reported)),
+                      highlight=False, soft_wrap=True)
+    verdict = ("verified, every check passed but those of the baselines reported infeasible" if reported else
+               "all checks passed") if run.ok else \
         "every check that ran passed, but not verified: some checks could not run" if ran_ok else "verification FAILED"
     console.print(f"{len(run.files)} trajectories: {verdict}", highlight=False, soft_wrap=True)
 

@@ -133,6 +133,9 @@ class CompareSummary(_Json):
     rrt: dict | None
     table3: "Table3 | None"    # None: no move to show the shapes on
     trajectories: list[str]    # the baselines' files, relative to the results directory
+    # those of baselines reported infeasible (a colliding manual route, a route the arm cannot follow):
+    # their failing checks are the reason given, and `verify` takes them as reported, as compare does
+    failed_baselines: list[str]
     _OMIT_NONE = ("paper",)
 
     @property
@@ -321,6 +324,7 @@ class WrittenSummary(_ReadBack):
     settings: WrittenSettings | None = None
     moves: dict[str, WrittenMove] = {}
     trajectories: list[str] = []   # compare's: the baselines' files
+    failed_baselines: list[str] = []   # compare's: those of baselines it reports infeasible
 
     @property
     def listed(self) -> set[str]:

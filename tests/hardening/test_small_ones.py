@@ -126,3 +126,33 @@ def test_profile_arm_keeps_the_tool_out_of_the_cell_s_robot_keep_outs_and_inside
         assert not out.exists()
         res = invoke("profile", csv, "--through", "--arm", cell, "--json")
         assert res.exit_code == 1 and json.loads(res.output)["verified"] is False, res.output
+
+
+def test_compare_and_verify_agree_on_a_colliding_manual_route(tmp_path):
+    """compare printed "verify: passed" (a colliding manual route is a reported failure, not a defect)
+    while `verify` failed the same folder on that route's file. Both now take it as reported; a baseline
+    reported feasible whose file fails still fails both."""
+    import yaml
+
+    from cobotplan.output.files import read_table
+
+    blocker = {"shape": "box", "name": "blocker", "min": [0.2, 0.2, 0.0], "max": [0.3, 0.3, 0.6], "margin": 0.01}
+    cell = tmp_path / "cell.yaml"
+    cell.write_text(yaml.safe_dump({**MINI, "obstacles": [blocker]}))
+    out = tmp_path / "out"
+    res = invoke("compare", cell, "-o", out, "--no-figures")
+    assert res.exit_code == 0 and "verify: passed" in res.output, res.output
+    compared = json.loads((out / "compare" / "summary.json").read_text())
+    assert compared["failed_baselines"] == ["compare/trajectories/manual/S1-2.csv"]
+    checked = invoke("verify", out)
+    assert checked.exit_code == 0 and "S1-2 (manual)" in checked.output, checked.output
+
+    clear = out / "compare" / "trajectories" / "manual" / "S2-3.csv"   # reported feasible: its file must pass
+    rows = clear.read_text().splitlines()
+    table = read_table(clear, ("t", "x"))
+    middle = len(table["t"]) // 2 + 1
+    fields = rows[middle].split(",")
+    fields[1] = repr(float(fields[1]) + 0.01)
+    rows[middle] = ",".join(fields)
+    clear.write_text("\n".join(rows) + "\n")
+    assert invoke("verify", out).exit_code == 1
