@@ -176,7 +176,7 @@ def verify_setpoints(t: np.ndarray, xyz: np.ndarray, limits: Limits, keepouts: K
               "m/s^3")
         bound("centripetal acceleration" + label, _peak(_centripetal(xyz, dt, h)),
               limits.a_max * (1 + tol.centripetal_acc) + noise.centripetal(h), "m/s^2")
-    sag = _chord_sagitta(xyz)
+    sag = _chord_sagitta(xyz, noise)
     bound("chord error", _peak(sag), limits.chord_error * (1 + tol.chord_error) + 2 * noise.position_m, "m")
     if motion is not None:
         checks += _motion_checks(chords, sag, motion, limits, tol, noise)
@@ -236,8 +236,12 @@ def _motion_checks(chords: np.ndarray, sag: np.ndarray, m: Motion, limits: Limit
     return out
 
 
-def _chord_sagitta(xyz: np.ndarray) -> np.ndarray:
-    """Deviation of the arc through three consecutive setpoints from its chords."""
+def _chord_sagitta(xyz: np.ndarray, noise: _Noise | None = None) -> np.ndarray:
+    """Deviation of the arc through three consecutive setpoints from its chords.
+
+    The cross product of the two chords carries the positions' rounding; at a reversal (the chord
+    between the outer points almost nil) that noise alone made a straight path off the origin bend:
+    the cross product is taken less its rounding bound."""
     if xyz.shape[0] < 3:
         return np.zeros(0)
     a = xyz[1:-1] - xyz[:-2]
@@ -245,6 +249,8 @@ def _chord_sagitta(xyz: np.ndarray) -> np.ndarray:
     c = xyz[2:] - xyz[:-2]
     la, lb, lc = (np.linalg.norm(v, axis=1) for v in (a, b, c))
     area2 = np.linalg.norm(np.cross(a, b), axis=1)
+    if noise is not None:   # each chord's coordinates are off by up to 2 roundings
+        area2 = np.maximum(area2 - noise.factor * 2 * noise.position_m * (la + lb), 0.0)
     with np.errstate(divide="ignore", invalid="ignore"):
         kappa = np.where(la * lb * lc > 0, 2 * area2 / (la * lb * lc), 0.0)
     chord = np.maximum(la, lb)

@@ -54,7 +54,9 @@ def test_a_reversing_path_is_timed_alike_wherever_it_lies(tmp_path):
     bent = np.array([[0, 0, 0], [0.1, 0.05, 0], [0.2, 0.0, 0.02], [0.1, 0.05, 0], [0.0, 0.0, 0.0]])
     zigzag = np.array([[0, 0, 0], [0.1, 0, 0], [0.05, 0, 0], [0.15, 0, 0], [0.1, 0, 0]])
     for label, pts, flags in (("back", there_and_back, ("--through",)), ("bent", bent, ()),
-                              ("bent-through", bent, ("--through",)), ("zigzag", zigzag, ("--through",))):
+                              ("bent-through", bent, ("--through",)), ("zigzag", zigzag, ("--through",)),
+                              ("back-trapezoid", there_and_back, ("--through", "--shape", "trapezoidal")),
+                              ("back-rectangle", there_and_back, ("--through", "--shape", "rectangular"))):
         times, stops = {}, {}
         for where, placed in _placements(pts).items():
             run = _timed(tmp_path, f"{label}-{where}", placed, *flags)
