@@ -21,7 +21,7 @@ from cobotplan.planning.results import MovePlan
 FORMAT = "cobotplan-move-plan"
 VERSION = 1
 MAX_ENTRY_BYTES = 1 << 29      # 512 MiB of arrays: a trajectory of hours at 1 ms, far above any real plan
-_PLAN = "plan.json"            # the npz member that holds the JSON (as bytes)
+_PLAN = "plan"                 # the npz member that holds the JSON (as bytes)
 _SCALARS = frozenset({"float64", "float32", "int64", "int32", "bool"})
 
 
@@ -101,7 +101,7 @@ def dumps(plan: MovePlan, header: dict) -> bytes:
     tree = _encode(plan, arrays)
     text = json.dumps({"format": FORMAT, "version": VERSION, "header": header, "plan": tree})
     buf = io.BytesIO()
-    np.savez(buf, **{_PLAN.removesuffix(".json"): np.frombuffer(text.encode(), dtype=np.uint8)}, **arrays)
+    np.savez(buf, **{_PLAN: np.frombuffer(text.encode(), dtype=np.uint8)}, **arrays)
     return buf.getvalue()
 
 
@@ -123,7 +123,7 @@ def _fits(value, ann) -> bool:
             return all(_fits(v, args[0]) for v in value)
         return len(args) == len(value) and all(_fits(v, a) for v, a in zip(value, args))
     if origin is list:
-        return isinstance(value, list) and all(_fits(v, args[0]) for v in value) if args else isinstance(value, list)
+        return isinstance(value, list) and (not args or all(_fits(v, args[0]) for v in value))
     if origin is dict:
         return isinstance(value, dict) and (not args or all(_fits(k, args[0]) and _fits(v, args[1])
                                                             for k, v in value.items()))
@@ -198,7 +198,7 @@ def loads(data: bytes) -> tuple[dict, MovePlan]:
         _check_sizes(data)
         with np.load(io.BytesIO(data), allow_pickle=False) as npz:
             arrays = {k: npz[k] for k in npz.files}
-        doc = json.loads(arrays.pop(_PLAN.removesuffix(".json")).tobytes().decode())
+        doc = json.loads(arrays.pop(_PLAN).tobytes().decode())
         if not isinstance(doc, dict) or doc.get("format") != FORMAT or doc.get("version") != VERSION:
             raise EntryError("not a move plan of this version")
         if any(a.dtype.hasobject for a in arrays.values()) or not isinstance(doc.get("header"), dict):
