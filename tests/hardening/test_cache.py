@@ -184,11 +184,22 @@ def test_an_npz_that_pickles_or_names_other_types_runs_no_code(run, tmp_path):
         "wrong field": crafted({"$type": "cobotplan.planning.results.MovePlan", "f": {"move": {"$array": "a0"}}},
                                a0=np.zeros(3)),
     }
-    for name, data in kinds.items():
-        def plant(entries, data=data):
-            for e in entries:
-                e.write_bytes(data)
+    from cobotplan.batch.cache import MoveCache
+    from cobotplan.model.cell import load_cell
 
-        again = _rerun(cell, out, tmp_path / name.replace(" ", "_"), plant)
+    entry = _entries(out)[0]
+    move = {m.name: m for m in load_cell(cell).moves}[header["move"]]
+    for name, data in kinds.items():   # each read as a run reads it: a miss
+        planted = tmp_path / name.replace(" ", "_")
+        planted.mkdir()
+        (planted / entry.name).write_bytes(data)
+        assert MoveCache(planted).get(header["key"], move, header["seed"]) is None, name
         assert not marker.exists(), name
-        assert result_files(again) == result_files(out), name
+    assert MoveCache(out / ".cache").get(header["key"], move, header["seed"]) is not None   # the real one is served
+
+    def plant(entries):   # and one run through the CLI, over every entry
+        for e in entries:
+            e.write_bytes(kinds["object array"])
+
+    assert result_files(_rerun(cell, out, tmp_path, plant)) == result_files(out)
+    assert not marker.exists()
