@@ -26,7 +26,9 @@ def run(tmp_path_factory):
 
 
 def _entries(out):
-    return sorted((out / ".cache").glob("*.npz"))
+    found = sorted((out / ".cache").glob("*.npz"))
+    assert found, "no cache entry in the data-only format"
+    return found
 
 
 def _rerun(cell, out, tmp_path, damage):
