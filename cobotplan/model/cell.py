@@ -102,6 +102,11 @@ def _arm_shapes(arm, bounds: np.ndarray) -> tuple[Shape, ...]:
                                                              bounds[2, 1] + 1.0), 0.0, Role.ROBOT))
 
 
+def _with_envelopes(areas: tuple[Shape, ...], envelope) -> tuple[Shape, ...]:
+    """Safety areas, and with an arm (an envelope) each also grown by the tool's envelope."""
+    return areas if envelope is None else areas + tuple(_enveloped(a, envelope) for a in areas)
+
+
 def _enveloped(shape: Shape, envelope) -> Shape:
     """The shape grown by the tool's envelope (a vertical cylinder around the tool point): the tool point
     clear of it keeps the gripper clear of the shape (a box or cylinder grown sideways by the radius, down by
@@ -144,7 +149,7 @@ def build_cell(cfg: CellConfig, source: str = "cell", cell_dir: Path | None = No
     robot = (Shape("robot keep-out", ShapeKind.SPHERE, (*r.base, r.min_distance), 0.0, Role.ROBOT),
              Shape("robot reach", ShapeKind.REACH, (*r.base, r.max_reach), 0.0, Role.ROBOT))
     bounds = np.array([cfg.bounds.x, cfg.bounds.y, cfg.bounds.z])
-    arm = None
+    arm, envelope = None, None
     if r.arm is not None:
         from cobotplan.arm.model import cached_arm
 
@@ -159,9 +164,7 @@ def build_cell(cfg: CellConfig, source: str = "cell", cell_dir: Path | None = No
     for si, seq in enumerate(cfg.sequences):
         if seq.safety_area is not None and seq.safety_area not in areas:
             raise InputError(f"{source}: sequences.{si}.safety_area", seq.safety_area, "no safety area of that name")
-        active = (areas[seq.safety_area],) if seq.safety_area else ()
-        if arm is not None:
-            active = active + tuple(_enveloped(a, envelope) for a in active)
+        active = _with_envelopes((areas[seq.safety_area],) if seq.safety_area else (), envelope)
         keep = KeepOuts(tuple(obstacles) + grown + robot + active)
         for mi, m in enumerate(seq.moves):
             field = f"{source}: sequences.{si}.moves.{mi}"
@@ -197,10 +200,7 @@ def build_cell(cfg: CellConfig, source: str = "cell", cell_dir: Path | None = No
         listed = ", ".join(f"{what} by {short:.3g} m" for what, (_, short) in out_of_reach.items())
         raise InputError(first_field, list(out_of_reach)[0], f"out of the arm's reach with the tool pointing down: "
                                                              f"{listed}")
-    every_area = tuple(areas.values())
-    if arm is not None:
-        every_area = every_area + tuple(_enveloped(a, envelope) for a in every_area)
-    tool_keepouts = KeepOuts(tuple(obstacles) + grown + robot + every_area)
+    tool_keepouts = KeepOuts(tuple(obstacles) + grown + robot + _with_envelopes(tuple(areas.values()), envelope))
     return Cell(cfg, tuple(moves), tuple(obstacles), tuple(areas.values()), robot, arm=arm,
                 tool_keepouts=tool_keepouts)
 

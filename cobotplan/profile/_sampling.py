@@ -117,6 +117,13 @@ def arc_length_between(knots, order, ctrl, u0, u1, gl_x, gl_w):
 
 
 @njit(cache=True)
+def _sample_vlim(k, u, lim, k_free):
+    """V_lim of curvature k at u: v_max below the free curvature, and under the speed cap lim may carry."""
+    v = lim[0] if k < k_free else vlim(k, lim[0], lim[1], lim[2], lim[3], lim[4])
+    return min(v, speed_cap(u, lim)) if lim.shape[0] > 5 else v
+
+
+@njit(cache=True)
 def sample_path(knots, order, ctrl, u_grid, g_spans, g_basis, gl_x, gl_w, lim,
                 s_out, kappa_out, vlim_out, crit_u, crit_s, crit_v):
     """Fill s, kappa and V_lim on the grid and the critical points; return their count.
@@ -143,18 +150,13 @@ def sample_path(knots, order, ctrl, u_grid, g_spans, g_basis, gl_x, gl_w, lim,
         speed_prev, dspeed_prev = speed, dspeed
         k = curvature(d1[0], d1[1], d1[2], d2[0], d2[1], d2[2])
         kappa_out[i] = k
-        vlim_out[i] = lim[0] if k < k_free else vlim(k, lim[0], lim[1], lim[2], lim[3], lim[4])
-        if lim.shape[0] > 5:
-            vlim_out[i] = min(vlim_out[i], speed_cap(u_grid[i], lim))
+        vlim_out[i] = _sample_vlim(k, u_grid[i], lim, k_free)
     # An end with |C'| = 0 (a piece split at a cusp) has no curvature: take its neighbour's. The motion
     # is at rest there, and a V_lim of 0 at the end sample would hold the whole first cell to 0.
     for end, near in ((0, 1), (m - 1, m - 2)):
         if m > 1 and kappa_out[end] == math.inf and kappa_out[near] < math.inf:
-            k = kappa_out[near]
-            kappa_out[end] = k
-            vlim_out[end] = lim[0] if k < k_free else vlim(k, lim[0], lim[1], lim[2], lim[3], lim[4])
-            if lim.shape[0] > 5:
-                vlim_out[end] = min(vlim_out[end], speed_cap(u_grid[end], lim))
+            kappa_out[end] = kappa_out[near]
+            vlim_out[end] = _sample_vlim(kappa_out[near], u_grid[end], lim, k_free)
     # Coarse critical points: a sample strictly lower than both neighbours.
     n_crit = 0
     for i in range(1, m - 1):

@@ -3,7 +3,6 @@
 Each piece's motion ends at rest on a whole period, so the joined setpoints stay on the dt grid and
 the stop is a real one: v, a and j all return to zero at the cusp.
 """
-from dataclasses import dataclass
 from typing import Callable
 
 import numpy as np
