@@ -19,6 +19,7 @@ from cobotplan.profile._evaluate import sample_profile
 from cobotplan.profile._plan import plan_profile
 from cobotplan.profile._sampling import sample_path
 from cobotplan.profile._vlimit import binding_component, vlim_component
+from cobotplan.profile.ride import RidePlan, ride_nodes, ride_plan
 from cobotplan.profile.types import PlanStatus, ProfilerSettings, SegmentBinding, Segmentation, VLimitComponent
 
 _GL_X, _GL_W = gauss_legendre(3)  # short pieces up to critical points
@@ -69,6 +70,7 @@ class Profile:
     segmentation: Segmentation
     duration: float
     samples: PathSamples = field(repr=False)
+    ride: RidePlan | None = field(default=None, repr=False)  # the ride plan's exact cells, when it is the plan
 
     @property
     def length(self) -> float:
@@ -76,6 +78,8 @@ class Profile:
 
     @cached_property
     def segments(self) -> list[Segment]:
+        if self.ride is not None:
+            return self._ride_segments()
         lim = self.limits
         out = []
         for i in range(self.node_s.size - 1):
@@ -93,9 +97,30 @@ class Profile:
                                float(v1), float(tc), float(dur), binding))
         return out
 
+    def _ride_segments(self) -> list[Segment]:
+        """A segment per ride cell: it binds V_lim where a node rides it, else the acceleration or the jerk."""
+        lim, r = self.limits, self.ride
+        caps = np.minimum(self.seg_cap, lim.v_max)
+        out = []
+        for i in range(r.s.size - 1):
+            v0, v1 = float(r.v[i]), float(r.v[i + 1])
+            vp = max(v0, v1)
+            if vp >= lim.v_max * (1 - 1e-6):
+                binding = SegmentBinding.V_MAX
+            elif vp >= caps[i] * (1 - 1e-6):
+                binding = SegmentBinding.CAP
+            elif max(abs(r.a[i]), abs(r.a[i + 1])) >= lim.a_max * (1 - 1e-6):
+                binding = SegmentBinding.A_MAX
+            else:
+                binding = SegmentBinding.J_MAX
+            out.append(Segment(float(r.s[i]), float(r.s[i + 1]), v0, vp, v1, 0.0, float(r.durations[i]), binding))
+        return out
+
     def evaluate(self, times) -> np.ndarray:
         """Columns s, v, a, j (tangential) at the given sorted times."""
         t = np.ascontiguousarray(np.atleast_1d(np.asarray(times, dtype=float)))
+        if self.ride is not None:
+            return self.ride.evaluate(t)
         return sample_profile(self.node_s, self.node_v, self.seg_vp, self.seg_tc, self.seg_a, self.node_s.size,
                               self.limits.j_max, t)
 
@@ -171,9 +196,33 @@ class PathGrid:
                          samples.u, samples.s, samples.vlim, samples.crit_u, samples.crit_s, samples.crit_v,
                          samples.crit_s.size, self.settings.kernel_tuple)
         n, m = p.n, p.n - 1
-        return Profile(limits, p.node_s[:n].copy(), p.node_v[:n].copy(), p.seg_cap[:m].copy(), p.seg_a[:m].copy(),
-                       p.seg_vp[:m].copy(), p.seg_tc[:m].copy(), PlanStatus(p.status), int(p.rounds),
-                       Segmentation(p.kind), float(p.duration), samples)
+        planned = Profile(limits, p.node_s[:n].copy(), p.node_v[:n].copy(), p.seg_cap[:m].copy(),
+                          p.seg_a[:m].copy(), p.seg_vp[:m].copy(), p.seg_tc[:m].copy(), PlanStatus(p.status),
+                          int(p.rounds), Segmentation(p.kind), float(p.duration), samples)
+        if self.settings.ride_cells <= 0 or not planned.status.trusted:
+            return planned
+        return self._faster_ride(ctrl, limits, caps, planned)
+
+    def _faster_ride(self, ctrl: np.ndarray, limits: Limits, caps: SpeedCaps | None, planned: Profile) -> Profile:
+        """The ride plan, started from planned (nodes even in its time), where it is faster; else planned."""
+        st = self.settings
+        t = np.linspace(0.0, planned.duration, 4 * st.ride_cells + 1)
+        state = planned.evaluate(t)
+
+        def pace(s):
+            return np.interp(s, state[:, 0], state[:, 1])
+
+        lim = kernel_limits(limits, caps)
+        _, s, vlim = ride_nodes(self.knots, self.order, np.ascontiguousarray(ctrl, dtype=float), lim,
+                                planned.samples, pace, st.ride_cells, st.ride_slow_floor)
+        ride = ride_plan(s, vlim, limits, pace(s), st.ride_iterations)
+        if ride is None or not ride.duration < planned.duration:
+            return planned
+        m = s.size - 1
+        cell_cap = np.minimum(vlim[:-1], vlim[1:])
+        return Profile(limits, ride.s, ride.v, cell_cap, np.maximum(np.abs(ride.a[:-1]), np.abs(ride.a[1:])),
+                       np.maximum(ride.v[:-1], ride.v[1:]), np.zeros(m), PlanStatus.OK, 1, Segmentation.RIDE,
+                       ride.duration, planned.samples, ride)
 
     def time(self, ctrl: np.ndarray, limits_array: np.ndarray):
         """The hot path: a ProfileTime (duration, status code, length) without building result objects."""

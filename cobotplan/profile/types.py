@@ -17,6 +17,7 @@ class PlanStatus(IntEnum):
 class Segmentation(IntEnum):
     CRITICAL_POINTS = 0  # the paper's: S-curves between critical points
     GRID = 1             # a node per sample: rides V_lim where jerk is cheap
+    RIDE = 2             # rides V_lim with jerk-limited transitions (profile/ride.py)
 
 
 class VLimitComponent(IntEnum):
@@ -70,6 +71,9 @@ class ProfilerSettings:
     refine_tolerance: float = 2e-3  # ... where V_lim changes by more than this fraction across one ...
     max_subcells: int = 4           # ... into at most this many per round
     gentle_change: float = 0.02     # grid plan: a cell changing speed by at most this fraction spreads it over the cell
+    ride_cells: int = 600           # ride plan: cells, about even in time (0: not tried; not in the search's hot path)
+    ride_iterations: int = 12       # ride plan: linear programmes
+    ride_slow_floor: float = 0.01   # ride plan: nodes spaced for at least this fraction of v_max
 
     @property
     def kernel_tuple(self) -> tuple:
