@@ -25,6 +25,7 @@ from cobotplan.profile.profiler import PathGrid, profile_path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 from support import topp_paths, topp_time  # noqa: E402 - the tests' independent TOPP reference
+import profile_optimality  # noqa: E402 - beside this script
 
 LIM = Limits()
 CTRL = np.array([[0, 0, 0.2], [0.15, 0.05, 0.25], [0.3, 0.2, 0.3], [0.35, 0.4, 0.3], [0.5, 0.5, 0.25],
@@ -136,6 +137,7 @@ def main(quick: bool):
             prof = profile_path(p, lim)
             cells.append(f"{prof.duration / topp_time(p, lim):.5f} ({prof.segmentation.name.lower()})")
         print(f"    j_max = {j_max:7g} m/s^3: " + "   ".join(cells) + ("   (target <= 1.005)" if j_max == 1000 else ""))
+    profile_optimality.report(5 if quick else 30, 1)
     print(f"  objective evaluations per second:   {statistics.median(rates):12,.0f} (one core, ABC on A2-3 over "
           f"{iters} cycles; target >= 50,000)")
     if cell.arm is not None:

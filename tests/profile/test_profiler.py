@@ -72,16 +72,18 @@ def test_converges_to_topp_as_jerk_grows(topp_references):
 
 
 def test_grid_plan_wins_where_jerk_is_cheap(rng):
-    """At j_max = 1000 the paper's critical-point plan alone is 0.5-2 % slower than TOPP."""
+    """At j_max = 1000 the paper's critical-point plan alone is 0.5-2 % slower than TOPP. (The compiled
+    plans only: the ride plan is not tried.)"""
     lim = PAPER.replace(j_max=1000.0)
+    compiled = ProfilerSettings(ride_cells=0)
     for path in topp_paths(rng):
-        chosen = profile_path(path, lim)
-        critical_only = profile_path(path, lim, ProfilerSettings(grid_gate=0.0))
+        chosen = profile_path(path, lim, compiled)
+        critical_only = profile_path(path, lim, ProfilerSettings(grid_gate=0.0, ride_cells=0))
         assert chosen.segmentation is Segmentation.GRID
         assert critical_only.segmentation is Segmentation.CRITICAL_POINTS
         assert chosen.duration < critical_only.duration * (1 - 1e-3)
         # the paper's limits: jerk binds, the grid plan is not even tried
-        assert profile_path(path, PAPER).segmentation is Segmentation.CRITICAL_POINTS
+        assert profile_path(path, PAPER, compiled).segmentation is Segmentation.CRITICAL_POINTS
 
 
 @pytest.mark.parametrize("j_max", [0.15, 1000.0])
