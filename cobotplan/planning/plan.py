@@ -34,6 +34,7 @@ from cobotplan.planning.stages import (
     candidate_routes,
     densify,
     refine_locally,
+    ridden,
     search,
     timed,
     verify_move,
@@ -131,6 +132,7 @@ def plan_move(move: Move, bounds: np.ndarray, settings: PlanSettings, seed: np.r
     local_rng = np.random.default_rng(_stream(seed, LOCAL_STREAM))
     searched = _polish(_escalate(problem, settings, rng, local_rng, routes, known_routes, lower_bound, reporter),
                        settings, local_rng, lower_bound)
+    searched = replace(searched, best=ridden(move, searched.best))
     candidates = candidate_routes(searched.problem, manual, manual_report, routes, known_routes)
     route_length, estimate = _route_estimate(searched.problem, routes, candidates)
     arm = choose_for_arm(move, searched, candidates, bounds, repair_evaluations=settings.arm_repair_evaluations,

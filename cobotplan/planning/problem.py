@@ -20,7 +20,7 @@ class MoveProblem:
     """minimise T(x) subject to V(x) = 0, x within the bounds (Algorithm 1 with Deb's rules)."""
 
     def __init__(self, move: Move, n_ctrl: int, order: int, bounds: np.ndarray, check_points: int,
-                 settings: ProfilerSettings = ProfilerSettings(), conservative: bool = False,
+                 settings: ProfilerSettings = ProfilerSettings().compiled_only, conservative: bool = False,
                  knots: np.ndarray | None = None, margin_pad_m: float = 0.0):
         self.move = move
         self.n_ctrl, self.order = n_ctrl, order

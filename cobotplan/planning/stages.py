@@ -23,6 +23,8 @@ from cobotplan.optimize.termination import Termination
 from cobotplan.model.cell import Move
 from cobotplan.planning.problem import MoveProblem
 from cobotplan.planning.results import Candidate, Outcome, Stage, StageResult, Verified
+from cobotplan.path.bspline import BSpline
+from cobotplan.profile.profiler import profile_path
 from cobotplan.profile.setpoints import Trajectory, interpolate
 from cobotplan.verification.checks import VerifyReport, verify_trajectory
 
@@ -94,6 +96,20 @@ def timed(problem: MoveProblem, x: np.ndarray) -> Verified:
     path = problem.path(x)
     traj = interpolate(path, problem.grid.profile(path.ctrl, problem.move.limits))
     return Verified(traj, path.ctrl, verify_move(problem.move, traj), path.knots)
+
+
+def ridden(move: Move, found: Verified | None) -> Verified | None:
+    """found's path timed by the full profiler (the ride plan too: the search's objective runs the compiled
+    plans only), kept where it verifies and is faster."""
+    if found is None or found.knots is None:
+        return found
+    ctrl = np.asarray(found.control_points, dtype=float)
+    path = BSpline(ctrl, len(found.knots) - len(ctrl), found.knots)
+    traj = interpolate(path, profile_path(path, move.limits))
+    if not traj.duration < found.trajectory.duration:
+        return found
+    report = verify_move(move, traj)
+    return Verified(traj, found.control_points, report, found.knots) if report.ok else found
 
 
 def candidate_routes(problem: MoveProblem, manual: Trajectory, manual_report: VerifyReport,

@@ -146,6 +146,10 @@ class Profile:
         return out
 
 
+def _curvature_binds(samples: PathSamples, limits: Limits) -> bool:
+    return samples.crit_s.size > 0 or bool(np.min(samples.vlim) < limits.v_max)
+
+
 class PathGrid:
     """Basis functions of one knot vector at the sampling grid, computed once.
 
@@ -199,8 +203,8 @@ class PathGrid:
         planned = Profile(limits, p.node_s[:n].copy(), p.node_v[:n].copy(), p.seg_cap[:m].copy(),
                           p.seg_a[:m].copy(), p.seg_vp[:m].copy(), p.seg_tc[:m].copy(), PlanStatus(p.status),
                           int(p.rounds), Segmentation(p.kind), float(p.duration), samples)
-        if self.settings.ride_cells <= 0 or not planned.status.trusted:
-            return planned
+        if self.settings.ride_cells <= 0 or not planned.status.trusted or not _curvature_binds(samples, limits):
+            return planned  # where no curvature binds, the compiled plan's S-curves are already the optimum
         return self._faster_ride(ctrl, limits, caps, planned)
 
     def _faster_ride(self, ctrl: np.ndarray, limits: Limits, caps: SpeedCaps | None, planned: Profile) -> Profile:

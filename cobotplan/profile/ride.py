@@ -28,6 +28,7 @@ SHRINK = 0.6              # the growth shrinks by this factor when a programme g
 STALL = 2e-3              # ... this fraction of the time
 WEIGHT_FLOOR = 1e-4       # b below this fraction of v_max^2 weighs as this much in the time's gradient
 SAFETY = 1.0 - 1e-9       # the uniform slow-down leaves this much room under each limit
+LP_METHOD = "highs"
 
 
 @dataclass(frozen=True)
@@ -127,7 +128,7 @@ class _Programme:
         upper[[0, -1]] = 0.0
         bounds = np.column_stack([np.r_[np.zeros(n), self.a_lo], np.r_[upper, self.a_hi]])
         res = linprog(cost, A_ub=self.a_ub, b_ub=np.r_[da, da], A_eq=self.a_eq, b_eq=np.zeros(self.a_eq.shape[0]),
-                      bounds=bounds, method="highs",
+                      bounds=bounds, method=LP_METHOD,
                       options={"primal_feasibility_tolerance": 1e-10, "dual_feasibility_tolerance": 1e-10})
         if res.status != 0:
             return None

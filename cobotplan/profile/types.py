@@ -1,5 +1,5 @@
 """Typed codes and settings of the profiler. Plain Python, no numba: the kernels take their values from here."""
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from enum import IntEnum
 
 
@@ -74,6 +74,11 @@ class ProfilerSettings:
     ride_cells: int = 600           # ride plan: cells, about even in time (0: not tried; not in the search's hot path)
     ride_iterations: int = 12       # ride plan: linear programmes
     ride_slow_floor: float = 0.01   # ride plan: nodes spaced for at least this fraction of v_max
+
+    @property
+    def compiled_only(self) -> "ProfilerSettings":
+        """These settings without the ride plan: the compiled plans, as the search's objective times paths."""
+        return replace(self, ride_cells=0)
 
     @property
     def kernel_tuple(self) -> tuple:

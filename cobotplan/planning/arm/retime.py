@@ -53,8 +53,9 @@ CAP_FLOOR_M_S = 1e-3     # a cap no lower than this: a near-singular pose crawls
 MANUAL = (Outcome.FALLBACK_MANUAL, Outcome.MANUAL_FASTER)
 # a capped result this much faster than the uniform stretch's first try can be is kept without trying it
 UNIFORM_SKIP = 0.98
-# a capped path has as many critical points as the caps' dips
-CAPPED_PROFILER = ProfilerSettings(max_nodes=8192, max_critical=4096)
+# a capped path has as many critical points as the caps' dips; slowing profiles it once a step, so the
+# compiled plans only (the ride plan's programmes would cost a quarter second a step)
+CAPPED_PROFILER = ProfilerSettings(max_nodes=8192, max_critical=4096).compiled_only
 
 
 @dataclass(frozen=True)
