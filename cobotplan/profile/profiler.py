@@ -19,7 +19,7 @@ from cobotplan.profile._evaluate import sample_profile
 from cobotplan.profile._plan import plan_profile
 from cobotplan.profile._sampling import sample_path
 from cobotplan.profile._vlimit import binding_component, vlim_component
-from cobotplan.profile.ride import RidePlan, ride_nodes, ride_plan
+from cobotplan.profile.ride import RidePlan, ride_cell_count, ride_nodes, ride_plan
 from cobotplan.profile.types import PlanStatus, ProfilerSettings, SegmentBinding, Segmentation, VLimitComponent
 
 _GL_X, _GL_W = gauss_legendre(3)  # short pieces up to critical points
@@ -218,7 +218,8 @@ class PathGrid:
 
         lim = kernel_limits(limits, caps)
         _, s, vlim = ride_nodes(self.knots, self.order, np.ascontiguousarray(ctrl, dtype=float), lim,
-                                planned.samples, pace, st.ride_cells, st.ride_slow_floor)
+                                planned.samples, pace, ride_cell_count(planned.duration, limits, st.ride_cells),
+                                st.ride_slow_floor)
         ride = ride_plan(s, vlim, limits, pace(s), st.ride_iterations)
         if ride is None or not ride.duration < planned.duration:
             return planned

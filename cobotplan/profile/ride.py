@@ -14,6 +14,7 @@ in time:
 The result's exact motion (profile/_ride.py) is checked cell by cell against every limit, and a
 remaining excess (the solver's tolerance) is removed by one uniform slow-down, which only lowers v, a and j.
 """
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -26,9 +27,12 @@ GROWTH = 0.15             # the trust region's first relative growth of v per pr
 GROWTH_FLOOR_FRACTION = 0.15  # ... plus this part of it times v_max (so a node near 0 can rise)
 SHRINK = 0.6              # the growth shrinks by this factor when a programme gains under ...
 STALL = 2e-3              # ... this fraction of the time
+MAX_STALLS = 6            # the programmes stop after this many stalls
 WEIGHT_FLOOR = 1e-4       # b below this fraction of v_max^2 weighs as this much in the time's gradient
 SAFETY = 1.0 - 1e-9       # the uniform slow-down leaves this much room under each limit
 LP_METHOD = "highs"
+CELLS_PER_JERK_TIME = 12  # a long motion's cells: at least this many per a_max / j_max ...
+MAX_CELL_FACTOR = 4       # ... up to this many times ProfilerSettings.ride_cells
 
 
 @dataclass(frozen=True)
@@ -52,21 +56,37 @@ class RidePlan:
                                   self.entry_a, np.ascontiguousarray(times, dtype=float))
 
 
+def ride_cell_count(duration_s: float, limits, cells: int) -> int:
+    """cells, or more on a long motion: at least CELLS_PER_JERK_TIME cells per a_max / j_max (the time a
+    change of acceleration takes), up to MAX_CELL_FACTOR times cells."""
+    jerk_time = limits.a_max / limits.j_max
+    wanted = duration_s * CELLS_PER_JERK_TIME / jerk_time if jerk_time > 0.0 else math.inf
+    return int(min(max(cells, math.ceil(wanted)), MAX_CELL_FACTOR * cells))
+
+
 def ride_nodes(knots, order, ctrl, lim, samples, v_estimate, cells: int, slow_floor: float):
-    """Nodes (u, s, V_lim): the samples with the critical points merged in, each cell split so that the
-    nodes lie about evenly in time by v_estimate(s) (floored at slow_floor * v_max)."""
+    """Nodes (u, s, V_lim) about evenly in time by v_estimate(s) (floored at slow_floor * v_max): every
+    critical point and end, the samples that start a new cell's time, and each cell split evenly in u where
+    it is longer. A cell holds no critical point inside, so V_lim has no minimum there and the lower of its
+    ends bounds it (as between samples)."""
     m, nc = samples.u.size, samples.crit_s.size
     mu, ms, mv = np.empty(m + nc), np.empty(m + nc), np.empty(m + nc)
     is_crit = np.zeros(m + nc, dtype=np.bool_)
     nm = grid.merge_critical(samples.u, samples.s, samples.vlim, samples.crit_u, samples.crit_s, samples.crit_v,
                              nc, mu, ms, mv, is_crit)
-    mu, ms, mv = mu[:nm], ms[:nm], mv[:nm]
+    mu, ms, mv, is_crit = mu[:nm], ms[:nm], mv[:nm], is_crit[:nm]
     pace = np.maximum(v_estimate(0.5 * (ms[1:] + ms[:-1])), slow_floor * lim[0])
-    cell_time = np.sum(np.diff(ms) / pace) / cells
-    sub = np.append(np.maximum(np.ceil(np.diff(ms) / pace / cell_time), 1).astype(np.int64), 1)
+    elapsed = np.r_[0.0, np.cumsum(np.diff(ms) / pace)]
+    cell_time = elapsed[-1] / cells
+    bucket = np.floor(elapsed / cell_time)
+    keep = is_crit.copy()
+    keep[[0, -1]] = True
+    keep[1:] |= bucket[1:] != bucket[:-1]
+    ku, ks, kv, kt = mu[keep], ms[keep], mv[keep], elapsed[keep]
+    sub = np.append(np.maximum(np.ceil(np.diff(kt) / cell_time - 1e-9), 1).astype(np.int64), 1)
     total = int(sub[:-1].sum()) + 1
     ru, rs, rv = np.empty(total), np.empty(total), np.empty(total)
-    n = grid.refine(knots, order, ctrl, lim, mu, ms, mv, nm, sub, ru, rs, rv)
+    n = grid.refine(knots, order, ctrl, lim, ku, ks, kv, ku.size, sub, ru, rs, rv)
     return ru[:n], rs[:n], rv[:n]
 
 
@@ -175,7 +195,7 @@ def ride_plan(s: np.ndarray, vlim: np.ndarray, limits, v_start: np.ndarray, iter
     growth = GROWTH
     start = np.minimum(np.asarray(v_start, dtype=float) / v_max, caps / v_max)
     trust2 = np.minimum(prog.cap2, ((1 + growth) * start + growth * GROWTH_FLOOR_FRACTION) ** 2)
-    b_at, best, last = start ** 2, None, np.inf
+    b_at, best, last, stalls = start ** 2, None, np.inf, 0
     for _ in range(iterations):
         solved = prog.solve(trust2, b_at)
         if solved is None:
@@ -186,6 +206,9 @@ def ride_plan(s: np.ndarray, vlim: np.ndarray, limits, v_start: np.ndarray, iter
             best = timed
         if not timed[0] < last * (1 - STALL):
             growth *= SHRINK
+            stalls += 1
+            if stalls >= MAX_STALLS:
+                break  # the region has shrunk so far that the rest would gain a few hundredths of a percent
         last = min(last, timed[0])
         b_at = b
         trust2 = np.minimum(prog.cap2, ((1 + growth) * np.sqrt(b) + growth * GROWTH_FLOOR_FRACTION) ** 2)
