@@ -66,9 +66,9 @@ def ride_cell_count(duration_s: float, limits, cells: int) -> int:
 
 def ride_nodes(knots, order, ctrl, lim, samples, v_estimate, cells: int, slow_floor: float):
     """Nodes (u, s, V_lim) about evenly in time by v_estimate(s) (floored at slow_floor * v_max): every
-    critical point and end, the samples that start a new cell's time, and each cell split evenly in u where
-    it is longer. A cell holds no critical point inside, so V_lim has no minimum there and the lower of its
-    ends bounds it (as between samples)."""
+    critical point, end and sampled minimum of V_lim, the samples that start a new cell's time, and each
+    cell split evenly in u where it is longer. A cell then holds no minimum of V_lim inside, so the lower
+    of its ends bounds it (as between samples)."""
     m, nc = samples.u.size, samples.crit_s.size
     mu, ms, mv = np.empty(m + nc), np.empty(m + nc), np.empty(m + nc)
     is_crit = np.zeros(m + nc, dtype=np.bool_)
@@ -81,6 +81,9 @@ def ride_nodes(knots, order, ctrl, lim, samples, v_estimate, cells: int, slow_fl
     bucket = np.floor(elapsed / cell_time)
     keep = is_crit.copy()
     keep[[0, -1]] = True
+    # and every sample below both neighbours: a speed cap's kink (linear between its breakpoints) is a
+    # minimum of V_lim that the critical points, minima of the curvature's limit, do not name
+    keep[1:-1] |= (mv[1:-1] <= mv[:-2]) & (mv[1:-1] <= mv[2:])
     keep[1:] |= bucket[1:] != bucket[:-1]
     ku, ks, kv, kt = mu[keep], ms[keep], mv[keep], elapsed[keep]
     sub = np.append(np.maximum(np.ceil(np.diff(kt) / cell_time - 1e-9), 1).astype(np.int64), 1)

@@ -60,8 +60,8 @@ def test_straight_line_is_the_trapezoid_as_jerk_grows():
 def test_refinement_only_speeds_up(rng):
     for _ in range(3):
         path = BSpline(rng.uniform(-0.4, 0.4, size=(8, 3)))
-        coarse = profile_path(path, FAST_JERK, ProfilerSettings(refine_rounds=0))
-        fine = profile_path(path, FAST_JERK)
+        coarse = profile_path(path, FAST_JERK, ProfilerSettings(refine_rounds=0, ride_cells=0))
+        fine = profile_path(path, FAST_JERK, ProfilerSettings(ride_cells=0))  # the compiled plans only
         assert fine.node_s.size > coarse.node_s.size
         assert fine.duration < coarse.duration
 
