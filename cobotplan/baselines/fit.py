@@ -70,7 +70,13 @@ def baseline_run(method: str, move: Move, waypoints: np.ndarray | None, bounds: 
     path, note = collision_free_spline(move, waypoints, bounds)
     if path is None:
         return BaselineRun(method, move.name, False, note, None, None, waypoints, iterations, wall_s)
-    traj = interpolate(path, profile_path(path, move.limits, BASELINE_PROFILER, caps))
+    profile = profile_path(path, move.limits, BASELINE_PROFILER, caps)
+    traj = interpolate(path, profile)
     report = verify_trajectory(traj, move.limits, move.keepouts, move.start, move.end)
+    if not report.ok and profile.ride is not None:  # the faster verified plan: else the compiled plans'
+        compiled = interpolate(path, profile_path(path, move.limits, BASELINE_PROFILER.compiled_only, caps))
+        compiled_report = verify_trajectory(compiled, move.limits, move.keepouts, move.start, move.end)
+        if compiled_report.ok:
+            traj, report = compiled, compiled_report
     outcome = note if report.ok else f"fails verification: {'; '.join(report.failures())}"
     return BaselineRun(method, move.name, report.ok, outcome, traj, report, waypoints, iterations, wall_s)

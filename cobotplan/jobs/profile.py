@@ -71,20 +71,30 @@ def run_profile(path: BSpline, limits: Limits, shape: ProfileShape = ProfileShap
                 keepouts: KeepOuts | None = None, bounds: np.ndarray | None = None) -> ProfileRun:
     """The path timed with the shape, stopping at its cusps, and its setpoints verified (clear of keepouts
     and inside bounds, where given: a cell's, with --arm)."""
-    profiles: list[Profile] = []
-
-    def time_piece(piece: BSpline) -> Trajectory:
-        if shape is not ProfileShape.SCURVE:
-            return shaped_trajectory(piece, limits, shape)
-        profiles.append(profile_any_path(piece, limits))
-        return interpolate(piece, profiles[-1])
-
-    try:
-        traj, found = timed_with_stops(path, time_piece)
-    except TooManySetpoints as exc:
-        raise InputError("dt", limits.dt, f"{exc}: raise v_max or dt") from None
     honoured = honoured_limits(shape, limits)
-    report = verify_trajectory(traj, honoured, keepouts, start=path.start, end=path.end, bounds=bounds)
+
+    def timed(ride: bool):
+        profiles: list[Profile] = []
+
+        def time_piece(piece: BSpline) -> Trajectory:
+            if shape is not ProfileShape.SCURVE:
+                return shaped_trajectory(piece, limits, shape)
+            profiles.append(profile_any_path(piece, limits, ride=ride))
+            return interpolate(piece, profiles[-1])
+
+        try:
+            traj, found = timed_with_stops(path, time_piece)
+        except TooManySetpoints as exc:
+            raise InputError("dt", limits.dt, f"{exc}: raise v_max or dt") from None
+        report = verify_trajectory(traj, honoured, keepouts, start=path.start, end=path.end, bounds=bounds)
+        return profiles, traj, found, report
+
+    profiles, traj, found, report = timed(ride=True)
+    if not report.ok and any(p.ride is not None for p in profiles):
+        # the faster verified plan: where the ride plan's setpoints fail a check, the compiled plans'
+        compiled = timed(ride=False)
+        if compiled[3].ok:
+            profiles, traj, found, report = compiled
     stops_s = tuple(float(s) for s in path.arc_length(found.breaks)) if found.breaks.size else ()
     return ProfileRun(path, tuple(profiles), traj, report, shape, stops_s)
 

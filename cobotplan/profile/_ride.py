@@ -48,8 +48,12 @@ def cell_motion(kind, h, v0, a0, v1, a1):
     """(duration, q, jerk) of a cell of length h entered at (v0, a0); v1, a1 are the plan's end values.
     Duration inf where the cell cannot be crossed (v reaches 0 inside it)."""
     if kind == LAUNCH:
+        if v1 <= 0.0 or a1 <= 0.0:
+            return math.inf, 0.0, 0.0
         return 2.0 * v1 / a1, 0.0, a1 * a1 / (2.0 * v1)
     if kind == LAND:
+        if v0 <= 0.0 or a0 >= 0.0:
+            return math.inf, 0.0, 0.0
         return -2.0 * v0 / a0, 0.0, a0 * a0 / (2.0 * v0)
     q = (a1 - a0) / h
     # b(x) = v0^2 + 2 a0 x + q x^2 must stay positive over the cell

@@ -246,11 +246,12 @@ def profile_path(path: BSpline, limits: Limits, settings: ProfilerSettings = Pro
     return PathGrid.for_path(path, settings, None if caps is None else caps.u).profile(path.ctrl, limits, caps)
 
 
-def profile_any_path(path: BSpline, limits: Limits, attempts: int = 4) -> Profile:
+def profile_any_path(path: BSpline, limits: Limits, attempts: int = 4, ride: bool = True) -> Profile:
     """A path of any size (a user's CSV of thousands of waypoints): node budgets that grow with its
-    knot spans, doubled while the planner runs out of nodes (the defaults suit the optimiser's paths)."""
+    knot spans, doubled while the planner runs out of nodes (the defaults suit the optimiser's paths).
+    ride=False: the compiled plans only."""
     spans = path.ctrl.shape[0] - path.order + 1
-    base = ProfilerSettings()
+    base = ProfilerSettings() if ride else ProfilerSettings().compiled_only
     settings = replace(base, max_nodes=max(base.max_nodes, 8 * spans), max_critical=max(base.max_critical, 4 * spans))
     profile = profile_path(path, limits, settings)
     for _ in range(attempts - 1):

@@ -302,6 +302,6 @@ def _profiled(move: Move, found: Verified, outcome: Outcome, limits: Limits, bou
     ctrl = np.asarray(found.control_points, dtype=float)
     path = BSpline(ctrl, len(found.knots) - len(ctrl), found.knots)
     if caps is None:
-        return interpolate(path, profile_path(path, limits))
+        return interpolate(path, profile_path(path, limits, ProfilerSettings().compiled_only))
     profile = profile_path(path, limits, CAPPED_PROFILER, caps)
     return interpolate(path, profile) if profile.status.trusted else None
