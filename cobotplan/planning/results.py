@@ -10,6 +10,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from cobotplan.optimize.result import OptimizeResult
+from cobotplan.path.bspline import BSpline
 from cobotplan.planning.problem import MoveProblem
 from cobotplan.profile.setpoints import Trajectory
 from cobotplan.verification.checks import VerifyReport
@@ -33,6 +34,13 @@ class Verified:
     control_points: np.ndarray      # a B-spline's control points (with knots), or a polyline's points
     report: VerifyReport
     knots: np.ndarray | None = None  # None: control_points is a polyline (the path passes through it)
+
+    def spline(self) -> BSpline | None:
+        """The B-spline the trajectory follows (None: a polyline)."""
+        if self.knots is None:
+            return None
+        ctrl = np.asarray(self.control_points, dtype=float)
+        return BSpline(ctrl, len(self.knots) - len(ctrl), self.knots)
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -23,7 +23,6 @@ from cobotplan.optimize.termination import Termination
 from cobotplan.model.cell import Move
 from cobotplan.planning.problem import MoveProblem
 from cobotplan.planning.results import Candidate, Outcome, Stage, StageResult, Verified
-from cobotplan.path.bspline import BSpline
 from cobotplan.profile.profiler import profile_path
 from cobotplan.profile.setpoints import Trajectory, interpolate
 from cobotplan.verification.checks import VerifyReport, verify_trajectory
@@ -101,10 +100,9 @@ def timed(problem: MoveProblem, x: np.ndarray) -> Verified:
 def ridden(move: Move, found: Verified | None) -> Verified | None:
     """found's path timed by the full profiler (the ride plan too: the search's objective runs the compiled
     plans only), kept where it verifies and is faster."""
-    if found is None or found.knots is None:
+    path = found.spline() if found is not None else None
+    if path is None:
         return found
-    ctrl = np.asarray(found.control_points, dtype=float)
-    path = BSpline(ctrl, len(found.knots) - len(ctrl), found.knots)
     traj = interpolate(path, profile_path(path, move.limits))
     if not traj.duration < found.trajectory.duration:
         return found

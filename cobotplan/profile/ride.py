@@ -157,20 +157,23 @@ class _Programme:
             return None
         return np.clip(res.x[:n], 0.0, None), res.x[n:]
 
-    def timed(self, s, b, a):
+    def timed(self, s, b, a, slowdown: float = 1.0) -> RidePlan:
+        """The exact cells of scaled b, a at the nodes s (duration inf where a cell cannot be crossed)."""
         v = np.sqrt(b) * self.v_max
         a = a * self.a_max
         n = s.size
         durations, qs, jerks = np.empty(n - 1), np.empty(n - 1), np.empty(n - 1)
         ev, ea = np.empty(n - 1), np.empty(n - 1)
         total = _ride.plan_cells(s, v, a, self.kinds, durations, qs, jerks, ev, ea)
-        return total, v, a, durations, qs, jerks, ev, ea
+        return RidePlan(s, v, a, self.kinds, durations, qs, jerks, ev, ea,
+                        float(durations.sum()) if np.isfinite(total) else math.inf, slowdown)
 
 
-def _excess(s, v, a, kinds, qs, jerks, ev, ea, vlim, limits) -> float:
+def _excess(plan: RidePlan, vlim, limits) -> float:
     """The largest factor by which the exact motion exceeds a limit (at most 1: none). V_lim is monotone
     over each cell, so the lower of its ends bounds it there."""
-    reg = kinds == _ride.REGULAR
+    s, v, a, qs, jerks, ev, ea = plan.s, plan.v, plan.a, plan.qs, plan.jerks, plan.entry_v, plan.entry_a
+    reg = plan.kinds == _ride.REGULAR
     h = np.diff(s)
     v0, a0, q = ev[reg], ea[reg], qs[reg]
     b0, b1 = v0 ** 2, v[1:][reg] ** 2
@@ -205,23 +208,21 @@ def ride_plan(s: np.ndarray, vlim: np.ndarray, limits, v_start: np.ndarray, iter
             break
         b, a = solved
         timed = prog.timed(s, b, a)
-        if np.isfinite(timed[0]) and (best is None or timed[0] < best[0]):
+        if np.isfinite(timed.duration) and (best is None or timed.duration < best.duration):
             best = timed
-        if not timed[0] < last * (1 - STALL):
+        if not timed.duration < last * (1 - STALL):
             growth *= SHRINK
             stalls += 1
             if stalls >= MAX_STALLS:
                 break  # the region has shrunk so far that the rest would gain a few hundredths of a percent
-        last = min(last, timed[0])
+        last = min(last, timed.duration)
         b_at = b
         trust2 = np.minimum(prog.cap2, ((1 + growth) * np.sqrt(b) + growth * GROWTH_FLOOR_FRACTION) ** 2)
     if best is None:
         return None
-    _, v, a, durations, qs, jerks, ev, ea = best
-    excess = _excess(s, v, a, prog.kinds, qs, jerks, ev, ea, vlim, limits)
-    slow = 1.0 if excess <= SAFETY else SAFETY / excess
-    if slow < 1.0:
-        total, v, a, durations, qs, jerks, ev, ea = prog.timed(s, (v * slow / v_max) ** 2, a * slow ** 2 / limits.a_max)
-        if not np.isfinite(total) or _excess(s, v, a, prog.kinds, qs, jerks, ev, ea, vlim, limits) > 1.0:
-            return None
-    return RidePlan(s, v, a, prog.kinds, durations, qs, jerks, ev, ea, float(durations.sum()), slow)
+    excess = _excess(best, vlim, limits)
+    if excess <= SAFETY:
+        return best
+    slow = SAFETY / excess
+    slowed = prog.timed(s, (best.v * slow / v_max) ** 2, best.a * slow ** 2 / limits.a_max, slow)
+    return slowed if np.isfinite(slowed.duration) and _excess(slowed, vlim, limits) <= 1.0 else None

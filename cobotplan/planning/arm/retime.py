@@ -26,7 +26,6 @@ import numpy as np
 from cobotplan.baselines.fit import baseline_run
 from cobotplan.baselines.manual import manual_trajectory
 from cobotplan.model.cell import Move
-from cobotplan.path.bspline import BSpline
 from cobotplan.planning.results import Outcome, Verified
 from cobotplan.planning.stages import verify_move
 from cobotplan.profile.limits import Limits, SpeedCaps
@@ -299,8 +298,7 @@ def _profiled(move: Move, found: Verified, outcome: Outcome, limits: Limits, bou
     if found.knots is None:                 # a polyline route: the interpolating cubic through it
         run = baseline_run(outcome.value, replace(move, limits=limits), found.control_points, bounds, caps=caps)
         return run.trajectory if run.feasible else None
-    ctrl = np.asarray(found.control_points, dtype=float)
-    path = BSpline(ctrl, len(found.knots) - len(ctrl), found.knots)
+    path = found.spline()
     if caps is None:
         return interpolate(path, profile_path(path, limits, ProfilerSettings().compiled_only))
     profile = profile_path(path, limits, CAPPED_PROFILER, caps)
