@@ -34,6 +34,40 @@ def link_shapes(shapes: tuple[Shape, ...]) -> tuple[Shape, ...]:
     return tuple(s for s in shapes if s.role in (Role.OBSTACLE, Role.SAFETY_AREA))
 
 
+def coal_shape(shape: Shape):
+    """coal's geometry of a shape and where its centre is (a mesh: its triangles' BVH, in the cell's frame)."""
+    if shape.solid is not None:
+        return _coal_mesh(shape.solid.mesh), np.zeros(3)
+    return _coal_shape(shape.kind, shape.params)
+
+
+@lru_cache(maxsize=16)
+def _coal_mesh(mesh):
+    import coal
+
+    bvh = coal.BVHModelOBBRSS()
+    bvh.beginModel(mesh.triangles, len(mesh.vertices))
+    bvh.addVertices(mesh.vertices)
+    bvh.addTriangles(mesh.faces)
+    bvh.endModel()
+    return bvh
+
+
+def _inside_solid(shape: Shape, point: np.ndarray) -> bool:
+    """Is the point inside a closed mesh? coal's distance from a hull to a BVH is that to the triangles, so a
+    link wholly inside a solid meets none: one point of the hull inside decides. The grid settles most points;
+    its lower bound is never above the distance, nor more than twice its error bound below."""
+    solid = shape.solid
+    if solid is None or not solid.mesh.closed:
+        return False
+    read = float(shape.signed_distance(point, exact=False)[0]) + solid.inflation_m
+    if read > 0.0:
+        return False
+    if read + 2.0 * solid.grid.bound_m < 0.0:
+        return True
+    return float(solid.mesh.distance(point)[0]) < 0.0
+
+
 @lru_cache(maxsize=64)
 def _coal_shape(kind: ShapeKind, params: tuple[float, ...]):
     import coal
@@ -80,7 +114,7 @@ def link_clearance(arm: Arm, joints: np.ndarray, shapes: tuple[Shape, ...],
     joints = np.ascontiguousarray(joints, float)
     hulls = _hulls(arm)
     keep = KeepOuts(shapes)
-    coal_shapes = [_coal_shape(s.kind, s.params) for s in shapes]
+    coal_shapes = [coal_shape(s) for s in shapes]
     identity = np.eye(3)
     shape_tf = [coal.Transform3s(identity, centre) for _, centre in coal_shapes]
     margins = np.array([s.margin for s in shapes])
@@ -104,7 +138,7 @@ def link_clearance(arm: Arm, joints: np.ndarray, shapes: tuple[Shape, ...],
         link = arm.links[k]
         F = frames(a)
         pose = F[link.joint] @ link.placement
-        bounds = keep.min_distances(F[link.joint][None, :3, 3]) - link.radius - margins
+        bounds = keep.min_distances(F[link.joint][None, :3, 3], exact=False) - link.radius - margins
         clearance, where, is_exact, coal_least, coal_where = np.inf, "", False, np.inf, ""
         for s, (shape, _), tf, margin, bound in zip(shapes, coal_shapes, shape_tf, margins, bounds):
             if bound > below:
@@ -113,6 +147,9 @@ def link_clearance(arm: Arm, joints: np.ndarray, shapes: tuple[Shape, ...],
                 result.clear()
                 c = coal.distance(hulls[k], coal.Transform3s(pose[:3, :3], pose[:3, 3]), shape, tf,
                                   request, result) - margin
+                if s.solid is not None and c + margin > 0.0 and _inside_solid(s, pose[:3, :3] @ link.vertices[0]
+                                                                             + pose[:3, 3]):
+                    c = -margin - float(result.min_distance)   # wholly inside: as deep as it is from the surface
                 judged = True
                 if c < coal_least:
                     coal_least, coal_where = c, s.name

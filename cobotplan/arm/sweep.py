@@ -49,7 +49,8 @@ class ArmSweep:
     def __init__(self, arm: Arm, shapes: tuple[Shape, ...], pace_m_s: float, pad_m: float = SWEEP_PAD_M):
         self.arm, self.shapes, self.pace_m_s = arm, shapes, pace_m_s
         keep = KeepOuts(link_shapes(shapes))
-        self.kinds, self.params, self.margins = keep.kinds, keep.params, keep.margins + pad_m
+        self.kinds, self.params, self.grid = keep.kinds, keep.params, keep.grid
+        self.margins = keep.margins + pad_m
         self.clouds = link_clouds(arm)
         self.pad_m, self.own = pad_m, self_proxy(arm)
 
@@ -83,7 +84,8 @@ class ArmSweep:
         frames = self.arm.frames(joints)
         c = self.clouds
         total, worst = _links_depth(frames, c.joint, c.centre, c.radius, c.points, c.link_cluster, c.cluster_start,
-                                    c.cluster_centre, c.cluster_radius, self.kinds, self.params, self.margins)
+                                    c.cluster_centre, c.cluster_radius, self.kinds, self.params, self.grid,
+                                    self.margins)
         reach = 0.0 if residuals is None else float(np.sum(np.maximum(residuals - REACH_TOLERANCE, 0.0)))
         own = 0.0
         if self.own is not None:
@@ -107,7 +109,7 @@ def _apply(F, p):
 
 @njit(cache=True)
 def _links_depth(frames, link_joint, centre, bound, points, link_cluster, cluster_start, cluster_centre,
-                 cluster_radius, kinds, params, margins):
+                 cluster_radius, kinds, params, grid, margins):
     """Sum and max over frame rows, links and shapes of the deepest surface point's
     (margin - signed distance), where positive. A cluster whose sphere shows that none of its points
     goes deeper than the deepest found so far is not looked into."""
@@ -117,17 +119,17 @@ def _links_depth(frames, link_joint, centre, bound, points, link_cluster, cluste
             F = frames[i, link_joint[k]]
             mx, my, mz = _apply(F, centre[k])
             for s in range(kinds.shape[0]):
-                if signed_distance(kinds[s], params[s], mx, my, mz) - bound[k] > margins[s]:
+                if signed_distance(kinds[s], params[s], grid, mx, my, mz) - bound[k] > margins[s]:
                     continue
                 deepest = 0.0
                 for g in range(link_cluster[k], link_cluster[k + 1]):
                     cx, cy, cz = _apply(F, cluster_centre[g])
-                    reach = margins[s] - signed_distance(kinds[s], params[s], cx, cy, cz) + cluster_radius[g]
+                    reach = margins[s] - signed_distance(kinds[s], params[s], grid, cx, cy, cz) + cluster_radius[g]
                     if reach + CLUSTER_SKIP_SLACK_M <= deepest:
                         continue
                     for v in range(cluster_start[g], cluster_start[g + 1]):
                         x, y, z = _apply(F, points[v])
-                        deepest = max(deepest, margins[s] - signed_distance(kinds[s], params[s], x, y, z))
+                        deepest = max(deepest, margins[s] - signed_distance(kinds[s], params[s], grid, x, y, z))
                 total += deepest
                 worst = max(worst, deepest)
     return total, worst

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from cobotplan.arm.clearance import _coal_shape, _hulls
+from cobotplan.arm.clearance import _hulls, coal_shape
 from cobotplan.arm.reach_bound import reach_from_joints
 from cobotplan.geometry.shapes import KeepOuts, Shape
 
@@ -67,8 +67,8 @@ def link_zone_steps(arm, joints: np.ndarray, tool_xyz: np.ndarray, shapes: tuple
         frames = arm.frames(joints[first:last + 1])     # (rows, dof + 1, 4, 4)
         for area in areas:
             keep = KeepOuts((area,))
-            tool_d = keep.clearance(tool_xyz[first:last]) + area.margin
-            shape, centre = _coal_shape(area.kind, area.params)
+            tool_d = keep.clearance(tool_xyz[first:last], exact=True) + area.margin
+            shape, centre = coal_shape(area)
             area_tf = coal.Transform3s(np.eye(3), centre)
             rule = area.collaboration
             for k, link in enumerate(arm.links):

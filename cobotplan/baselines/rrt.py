@@ -34,6 +34,7 @@ class RRTQuery:
     bounds: np.ndarray      # (3, 2) [m]
     kinds: np.ndarray
     params: np.ndarray
+    grid: np.ndarray        # the meshes' distance grids (geometry.shapes.KeepOuts.grid)
     margins: np.ndarray
     settings: RRTSettings
     seed: int               # OMPL's seed (> 0)
@@ -62,7 +63,7 @@ def state_validity(query: RRTQuery):
 
     point = np.empty((1, 3))
     (x_lo, x_hi), (y_lo, y_hi), (z_lo, z_hi) = np.asarray(query.bounds, dtype=float).tolist()
-    kinds, params, margins = query.kinds, query.params, query.margins
+    kinds, params, grid, margins = query.kinds, query.params, query.grid, query.margins
 
     def valid(state) -> bool:
         # OMPL calls this some 40 times an iteration: plain float tests, no numpy reductions
@@ -70,7 +71,7 @@ def state_validity(query: RRTQuery):
         if not (x_lo <= x <= x_hi and y_lo <= y <= y_hi and z_lo <= z <= z_hi):
             return False
         point[0, 0], point[0, 1], point[0, 2] = x, y, z
-        return violation(point, kinds, params, margins) == 0.0
+        return violation(point, kinds, params, grid, margins) == 0.0
 
     return valid
 

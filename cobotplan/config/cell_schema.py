@@ -2,6 +2,7 @@
 
 Every length is in metres, every time in seconds. Unknown keys are refused.
 """
+import math
 from typing import Annotated, Literal, Union
 
 from pydantic import BaseModel, ConfigDict, Field
@@ -18,6 +19,7 @@ Finite = Annotated[Number, Field(ge=-MAX_COORDINATE_M, le=MAX_COORDINATE_M)]
 Positive = Annotated[Number, Field(gt=0, le=MAX_COORDINATE_M)]
 NonNegative = Annotated[Number, Field(ge=0, le=MAX_COORDINATE_M)]
 Point3 = tuple[Finite, Finite, Finite]
+Angle = Annotated[Number, Field(ge=-4 * math.pi, le=4 * math.pi)]
 
 
 class _Strict(BaseModel):
@@ -53,7 +55,26 @@ class CylinderConfig(_ShapeConfig):
     z_max: Finite = Field(description="top [m]")
 
 
-ShapeConfig = Annotated[Union[SphereConfig, BoxConfig, CylinderConfig], Field(discriminator="shape")]
+class MeshPoseConfig(_Strict):
+    xyz: Point3 = Field((0.0, 0.0, 0.0), description="where the mesh's origin goes [m]")
+    rpy: tuple[Angle, Angle, Angle] = Field((0.0, 0.0, 0.0), description="roll, pitch, yaw about xyz [rad]")
+
+
+class MeshConfig(_ShapeConfig):
+    """A part drawn in CAD (docs/meshes.md): its triangles, scaled to metres, then posed in the cell."""
+
+    shape: Literal["mesh"]
+    file: str = Field(description="an STL, OBJ or PLY file, relative to the cell's folder and inside it")
+    unit: Literal["m", "mm"] = Field("m", description="the file's length unit (CAD exports mm)")
+    scale: Positive = Field(1.0, description="a factor applied after the unit, before the pose")
+    pose: MeshPoseConfig = Field(default_factory=MeshPoseConfig, description="applied after unit and scale")
+    closed: bool = Field(True, description="true: a watertight solid, refused if it has open edges; false: a "
+                                           "thin surface whose margin is the keep-out")
+    grid_m: Annotated[Number, Field(ge=0.001, le=1.0)] | None = Field(
+        None, description="the search's distance grid spacing [m]; default the finest within the grid budget")
+
+
+ShapeConfig = Annotated[Union[SphereConfig, BoxConfig, CylinderConfig, MeshConfig], Field(discriminator="shape")]
 
 
 class RobotConfig(_Strict):

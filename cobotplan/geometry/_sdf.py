@@ -8,10 +8,36 @@ from cobotplan.geometry.kinds import ShapeKind
 
 SPHERE, BOX = int(ShapeKind.SPHERE), int(ShapeKind.BOX)
 CYLINDER, REACH = int(ShapeKind.CYLINDER), int(ShapeKind.REACH)
+MESH = int(ShapeKind.MESH)
 
 
 @njit(cache=True)
-def signed_distance(kind, prm, x, y, z):
+def _mesh_distance(prm, grid, x, y, z):
+    """A lower bound of a mesh's signed distance (geometry.mesh_grid): the grid's trilinear read minus its
+    error bound and the inflation, or outside the grid the distance to the mesh's bounding box."""
+    nx, ny, nz = int(prm[1]), int(prm[2]), int(prm[3])
+    h = prm[7]
+    fx, fy, fz = (x - prm[4]) / h, (y - prm[5]) / h, (z - prm[6]) / h
+    if fx < 0.0 or fy < 0.0 or fz < 0.0 or fx > nx - 1 or fy > ny - 1 or fz > nz - 1:
+        gx = max(0.0, max(prm[10] - x, x - prm[13]))
+        gy = max(0.0, max(prm[11] - y, y - prm[14]))
+        gz = max(0.0, max(prm[12] - z, z - prm[15]))
+        return math.sqrt(gx * gx + gy * gy + gz * gz) - prm[9]
+    i, j, k = min(int(fx), nx - 2), min(int(fy), ny - 2), min(int(fz), nz - 2)
+    tx, ty, tz = fx - i, fy - j, fz - k
+    sx, sy = ny * nz, nz
+    b = int(prm[0]) + i * sx + j * sy + k
+    c00 = grid[b] + (grid[b + sx] - grid[b]) * tx
+    c01 = grid[b + 1] + (grid[b + sx + 1] - grid[b + 1]) * tx
+    c10 = grid[b + sy] + (grid[b + sx + sy] - grid[b + sy]) * tx
+    c11 = grid[b + sy + 1] + (grid[b + sx + sy + 1] - grid[b + sy + 1]) * tx
+    c0 = c00 + (c10 - c00) * ty
+    c1 = c01 + (c11 - c01) * ty
+    return c0 + (c1 - c0) * tz - prm[8]
+
+
+@njit(cache=True)
+def signed_distance(kind, prm, grid, x, y, z):
     if kind == SPHERE:
         return math.sqrt((x - prm[0]) ** 2 + (y - prm[1]) ** 2 + (z - prm[2]) ** 2) - prm[3]
     if kind == BOX:
@@ -25,6 +51,8 @@ def signed_distance(kind, prm, x, y, z):
         dz = max(prm[3] - z, z - prm[4])
         out = math.sqrt(max(dr, 0.0) ** 2 + max(dz, 0.0) ** 2)
         return out + min(max(dr, dz), 0.0)
+    if kind == MESH:
+        return _mesh_distance(prm, grid, x, y, z)
     # REACH: inside a sphere of radius r around the base; positive while reachable
     return prm[3] - math.sqrt((x - prm[0]) ** 2 + (y - prm[1]) ** 2 + (z - prm[2]) ** 2)
 
@@ -50,6 +78,8 @@ def _may_violate(kind, prm, margin, lo, hi):
     if kind == CYLINDER:
         r = prm[2]
         return _box_gap(lo, hi, prm[0] - r, prm[1] - r, prm[3], prm[0] + r, prm[1] + r, prm[4]) <= margin
+    if kind == MESH:   # no read is above the distance to the mesh's bounding box minus the inflation
+        return _box_gap(lo, hi, prm[10], prm[11], prm[12], prm[13], prm[14], prm[15]) <= margin + prm[9]
     # REACH: the box's farthest corner from the base decides
     fx = max(abs(lo[0] - prm[0]), abs(hi[0] - prm[0]))
     fy = max(abs(lo[1] - prm[1]), abs(hi[1] - prm[1]))
@@ -58,7 +88,7 @@ def _may_violate(kind, prm, margin, lo, hi):
 
 
 @njit(cache=True)
-def violation(points, kinds, params, margins):
+def violation(points, kinds, params, grid, margins):
     """Sum over points and shapes of how deep each point is inside margin: 0 iff all clear.
 
     Shapes that cannot reach the points' bounding box are skipped (exactly: they add 0).
@@ -78,31 +108,31 @@ def violation(points, kinds, params, margins):
         if not _may_violate(kind, prm, margin, lo, hi):
             continue
         for i in range(n):
-            d = margin - signed_distance(kind, prm, points[i, 0], points[i, 1], points[i, 2])
+            d = margin - signed_distance(kind, prm, grid, points[i, 0], points[i, 1], points[i, 2])
             if d > 0.0:
                 total += d
     return total
 
 
 @njit(cache=True)
-def min_distances(points, kinds, params):
+def min_distances(points, kinds, params, grid):
     """Per shape, the smallest signed distance over the points."""
     res = [math.inf for _ in range(kinds.shape[0])]
     for k in range(kinds.shape[0]):
         for i in range(points.shape[0]):
-            d = signed_distance(kinds[k], params[k], points[i, 0], points[i, 1], points[i, 2])
+            d = signed_distance(kinds[k], params[k], grid, points[i, 0], points[i, 1], points[i, 2])
             if d < res[k]:
                 res[k] = d
     return res
 
 
 @njit(cache=True)
-def point_clearance(points, kinds, params, margins):
+def point_clearance(points, kinds, params, grid, margins):
     """Per point: the smallest signed distance minus margin over the shapes (>= 0: clear) [m]."""
     out = np.full(points.shape[0], np.inf)
     for i in range(points.shape[0]):
         for k in range(kinds.shape[0]):
-            c = signed_distance(kinds[k], params[k], points[i, 0], points[i, 1], points[i, 2]) - margins[k]
+            c = signed_distance(kinds[k], params[k], grid, points[i, 0], points[i, 1], points[i, 2]) - margins[k]
             if c < out[i]:
                 out[i] = c
     return out

@@ -7,6 +7,7 @@ class ShapeKind(IntEnum):
     BOX = 1
     CYLINDER = 2   # vertical
     REACH = 3      # the inside of the robot's reach sphere
+    MESH = 4       # triangles from CAD (geometry.mesh): a grid's lower bound in the kernels
 
 
 class Role(IntEnum):

@@ -251,7 +251,7 @@ def _rrt(cell: Cell, options: CompareOptions) -> dict:
                            resolution_m=rrt_cfg.resolution_m)
     root = cell.config.optimizer.seed if rrt_cfg.seed is None else rrt_cfg.seed
     queries = [RRTQuery(m.name, m.start, m.end, cell.bounds, m.keepouts.kinds, m.keepouts.params,
-                        m.keepouts.margins, settings, rrt_seed(root, k)) for k, m in enumerate(cell.moves)]
+                        m.keepouts.grid, m.keepouts.margins, settings, rrt_seed(root, k)) for k, m in enumerate(cell.moves)]
     # each query in a fresh process: OMPL seeds its generator once per process
     return {r.move: r for r in fresh_process_map(plan_rrt, queries, options.jobs)}
 

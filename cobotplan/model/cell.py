@@ -7,11 +7,11 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from cobotplan.config.cell_schema import BoxConfig, CellConfig, CylinderConfig, SphereConfig
+from cobotplan.config.cell_schema import BoxConfig, CellConfig, CylinderConfig, MeshConfig, SphereConfig
 from cobotplan.config.loading import load_yaml, validate
 from cobotplan.config.types import check_name
 from cobotplan.errors import InputError
-from cobotplan.geometry.shapes import KeepOuts, Role, Shape, ShapeKind
+from cobotplan.geometry.shapes import KeepOuts, MeshSolid, Role, Shape, ShapeKind
 from cobotplan.payload.items import Item, carried, cell_items
 from cobotplan.profile.limits import MAX_SETPOINTS, Limits
 
@@ -95,11 +95,18 @@ def _rule(cfg, role: Role, field: str):
         float(c.uncertainty_m)))
 
 
-def _shape(cfg, role: Role, field: str) -> Shape:
-    return replace(_bare_shape(cfg, role, field), collaboration=_rule(cfg, role, field))
+def _shape(cfg, role: Role, field: str, cell_dir: Path | None = None) -> Shape:
+    return replace(_bare_shape(cfg, role, field, cell_dir), collaboration=_rule(cfg, role, field))
 
 
-def _bare_shape(cfg, role: Role, field: str) -> Shape:
+def _bare_shape(cfg, role: Role, field: str, cell_dir: Path | None = None) -> Shape:
+    if isinstance(cfg, MeshConfig):
+        from cobotplan.geometry.mesh import load_mesh
+        from cobotplan.geometry.mesh_grid import distance_grid
+
+        mesh = load_mesh(cfg, cell_dir, field)
+        grid = distance_grid(mesh, cfg, field)
+        return Shape(cfg.name, ShapeKind.MESH, grid.header(), cfg.margin, role, solid=MeshSolid(mesh, grid))
     if isinstance(cfg, SphereConfig):
         return Shape(cfg.name, ShapeKind.SPHERE, (*cfg.center, cfg.radius), cfg.margin, role)
     if isinstance(cfg, BoxConfig):
@@ -153,6 +160,10 @@ def _enveloped(shape: Shape, envelope) -> Shape:
     the height above the tool point, up by the depth below it; a sphere taken as its bounding cylinder)."""
     r, lo, hi = envelope.radius_m, envelope.above_m, envelope.below_m
     name = f"{shape.name} (tool envelope)"
+    if shape.kind == ShapeKind.MESH:   # the same grid, grown by the radius of the ball holding the envelope
+        grow = shape.solid.inflation_m + float(np.hypot(r, max(lo, hi)))
+        solid = replace(shape.solid, inflation_m=grow)
+        return Shape(name, ShapeKind.MESH, solid.grid.header(grow), shape.margin, Role.TOOL_ENVELOPE, solid=solid)
     if shape.kind == ShapeKind.BOX:
         x0, y0, z0, x1, y1, z1 = shape.params
         return Shape(name, ShapeKind.BOX, (x0 - r, y0 - r, z0 - lo, x1 + r, y1 + r, z1 + hi), shape.margin,
@@ -176,9 +187,9 @@ def build_cell(cfg: CellConfig, source: str = "cell", cell_dir: Path | None = No
     names: set[str] = set()
     obstacles, areas = [], {}
     for i, o in enumerate(cfg.obstacles):
-        obstacles.append(_shape(o, Role.OBSTACLE, f"{source}: obstacles.{i}"))
+        obstacles.append(_shape(o, Role.OBSTACLE, f"{source}: obstacles.{i}", cell_dir))
     for i, a in enumerate(cfg.safety_areas):
-        areas[a.name] = _shape(a, Role.SAFETY_AREA, f"{source}: safety_areas.{i}")
+        areas[a.name] = _shape(a, Role.SAFETY_AREA, f"{source}: safety_areas.{i}", cell_dir)
     for i, s in enumerate(obstacles + list(areas.values())):
         if s.name in names:
             raise InputError(f"{source}: name", s.name, "shape names must be unique")

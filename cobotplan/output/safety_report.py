@@ -54,7 +54,7 @@ def safety_rows(cell, plans) -> list[SafetyRow]:
         active = {s.name for s in move.keepouts.shapes}
         for area in cell.safety_areas:
             links = link_clearance(move.arm, joints, (area,), least_within_m=CLOSEST_WITHIN_M)
-            tool = float(np.min(KeepOuts((area,)).clearance(traj.xyz))) + area.margin
+            tool = float(np.min(KeepOuts((area,)).clearance(traj.xyz, exact=True))) + area.margin
             peak = cap = link_speed = link_cap = math.nan
             rule, link = "none", ""
             if area.name not in active:

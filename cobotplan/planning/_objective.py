@@ -17,7 +17,7 @@ ROUND_LIMIT = int(PlanStatus.ROUND_LIMIT)  # this status and above: the profile 
 
 
 @njit(cache=True)
-def evaluate_batch(X, start, end, c_spans, c_basis, kinds, params, margins, lipschitz,
+def evaluate_batch(X, start, end, c_spans, c_basis, kinds, params, grid, margins, lipschitz,
                    knots, order, u_grid, g_spans, g_basis, gl_x, gl_w,
                    lim, cfg):
     n, d = X.shape
@@ -42,9 +42,9 @@ def evaluate_batch(X, start, end, c_spans, c_basis, kinds, params, margins, lips
                 dy = pts[i + 1, 0, 1] - pts[i, 0, 1]
                 dz = pts[i + 1, 0, 2] - pts[i, 0, 2]
                 gap = max(gap, math.sqrt(dx * dx + dy * dy + dz * dz))
-            v = violation(pts[:, 0, :], kinds, params, margins + LIPSCHITZ_INFLATION * gap)
+            v = violation(pts[:, 0, :], kinds, params, grid, margins + LIPSCHITZ_INFLATION * gap)
         else:
-            v = violation(pts[:, 0, :], kinds, params, margins)
+            v = violation(pts[:, 0, :], kinds, params, grid, margins)
         if v > 0.0:
             viol[r] = v
             continue

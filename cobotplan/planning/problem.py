@@ -75,7 +75,7 @@ class MoveProblem:
         ko = self.move.keepouts
         margins = ko.margins + self.margin_pad_m if self.margin_pad_m else ko.margins
         e = evaluate_batch(X, self.move.start, self.move.end, self.c_spans, self.c_basis, ko.kinds, ko.params,
-                              margins, self.conservative, *self.grid.kernel_args, self.limits_array,
+                              ko.grid, margins, self.conservative, *self.grid.kernel_args, self.limits_array,
                               self.grid.settings.kernel_tuple)
         return Evaluation(e.times, e.violations)
 

@@ -48,7 +48,7 @@ def zone_speeds(shapes: tuple[Shape, ...], points: np.ndarray, mass_kg: float) -
     if not areas:
         return None
     points = np.ascontiguousarray(np.atleast_2d(points), float)
-    distance = np.column_stack([KeepOuts((a,)).clearance(points) + a.margin for a in areas])
+    distance = np.column_stack([KeepOuts((a,)).clearance(points, exact=True) + a.margin for a in areas])
     caps = np.full(distance.shape, np.inf)
     for k, a in enumerate(areas):
         inside = distance[:, k] <= a.collaboration.zone_m

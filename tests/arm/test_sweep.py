@@ -104,7 +104,7 @@ def test_the_sweep_skipping_clusters_finds_what_every_point_finds(seed):
             points = c.points[c.start[k]:c.start[k + 1]]
             for s in range(len(shapes)):
                 world = [F[:3, :3] @ p + F[:3, 3] for p in points]
-                deepest = max([0.0] + [sweep.margins[s] - signed_distance(sweep.kinds[s], sweep.params[s], *w)
+                deepest = max([0.0] + [sweep.margins[s] - signed_distance(sweep.kinds[s], sweep.params[s], sweep.grid, *w)
                                        for w in world])
                 total, worst = total + deepest, max(worst, deepest)
     result = sweep.depth(joints)

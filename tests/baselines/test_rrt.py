@@ -11,7 +11,7 @@ SHAPES = KeepOuts((Shape("crate", ShapeKind.BOX, (0.0, -0.1, 0.0, 0.1, 0.1, 0.3)
 
 def _validity():
     return state_validity(RRTQuery("M", np.zeros(3), np.ones(3), BOUNDS, SHAPES.kinds, SHAPES.params,
-                                   SHAPES.margins, RRTSettings(), seed=1))
+                                   SHAPES.grid, SHAPES.margins, RRTSettings(), seed=1))
 
 
 def test_a_state_is_valid_exactly_where_the_optimisers_check_passes(rng):

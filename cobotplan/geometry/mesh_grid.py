@@ -1,0 +1,118 @@
+"""The search's distance to a mesh: a grid of exact signed distances, read trilinearly, minus its error bound.
+
+A signed distance f is 1-Lipschitz. The trilinear read of its exact values at a cell's corners, at a point
+x of the cell, is sum_i w_i f(c_i) >= f(x) - sum_i w_i |x - c_i| >= f(x) - (sqrt(3) / 2) h (Jensen: sum_i w_i
+|x - c_i|^2 <= 3 h^2 / 4). So the read minus (sqrt(3) / 2) h never exceeds the true distance: a check point
+clear on the grid is clear, and the check-point spacing argument (the true distance is 1-Lipschitz) holds.
+Outside the grid the read is the distance to the mesh's bounding box, also a lower bound.
+
+Grids are cached under the user's cache (~/.cache/cobotplan/mesh-grids), keyed by a hash of the mesh file's
+bytes and every setting that changes the values.
+"""
+import hashlib
+import io
+import json
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from cobotplan.errors import InputError
+from cobotplan.geometry.mesh import Mesh
+
+GRID_VERSION = 1
+PAD_M = 0.15                  # the grid reaches this far beyond the mesh's bounding box
+MAX_NODES = 2_000_000         # the default spacing is the finest within this many nodes (16 MB)
+MAX_GIVEN_NODES = 16_000_000  # an explicit grid_m may go this far (128 MB)
+MIN_SPACING_M = 0.002
+CHUNK = 200_000               # points per libigl call (bounds the build's memory)
+# the row a mesh shape gives the kernels (geometry._sdf): see header()
+HEADER = 16
+
+
+@dataclass(frozen=True, eq=False)
+class DistanceGrid:
+    origin: np.ndarray        # (3,) the first node [m]
+    spacing_m: float
+    dims: tuple[int, int, int]  # nodes per axis
+    values: np.ndarray        # exact distances at the nodes, x slowest, z fastest [m]
+    box: np.ndarray           # (2, 3) the mesh's bounding box [m]
+    build_s: float            # how long the values took to compute
+    cached: bool              # read from the cache, not built now
+
+    @property
+    def bound_m(self) -> float:
+        """How far a read may lie below the true distance [m]."""
+        return math.sqrt(3.0) / 2.0 * self.spacing_m
+
+    @property
+    def nodes(self) -> int:
+        return int(np.prod(self.dims))
+
+    def header(self, inflation_m: float = 0.0, offset: int = 0) -> tuple[float, ...]:
+        """offset, dims, origin, spacing, what a read subtracts (bound + inflation), inflation, box."""
+        return (float(offset), *map(float, self.dims), *map(float, self.origin), self.spacing_m,
+                self.bound_m + inflation_m, inflation_m, *map(float, self.box.ravel()))
+
+
+def spacing(mesh: Mesh, grid_m: float | None, field: str) -> float:
+    lo, hi = mesh.bounds
+    extent = hi - lo + 2 * PAD_M
+    if grid_m is None:
+        return max(MIN_SPACING_M, float(np.prod(extent) / MAX_NODES) ** (1 / 3) * 1.001)
+    nodes = float(np.prod(np.floor(extent / grid_m) + 2))
+    if nodes > MAX_GIVEN_NODES:
+        raise InputError(f"{field}.grid_m", grid_m, f"needs {nodes:.3g} grid nodes for this mesh: more than "
+                                                    f"{MAX_GIVEN_NODES:.3g}")
+    return float(grid_m)
+
+
+def _key(mesh: Mesh, h: float, cfg) -> str:
+    settings = {"version": GRID_VERSION, "mesh": mesh.sha256, "unit": cfg.unit, "scale": float(cfg.scale),
+                "xyz": list(map(float, cfg.pose.xyz)), "rpy": list(map(float, cfg.pose.rpy)),
+                "closed": bool(cfg.closed), "spacing": h, "pad": PAD_M}
+    return hashlib.sha256(json.dumps(settings, sort_keys=True).encode()).hexdigest()[:24]
+
+
+def cache_dir():
+    from cobotplan._kernel_cache import user_cache_root
+
+    return user_cache_root() / "mesh-grids"
+
+
+def distance_grid(mesh: Mesh, cfg, field: str) -> DistanceGrid:
+    """The mesh's grid: from the cache when its file and settings are unchanged, else built and cached."""
+    h = spacing(mesh, cfg.grid_m, field)
+    path = cache_dir() / f"{_key(mesh, h, cfg)}.npz"
+    try:
+        with np.load(path) as z:
+            return DistanceGrid(z["origin"], float(z["spacing"]), tuple(int(d) for d in z["dims"]),
+                                np.ascontiguousarray(z["values"]), z["box"], float(z["build_s"]), True)
+    except (OSError, KeyError, ValueError):
+        pass   # not cached (or a broken file): build it
+    grid = build(mesh, h)
+    buffer = io.BytesIO()
+    np.savez(buffer, origin=grid.origin, spacing=grid.spacing_m, dims=np.array(grid.dims), values=grid.values,
+             box=grid.box, build_s=grid.build_s)
+    try:
+        from cobotplan.output.files import write_atomic
+
+        write_atomic(path, buffer.getvalue())
+    except (OSError, InputError):
+        pass   # an unwritable cache only costs the next run the build
+    return grid
+
+
+def build(mesh: Mesh, h: float) -> DistanceGrid:
+    started = time.perf_counter()
+    lo, hi = mesh.bounds
+    origin = lo - PAD_M
+    dims = tuple(int(d) for d in np.floor((hi + PAD_M - origin) / h).astype(int) + 2)
+    axes = [origin[d] + h * np.arange(dims[d]) for d in range(3)]
+    values = np.empty(int(np.prod(dims)))
+    gx, gy, gz = np.meshgrid(*axes, indexing="ij")
+    pts = np.column_stack([gx.ravel(), gy.ravel(), gz.ravel()])
+    for first in range(0, len(pts), CHUNK):
+        values[first:first + CHUNK] = mesh.distance(pts[first:first + CHUNK])
+    return DistanceGrid(origin, h, dims, values, mesh.bounds, time.perf_counter() - started, False)
