@@ -103,3 +103,14 @@ class Toy:
         v = np.maximum(0.0, 1.0 - X[:, 0] - X[:, 1])
         f = np.where(v == 0, ((X - 0.3) ** 2).sum(axis=1), np.inf)
         return Ev(f, v)
+
+
+def mesh_shape(folder, tri, name: str = "part", role=None, margin: float = 0.0, **cfg):
+    """A mesh Shape from a trimesh object written to folder (an STL), loaded as `shape: mesh` loads it."""
+    from cobotplan.config.cell_schema import MeshConfig
+    from cobotplan.geometry.kinds import Role
+    from cobotplan.model.cell import _bare_shape
+
+    tri.export(folder / f"{name}.stl")
+    config = MeshConfig(name=name, shape="mesh", file=f"{name}.stl", margin=margin, **cfg)
+    return _bare_shape(config, role or Role.OBSTACLE, "obstacles.0", folder)

@@ -58,9 +58,9 @@ def _inside_solid(shape: Shape, point: np.ndarray) -> bool:
     link wholly inside a solid meets none: one point of the hull inside decides. The grid settles most points;
     its lower bound is never above the distance, nor more than twice its error bound below."""
     solid = shape.solid
-    if solid is None or not solid.mesh.closed:
+    if solid is None or not solid.mesh.closed or solid.growth is not None:
         return False
-    read = float(shape.signed_distance(point, exact=False)[0]) + solid.inflation_m
+    read = float(shape.signed_distance(point, exact=False)[0])
     if read > 0.0:
         return False
     if read + 2.0 * solid.grid.bound_m < 0.0:

@@ -13,8 +13,22 @@ MESH = int(ShapeKind.MESH)
 
 @njit(cache=True)
 def _mesh_distance(prm, grid, x, y, z):
-    """A lower bound of a mesh's signed distance (geometry.mesh_grid): the grid's trilinear read minus its
-    error bound and the inflation, or outside the grid the distance to the mesh's bounding box."""
+    """A lower bound of a mesh's signed distance (geometry.mesh_grid), grown by balls of radius prm[9] on a
+    vertical segment of prm[18] points from z + prm[16] to z + prm[17] (one point, radius 0: the mesh)."""
+    count = int(prm[18])
+    if count <= 1:
+        return _mesh_read(prm, grid, x, y, z + prm[16])
+    step = (prm[17] - prm[16]) / (count - 1)
+    least = math.inf
+    for i in range(count):
+        least = min(least, _mesh_read(prm, grid, x, y, z + prm[16] + i * step))
+    return least
+
+
+@njit(cache=True)
+def _mesh_read(prm, grid, x, y, z):
+    """The grid's trilinear read minus its error bound and the inflation, or outside the grid the distance to
+    the mesh's bounding box minus the inflation."""
     nx, ny, nz = int(prm[1]), int(prm[2]), int(prm[3])
     h = prm[7]
     fx, fy, fz = (x - prm[4]) / h, (y - prm[5]) / h, (z - prm[6]) / h
@@ -79,7 +93,8 @@ def _may_violate(kind, prm, margin, lo, hi):
         r = prm[2]
         return _box_gap(lo, hi, prm[0] - r, prm[1] - r, prm[3], prm[0] + r, prm[1] + r, prm[4]) <= margin
     if kind == MESH:   # no read is above the distance to the mesh's bounding box minus the inflation
-        return _box_gap(lo, hi, prm[10], prm[11], prm[12], prm[13], prm[14], prm[15]) <= margin + prm[9]
+        return _box_gap(lo, hi, prm[10], prm[11], prm[12] - prm[17], prm[13], prm[14], prm[15] - prm[16]) <= \
+            margin + prm[9]
     # REACH: the box's farthest corner from the base decides
     fx = max(abs(lo[0] - prm[0]), abs(hi[0] - prm[0]))
     fy = max(abs(lo[1] - prm[1]), abs(hi[1] - prm[1]))

@@ -28,7 +28,7 @@ MAX_GIVEN_NODES = 16_000_000  # an explicit grid_m may go this far (128 MB)
 MIN_SPACING_M = 0.002
 CHUNK = 200_000               # points per libigl call (bounds the build's memory)
 # the row a mesh shape gives the kernels (geometry._sdf): see header()
-HEADER = 16
+HEADER = 19
 
 
 @dataclass(frozen=True, eq=False)
@@ -50,10 +50,34 @@ class DistanceGrid:
     def nodes(self) -> int:
         return int(np.prod(self.dims))
 
-    def header(self, inflation_m: float = 0.0, offset: int = 0) -> tuple[float, ...]:
-        """offset, dims, origin, spacing, what a read subtracts (bound + inflation), inflation, box."""
+    def header(self, growth: "Growth | None" = None, offset: int = 0) -> tuple[float, ...]:
+        """offset, dims, origin, spacing, what a read subtracts (bound + radius), the radius, box, growth."""
+        g = growth or Growth()
         return (float(offset), *map(float, self.dims), *map(float, self.origin), self.spacing_m,
-                self.bound_m + inflation_m, inflation_m, *map(float, self.box.ravel()))
+                self.bound_m + g.radius_m, g.radius_m, *map(float, self.box.ravel()), g.z_from_m, g.z_to_m,
+                float(g.count))
+
+
+@dataclass(frozen=True)
+class Growth:
+    """A mesh grown by balls of radius_m centred on `count` points from z + z_from_m to z + z_to_m (the tool's
+    envelope, a vertical cylinder, lies in their union); the default: the mesh itself."""
+
+    radius_m: float = 0.0
+    z_from_m: float = 0.0
+    z_to_m: float = 0.0
+    count: int = 1
+
+    @staticmethod
+    def of_cylinder(radius_m: float, below_m: float, above_m: float) -> "Growth":
+        """Balls no more than radius_m apart on the axis: each radius is hypot(radius_m, half the spacing)."""
+        length = below_m + above_m
+        count = int(math.ceil(length / radius_m)) + 1 if radius_m > 0 else 2
+        count = min(max(count, 2), 16)
+        return Growth(math.hypot(radius_m, 0.5 * length / (count - 1)), -below_m, above_m, count)
+
+    def offsets(self) -> np.ndarray:
+        return np.linspace(self.z_from_m, self.z_to_m, self.count) if self.count > 1 else np.array([self.z_from_m])
 
 
 def spacing(mesh: Mesh, grid_m: float | None, field: str) -> float:

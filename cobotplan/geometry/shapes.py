@@ -8,7 +8,7 @@ from cobotplan.geometry.kinds import Role, ShapeKind
 __all__ = ["KeepOuts", "MeshSolid", "Role", "Shape", "ShapeKind"]
 
 # the widest row a shape gives the kernels: a mesh's grid header (geometry.mesh_grid.HEADER)
-PARAM_WIDTH = 16
+PARAM_WIDTH = 19
 _NO_GRID = np.zeros(0)
 
 
@@ -25,10 +25,16 @@ class MeshSolid:
 
     mesh: object            # geometry.mesh.Mesh
     grid: object            # geometry.mesh_grid.DistanceGrid
-    inflation_m: float = 0.0
+    growth: object = None   # geometry.mesh_grid.Growth (None: the mesh itself)
 
     def exact(self, points: np.ndarray) -> np.ndarray:
-        return self.mesh.distance(points) - self.inflation_m
+        """The exact distance of the grown mesh's balls (the tool envelope's cover) [m]."""
+        if self.growth is None:
+            return self.mesh.distance(points)
+        pts = np.atleast_2d(points)
+        offsets = self.growth.offsets()
+        shifted = (pts[:, None, :] + np.array([[0.0, 0.0, dz] for dz in offsets])[None]).reshape(-1, 3)
+        return self.mesh.distance(shifted).reshape(len(pts), len(offsets)).min(axis=1) - self.growth.radius_m
 
 
 @dataclass(frozen=True)

@@ -13,7 +13,7 @@ import numpy as np
 from cobotplan.errors import InputError
 from cobotplan.output.cycle_page import CycleScene, cycle_page
 from cobotplan.output.files import read_table, write_atomic
-from cobotplan.output.meshes import shape_mesh
+from cobotplan.output.meshes import drawn_mesh
 from cobotplan.output.layout import METHODS, Method, ResultsLayout
 from cobotplan.output.results_dir import check_outputs
 
@@ -86,11 +86,11 @@ def load_scene(results: Path, methods: tuple[str, ...] = (Method.OPTIMAL,)) -> C
     for m in methods:
         if m not in DRAWN:
             raise InputError("--method", m, f"must be one of {', '.join(DRAWN)}")
-    drawn = [s for s in cell.all_shapes() if shape_mesh(s.kind, s.params) is not None]
-    names = [s.name for s in drawn]
+    drawn = [(s, drawn_mesh(s)) for s in cell.all_shapes()]
+    drawn = [(s, m) for s, m in drawn if m is not None]
+    names = [s.name for s, _ in drawn]
     shapes = []
-    for s in drawn:
-        v, f = shape_mesh(s.kind, s.params)
+    for s, (v, f) in drawn:
         shapes.append({"name": s.name, "role": s.role.name.lower(), "x": _clean(v[:, 0], 6), "y": _clean(v[:, 1], 6),
                        "z": _clean(v[:, 2], 6), "i": f[:, 0].tolist(), "j": f[:, 1].tolist(), "k": f[:, 2].tolist()})
     points = cell.config.points

@@ -2,7 +2,7 @@
 import numpy as np
 
 from cobotplan.model.cell import Cell
-from cobotplan.output.summary import CellCheck, CheckedMove
+from cobotplan.output.summary import CellCheck, CheckedMesh, CheckedMove
 
 SAMPLES_PER_M = 20_000  # 0.05 mm between samples: finer than any clearance margin
 
@@ -39,4 +39,18 @@ def check_cell(cell: Cell) -> CellCheck:
             waypoints=int(m.waypoints.shape[0]),
             manual_length_m=float(np.linalg.norm(np.diff(route, axis=0), axis=1).sum()),
             manual_blocked_by=_blocking(m, _polyline(route)), **arm))
-    return CellCheck(cell=cell.name, cell_hash=cell.fingerprint(), moves=moves)
+    return CellCheck(cell=cell.name, cell_hash=cell.fingerprint(), moves=moves, meshes=checked_meshes(cell))
+
+
+def checked_meshes(cell: Cell) -> list[CheckedMesh]:
+    out = []
+    for s in cell.obstacles + cell.safety_areas:
+        if s.solid is None:
+            continue
+        mesh, grid = s.solid.mesh, s.solid.grid
+        out.append(CheckedMesh(name=s.name, file=str(mesh.file), triangles=mesh.triangles,
+                               bounds_m=mesh.bounds.round(6).tolist(), watertight=mesh.watertight,
+                               open_edges=mesh.open_edges, grid_nodes=list(grid.dims),
+                               grid_spacing_m=round(grid.spacing_m, 6), grid_bound_m=round(grid.bound_m, 6),
+                               grid_build_s=round(grid.build_s, 3), grid_cached=grid.cached))
+    return out

@@ -160,10 +160,12 @@ def _enveloped(shape: Shape, envelope) -> Shape:
     the height above the tool point, up by the depth below it; a sphere taken as its bounding cylinder)."""
     r, lo, hi = envelope.radius_m, envelope.above_m, envelope.below_m
     name = f"{shape.name} (tool envelope)"
-    if shape.kind == ShapeKind.MESH:   # the same grid, grown by the radius of the ball holding the envelope
-        grow = shape.solid.inflation_m + float(np.hypot(r, max(lo, hi)))
-        solid = replace(shape.solid, inflation_m=grow)
-        return Shape(name, ShapeKind.MESH, solid.grid.header(grow), shape.margin, Role.TOOL_ENVELOPE, solid=solid)
+    if shape.kind == ShapeKind.MESH:   # the same grid, read on balls that cover the envelope's cylinder
+        from cobotplan.geometry.mesh_grid import Growth
+
+        solid = replace(shape.solid, growth=Growth.of_cylinder(r, hi, lo))
+        return Shape(name, ShapeKind.MESH, solid.grid.header(solid.growth), shape.margin, Role.TOOL_ENVELOPE,
+                     solid=solid)
     if shape.kind == ShapeKind.BOX:
         x0, y0, z0, x1, y1, z1 = shape.params
         return Shape(name, ShapeKind.BOX, (x0 - r, y0 - r, z0 - lo, x1 + r, y1 + r, z1 + hi), shape.margin,

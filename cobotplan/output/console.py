@@ -182,6 +182,18 @@ def check_table(found) -> None:
                        else "clear, in another pose than IK from home's (a link of that one is in a margin)")
         t.add_row(*row)
     console.print(t)
+    if found.meshes:
+        mt = Table(title=f"{found.cell}: meshes")
+        for col in ("shape", "triangles", "bounds [m]", "watertight", "grid nodes", "grid spacing [m]",
+                    "grid bound [m]", "grid build [s]"):
+            mt.add_column(col)
+        for m in found.meshes:
+            lo, hi = m.bounds_m
+            mt.add_row(m.name, str(m.triangles), f"{[round(v, 3) for v in lo]} to {[round(v, 3) for v in hi]}",
+                       "yes" if m.watertight else f"no ({m.open_edges} open edges)",
+                       " x ".join(map(str, m.grid_nodes)), f"{m.grid_spacing_m:.4f}", f"{m.grid_bound_m:.4f}",
+                       f"{m.grid_build_s:.1f}" + (" (cached)" if m.grid_cached else ""))
+        console.print(mt)
 
 
 def compare_table(run) -> None:

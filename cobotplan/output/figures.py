@@ -6,6 +6,9 @@ import numpy as np
 from cobotplan.output.files import write_atomic
 
 
+# a mesh in a figure keeps at most this many triangles (quadric decimation)
+FIGURE_TRIANGLES = 1500
+
 def _pyplot():
     import matplotlib
 
@@ -73,6 +76,13 @@ def plot_cell(cell, paths: dict[str, np.ndarray], path: Path, title: str = "") -
             th = np.linspace(0, 2 * np.pi, 30)
             for z in (p[3], p[4]):
                 ax.plot(p[0] + p[2] * np.cos(th), p[1] + p[2] * np.sin(th), z, color=c, lw=0.7)
+        elif shape.kind == ShapeKind.MESH:
+            from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+            from cobotplan.output.meshes import decimated
+
+            v, f = decimated(shape.solid.mesh.vertices, shape.solid.mesh.faces, FIGURE_TRIANGLES)
+            ax.add_collection3d(Poly3DCollection(v[f], facecolor=c, edgecolor="none", alpha=0.35))
         elif shape.kind == ShapeKind.SPHERE:
             u, v = np.mgrid[0 : 2 * np.pi : 16j, 0 : np.pi : 8j]
             ax.plot_wireframe(p[0] + p[3] * np.cos(u) * np.sin(v), p[1] + p[3] * np.sin(u) * np.sin(v),

@@ -54,3 +54,25 @@ def shape_mesh(kind: ShapeKind, params) -> tuple[np.ndarray, np.ndarray] | None:
     if kind is ShapeKind.SPHERE:
         return _sphere(*p[0:4])
     return None
+
+
+# a drawn mesh keeps at most this many triangles: the page stays a few MB however fine the CAD export
+DRAWN_TRIANGLES = 4000
+
+
+def drawn_mesh(shape) -> tuple[np.ndarray, np.ndarray] | None:
+    """A shape's triangles for a page or a figure: a mesh's decimated to DRAWN_TRIANGLES (fast-simplification's
+    quadric decimation), every other shape as shape_mesh draws it."""
+    if shape.solid is None:
+        return shape_mesh(shape.kind, shape.params)
+    return decimated(shape.solid.mesh.vertices, shape.solid.mesh.faces, DRAWN_TRIANGLES)
+
+
+def decimated(vertices: np.ndarray, faces: np.ndarray, budget: int) -> tuple[np.ndarray, np.ndarray]:
+    if len(faces) <= budget:
+        return vertices, faces
+    import fast_simplification
+
+    v, f = fast_simplification.simplify(np.asarray(vertices, np.float32), np.asarray(faces, np.int32),
+                                        target_reduction=1.0 - budget / len(faces))[:2]
+    return np.asarray(v, float), np.asarray(f, np.int64)

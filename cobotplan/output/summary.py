@@ -267,10 +267,28 @@ class CheckedMove(_Json):
 
 
 @dataclass(frozen=True, kw_only=True)
+class CheckedMesh(_Json):
+    """A mesh shape as loaded: its triangles and the search's grid of it."""
+
+    name: str
+    file: str
+    triangles: int
+    bounds_m: list[list[float]]      # lowest and highest corner, in the cell [m]
+    watertight: bool
+    open_edges: int
+    grid_nodes: list[int]            # per axis
+    grid_spacing_m: float
+    grid_bound_m: float              # the most a grid read lies below the exact distance [m]
+    grid_build_s: float
+    grid_cached: bool                # read from the cache, not built by this run
+
+
+@dataclass(frozen=True, kw_only=True)
 class CellCheck(_Json):
     cell: str
     cell_hash: str
     moves: list[CheckedMove]
+    meshes: list[CheckedMesh] = field(default_factory=list)
 
     @property
     def has_arm(self) -> bool:

@@ -119,7 +119,9 @@ def build_scene(arm: "Arm", item: "Item | None", shapes: tuple["Shape", ...], ph
         hinge_name, bob_name = _add_item(spec, parent, arm, item, moving, mujoco)
     world = spec.worldbody
     for shape in shapes:
-        if shape.role in PHYSICAL_ROLES:
+        # MuJoCo collides a mesh as its convex hull, which would fill a conveyor's or a fixture's hollows: a
+        # mesh is not in the simulation's contacts; the plan's links are checked against its triangles (coal)
+        if shape.role in PHYSICAL_ROLES and shape.solid is None:
             geom = _shape_geom(world, shape, mujoco)
             geom.contype, geom.conaffinity = 0, MOVING
             static[geom.name] = shape.name
