@@ -19,7 +19,8 @@ from cobotplan.arm.clearance import link_shapes
 from cobotplan.arm.model import Arm
 from cobotplan.arm.self_sweep import self_depth, self_proxy
 from cobotplan.arm.surface import link_clouds
-from cobotplan.geometry._sdf import signed_distance
+from cobotplan.geometry._mesh_sdf import mesh_distance
+from cobotplan.geometry._sdf import MESH, primitive_distance
 from cobotplan.geometry.shapes import KeepOuts, Shape
 
 if TYPE_CHECKING:
@@ -119,17 +120,40 @@ def _links_depth(frames, link_joint, centre, bound, points, link_cluster, cluste
             F = frames[i, link_joint[k]]
             mx, my, mz = _apply(F, centre[k])
             for s in range(kinds.shape[0]):
-                if signed_distance(kinds[s], params[s], grid, mx, my, mz) - bound[k] > margins[s]:
+                if kinds[s] == MESH:   # apart: a mesh's reads inlined here would slow the primitives' loop
+                    deepest = _mesh_depth(F, mx, my, mz, bound[k], link_cluster[k], link_cluster[k + 1], points,
+                                          cluster_start, cluster_centre, cluster_radius, params[s], grid, margins[s])
+                    total += deepest
+                    worst = max(worst, deepest)
+                    continue
+                if primitive_distance(kinds[s], params[s], mx, my, mz) - bound[k] > margins[s]:
                     continue
                 deepest = 0.0
                 for g in range(link_cluster[k], link_cluster[k + 1]):
                     cx, cy, cz = _apply(F, cluster_centre[g])
-                    reach = margins[s] - signed_distance(kinds[s], params[s], grid, cx, cy, cz) + cluster_radius[g]
+                    reach = margins[s] - primitive_distance(kinds[s], params[s], cx, cy, cz) + cluster_radius[g]
                     if reach + CLUSTER_SKIP_SLACK_M <= deepest:
                         continue
                     for v in range(cluster_start[g], cluster_start[g + 1]):
                         x, y, z = _apply(F, points[v])
-                        deepest = max(deepest, margins[s] - signed_distance(kinds[s], params[s], grid, x, y, z))
+                        deepest = max(deepest, margins[s] - primitive_distance(kinds[s], params[s], x, y, z))
                 total += deepest
                 worst = max(worst, deepest)
     return total, worst
+
+
+@njit(cache=True)
+def _mesh_depth(F, mx, my, mz, bound, first, last, points, cluster_start, cluster_centre, cluster_radius, prm,
+                grid, margin):
+    """One link's deepest surface point in a mesh's margin (0: none), by the link's clusters, as above."""
+    if mesh_distance(prm, grid, mx, my, mz) - bound > margin:
+        return 0.0
+    deepest = 0.0
+    for g in range(first, last):
+        cx, cy, cz = _apply(F, cluster_centre[g])
+        if margin - mesh_distance(prm, grid, cx, cy, cz) + cluster_radius[g] + CLUSTER_SKIP_SLACK_M <= deepest:
+            continue
+        for v in range(cluster_start[g], cluster_start[g + 1]):
+            x, y, z = _apply(F, points[v])
+            deepest = max(deepest, margin - mesh_distance(prm, grid, x, y, z))
+    return deepest

@@ -4,6 +4,7 @@ import math
 import numpy as np
 
 from cobotplan._jit import njit
+from cobotplan.geometry._mesh_sdf import mesh_depth, mesh_distance
 from cobotplan.geometry.kinds import ShapeKind
 
 SPHERE, BOX = int(ShapeKind.SPHERE), int(ShapeKind.BOX)
@@ -12,46 +13,16 @@ MESH = int(ShapeKind.MESH)
 
 
 @njit(cache=True)
-def _mesh_distance(prm, grid, x, y, z):
-    """A lower bound of a mesh's signed distance (geometry.mesh_grid), grown by balls of radius prm[9] on a
-    vertical segment of prm[18] points from z + prm[16] to z + prm[17] (one point, radius 0: the mesh)."""
-    count = int(prm[18])
-    if count <= 1:
-        return _mesh_read(prm, grid, x, y, z + prm[16])
-    step = (prm[17] - prm[16]) / (count - 1)
-    least = math.inf
-    for i in range(count):
-        least = min(least, _mesh_read(prm, grid, x, y, z + prm[16] + i * step))
-    return least
-
-
-@njit(cache=True)
-def _mesh_read(prm, grid, x, y, z):
-    """The grid's trilinear read minus its error bound and the inflation, or outside the grid the distance to
-    the mesh's bounding box minus the inflation."""
-    nx, ny, nz = int(prm[1]), int(prm[2]), int(prm[3])
-    h = prm[7]
-    fx, fy, fz = (x - prm[4]) / h, (y - prm[5]) / h, (z - prm[6]) / h
-    if fx < 0.0 or fy < 0.0 or fz < 0.0 or fx > nx - 1 or fy > ny - 1 or fz > nz - 1:
-        gx = max(0.0, max(prm[10] - x, x - prm[13]))
-        gy = max(0.0, max(prm[11] - y, y - prm[14]))
-        gz = max(0.0, max(prm[12] - z, z - prm[15]))
-        return math.sqrt(gx * gx + gy * gy + gz * gz) - prm[9]
-    i, j, k = min(int(fx), nx - 2), min(int(fy), ny - 2), min(int(fz), nz - 2)
-    tx, ty, tz = fx - i, fy - j, fz - k
-    sx, sy = ny * nz, nz
-    b = int(prm[0]) + i * sx + j * sy + k
-    c00 = grid[b] + (grid[b + sx] - grid[b]) * tx
-    c01 = grid[b + 1] + (grid[b + sx + 1] - grid[b + 1]) * tx
-    c10 = grid[b + sy] + (grid[b + sx + sy] - grid[b + sy]) * tx
-    c11 = grid[b + sy + 1] + (grid[b + sx + sy + 1] - grid[b + sy + 1]) * tx
-    c0 = c00 + (c10 - c00) * ty
-    c1 = c01 + (c11 - c01) * ty
-    return c0 + (c1 - c0) * tz - prm[8]
-
-
-@njit(cache=True)
 def signed_distance(kind, prm, grid, x, y, z):
+    if kind == MESH:
+        return mesh_distance(prm, grid, x, y, z)
+    return primitive_distance(kind, prm, x, y, z)
+
+
+@njit(cache=True)
+def primitive_distance(kind, prm, x, y, z):
+    """Every shape but a mesh: closed forms (kept apart from the mesh's reads so that the compiler keeps
+    inlining them into the loops)."""
     if kind == SPHERE:
         return math.sqrt((x - prm[0]) ** 2 + (y - prm[1]) ** 2 + (z - prm[2]) ** 2) - prm[3]
     if kind == BOX:
@@ -65,8 +36,6 @@ def signed_distance(kind, prm, grid, x, y, z):
         dz = max(prm[3] - z, z - prm[4])
         out = math.sqrt(max(dr, 0.0) ** 2 + max(dz, 0.0) ** 2)
         return out + min(max(dr, dz), 0.0)
-    if kind == MESH:
-        return _mesh_distance(prm, grid, x, y, z)
     # REACH: inside a sphere of radius r around the base; positive while reachable
     return prm[3] - math.sqrt((x - prm[0]) ** 2 + (y - prm[1]) ** 2 + (z - prm[2]) ** 2)
 
@@ -103,6 +72,14 @@ def _may_violate(kind, prm, margin, lo, hi):
 
 
 @njit(cache=True)
+def _mesh_violation(points, prm, grid, margin):
+    total = 0.0
+    for i in range(points.shape[0]):
+        total += mesh_depth(prm, grid, margin, points[i, 0], points[i, 1], points[i, 2])
+    return total
+
+
+@njit(cache=True)
 def violation(points, kinds, params, grid, margins):
     """Sum over points and shapes of how deep each point is inside margin: 0 iff all clear.
 
@@ -122,22 +99,38 @@ def violation(points, kinds, params, grid, margins):
         kind, prm, margin = kinds[k], params[k], margins[k]
         if not _may_violate(kind, prm, margin, lo, hi):
             continue
+        if kind == MESH:   # the grid where it decides, the exact distance where it cannot
+            total += _mesh_violation(points, prm, grid, margin)
+            continue
         for i in range(n):
-            d = margin - signed_distance(kind, prm, grid, points[i, 0], points[i, 1], points[i, 2])
+            d = margin - primitive_distance(kind, prm, points[i, 0], points[i, 1], points[i, 2])
             if d > 0.0:
                 total += d
     return total
 
 
 @njit(cache=True)
+def _distances_to(points, kind, prm, grid, out):
+    """out[i]: the signed distance of point i to one shape (a mesh's reads stay out of the primitives' loop,
+    which the compiler then keeps tight)."""
+    if kind == MESH:
+        for i in range(points.shape[0]):
+            out[i] = mesh_distance(prm, grid, points[i, 0], points[i, 1], points[i, 2])
+    else:
+        for i in range(points.shape[0]):
+            out[i] = primitive_distance(kind, prm, points[i, 0], points[i, 1], points[i, 2])
+
+
+@njit(cache=True)
 def min_distances(points, kinds, params, grid):
     """Per shape, the smallest signed distance over the points."""
     res = [math.inf for _ in range(kinds.shape[0])]
+    d = np.empty(points.shape[0])
     for k in range(kinds.shape[0]):
+        _distances_to(points, kinds[k], params[k], grid, d)
         for i in range(points.shape[0]):
-            d = signed_distance(kinds[k], params[k], grid, points[i, 0], points[i, 1], points[i, 2])
-            if d < res[k]:
-                res[k] = d
+            if d[i] < res[k]:
+                res[k] = d[i]
     return res
 
 
@@ -145,9 +138,11 @@ def min_distances(points, kinds, params, grid):
 def point_clearance(points, kinds, params, grid, margins):
     """Per point: the smallest signed distance minus margin over the shapes (>= 0: clear) [m]."""
     out = np.full(points.shape[0], np.inf)
-    for i in range(points.shape[0]):
-        for k in range(kinds.shape[0]):
-            c = signed_distance(kinds[k], params[k], grid, points[i, 0], points[i, 1], points[i, 2]) - margins[k]
+    d = np.empty(points.shape[0])
+    for k in range(kinds.shape[0]):
+        _distances_to(points, kinds[k], params[k], grid, d)
+        for i in range(points.shape[0]):
+            c = d[i] - margins[k]
             if c < out[i]:
                 out[i] = c
     return out

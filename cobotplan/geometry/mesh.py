@@ -137,3 +137,34 @@ def _edge_counts(faces: np.ndarray) -> np.ndarray:
     edges = np.sort(faces[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1)
     _, counts = np.unique(edges, axis=0, return_counts=True)
     return counts
+
+
+LEAF_TRIANGLES = 4
+
+
+def bvh(mesh: Mesh) -> tuple[np.ndarray, np.ndarray]:
+    """The mesh's bounding-volume hierarchy for the compiled exact distance (geometry._mesh_sdf), in pre-order
+    (a node's first child follows it): nodes (k, 9) as lo xyz, hi xyz, the node after its subtree, its first
+    triangle and its triangle count (0: not a leaf); and the triangles (m, 9) in the leaves' order. Median
+    splits on the longest axis of the triangles' centres."""
+    tris = mesh.vertices[mesh.faces]                       # (m, 3, 3)
+    lo_t, hi_t, centre = tris.min(axis=1), tris.max(axis=1), tris.mean(axis=1)
+    order = np.arange(len(tris))
+    nodes: list[list[float]] = []
+
+    def build(a: int, b: int) -> None:
+        idx = order[a:b]
+        node = [*lo_t[idx].min(axis=0), *hi_t[idx].max(axis=0), 0.0, float(a), float(b - a)]
+        nodes.append(node)
+        if b - a > LEAF_TRIANGLES:
+            c = centre[idx]
+            axis = int(np.argmax(c.max(axis=0) - c.min(axis=0)))
+            half = (b - a) // 2
+            order[a:b] = idx[np.argpartition(c[:, axis], half)]
+            node[8] = 0.0
+            build(a, a + half)
+            build(a + half, b)
+        node[6] = float(len(nodes))
+
+    build(0, len(tris))
+    return np.array(nodes, dtype=float), tris[order].reshape(-1, 9)

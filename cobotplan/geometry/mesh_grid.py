@@ -14,12 +14,13 @@ import io
 import json
 import math
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
+from functools import cached_property
 
 import numpy as np
 
 from cobotplan.errors import InputError
-from cobotplan.geometry.mesh import Mesh
+from cobotplan.geometry.mesh import Mesh, bvh
 
 GRID_VERSION = 1
 PAD_M = 0.15                  # the grid reaches this far beyond the mesh's bounding box
@@ -27,8 +28,8 @@ MAX_NODES = 2_000_000         # the default spacing is the finest within this ma
 MAX_GIVEN_NODES = 16_000_000  # an explicit grid_m may go this far (128 MB)
 MIN_SPACING_M = 0.002
 CHUNK = 200_000               # points per libigl call (bounds the build's memory)
-# the row a mesh shape gives the kernels (geometry._sdf): see header()
-HEADER = 19
+# the row a mesh shape gives the kernels (geometry._mesh_sdf): see header()
+HEADER = 24
 
 
 @dataclass(frozen=True, eq=False)
@@ -40,6 +41,13 @@ class DistanceGrid:
     box: np.ndarray           # (2, 3) the mesh's bounding box [m]
     build_s: float            # how long the values took to compute
     cached: bool              # read from the cache, not built now
+    bvh_nodes: np.ndarray = None      # the mesh's BVH (geometry.mesh.bvh) for the exact refinement
+    bvh_triangles: np.ndarray = None
+
+    @cached_property
+    def block(self) -> np.ndarray:
+        """What the kernels read: the values, the BVH's nodes, the triangles (header() gives the offsets)."""
+        return np.ascontiguousarray(np.concatenate([self.values, self.bvh_nodes.ravel(), self.bvh_triangles.ravel()]))
 
     @property
     def bound_m(self) -> float:
@@ -50,12 +58,15 @@ class DistanceGrid:
     def nodes(self) -> int:
         return int(np.prod(self.dims))
 
-    def header(self, growth: "Growth | None" = None, offset: int = 0) -> tuple[float, ...]:
-        """offset, dims, origin, spacing, what a read subtracts (bound + radius), the radius, box, growth."""
+    def header(self, growth: "Growth | None" = None, refine_below: float = -math.inf, offset: int = 0,
+               closed: bool = True) -> tuple[float, ...]:
+        """The row of geometry._mesh_sdf: offsets into block (plus offset), the grid, the growth, and where the
+        read is refined to the exact distance (-inf: never, the grid's lower bound alone)."""
         g = growth or Growth()
-        return (float(offset), *map(float, self.dims), *map(float, self.origin), self.spacing_m,
-                self.bound_m + g.radius_m, g.radius_m, *map(float, self.box.ravel()), g.z_from_m, g.z_to_m,
-                float(g.count))
+        nodes = offset + self.values.size
+        return (float(offset), *map(float, self.dims), *map(float, self.origin), self.spacing_m, self.bound_m,
+                g.radius_m, *map(float, self.box.ravel()), g.z_from_m, g.z_to_m, float(g.count), refine_below,
+                float(nodes), float(len(self.bvh_nodes)), float(nodes + self.bvh_nodes.size), 1.0 if closed else 0.0)
 
 
 @dataclass(frozen=True)
@@ -108,14 +119,16 @@ def cache_dir():
 def distance_grid(mesh: Mesh, cfg, field: str) -> DistanceGrid:
     """The mesh's grid: from the cache when its file and settings are unchanged, else built and cached."""
     h = spacing(mesh, cfg.grid_m, field)
+    nodes, triangles = bvh(mesh)
     path = cache_dir() / f"{_key(mesh, h, cfg)}.npz"
     try:
         with np.load(path) as z:
             return DistanceGrid(z["origin"], float(z["spacing"]), tuple(int(d) for d in z["dims"]),
-                                np.ascontiguousarray(z["values"]), z["box"], float(z["build_s"]), True)
+                                np.ascontiguousarray(z["values"]), z["box"], float(z["build_s"]), True, nodes,
+                                triangles)
     except (OSError, KeyError, ValueError):
         pass   # not cached (or a broken file): build it
-    grid = build(mesh, h)
+    grid = replace(build(mesh, h), bvh_nodes=nodes, bvh_triangles=triangles)
     buffer = io.BytesIO()
     np.savez(buffer, origin=grid.origin, spacing=grid.spacing_m, dims=np.array(grid.dims), values=grid.values,
              box=grid.box, build_s=grid.build_s)

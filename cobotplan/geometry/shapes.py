@@ -8,8 +8,11 @@ from cobotplan.geometry.kinds import Role, ShapeKind
 __all__ = ["KeepOuts", "MeshSolid", "Role", "Shape", "ShapeKind"]
 
 # the widest row a shape gives the kernels: a mesh's grid header (geometry.mesh_grid.HEADER)
-PARAM_WIDTH = 19
+PARAM_WIDTH = 24
 _NO_GRID = np.zeros(0)
+# the search refines a mesh read to the exact distance where the grid's bound is at most margin + 2 b + this: the
+# check points' Lipschitz inflation and the arm sweep's pad stay within it at the final check-point spacing
+REFINE_SLACK_M = 0.02
 
 
 def _sdf():
@@ -26,6 +29,10 @@ class MeshSolid:
     mesh: object            # geometry.mesh.Mesh
     grid: object            # geometry.mesh_grid.DistanceGrid
     growth: object = None   # geometry.mesh_grid.Growth (None: the mesh itself)
+
+    def row(self, refine_below: float = -np.inf, offset: int = 0) -> tuple[float, ...]:
+        """The kernels' row (geometry._mesh_sdf); refine_below -inf: the grid's lower bound alone."""
+        return self.grid.header(self.growth, refine_below, offset, self.mesh.closed)
 
     def exact(self, points: np.ndarray) -> np.ndarray:
         """The exact distance of the grown mesh's balls (the tool envelope's cover) [m]."""
@@ -56,7 +63,7 @@ class Shape:
             return self.solid.exact(pts)
         prm = np.zeros(PARAM_WIDTH)
         prm[: len(self.params)] = self.params
-        grid = self.solid.grid.values if self.solid is not None else _NO_GRID
+        grid = self.solid.grid.block if self.solid is not None else _NO_GRID
         return np.array([_sdf().signed_distance(int(self.kind), prm, grid, *p) for p in pts])
 
 
@@ -76,12 +83,15 @@ class KeepOuts:
         for i, s in enumerate(self.shapes):
             params[i, : len(s.params)] = s.params
             if s.solid is not None:
-                key = id(s.solid.grid)
+                grid = s.solid.grid
+                key = id(grid)
                 if key not in offsets:   # a mesh and its tool-envelope copy share one grid
                     offsets[key] = size
-                    grids.append(s.solid.grid.values)
-                    size += s.solid.grid.values.size
-                params[i, 0] = offsets[key]
+                    grids.append(grid.block)
+                    size += grid.block.size
+                # the search's reads near the margin are the exact distance (geometry._mesh_sdf)
+                growth = s.solid.growth.radius_m if s.solid.growth is not None else 0.0
+                params[i] = s.solid.row(s.margin + growth + 2 * grid.bound_m + REFINE_SLACK_M, offsets[key])
         grid = np.ascontiguousarray(np.concatenate(grids)) if grids else _NO_GRID
         object.__setattr__(self, "kinds", np.array([int(s.kind) for s in self.shapes], dtype=np.int64))
         object.__setattr__(self, "params", params)

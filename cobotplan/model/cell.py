@@ -106,7 +106,8 @@ def _bare_shape(cfg, role: Role, field: str, cell_dir: Path | None = None) -> Sh
 
         mesh = load_mesh(cfg, cell_dir, field)
         grid = distance_grid(mesh, cfg, field)
-        return Shape(cfg.name, ShapeKind.MESH, grid.header(), cfg.margin, role, solid=MeshSolid(mesh, grid))
+        solid = MeshSolid(mesh, grid)
+        return Shape(cfg.name, ShapeKind.MESH, solid.row(), cfg.margin, role, solid=solid)
     if isinstance(cfg, SphereConfig):
         return Shape(cfg.name, ShapeKind.SPHERE, (*cfg.center, cfg.radius), cfg.margin, role)
     if isinstance(cfg, BoxConfig):
@@ -164,7 +165,7 @@ def _enveloped(shape: Shape, envelope) -> Shape:
         from cobotplan.geometry.mesh_grid import Growth
 
         solid = replace(shape.solid, growth=Growth.of_cylinder(r, hi, lo))
-        return Shape(name, ShapeKind.MESH, solid.grid.header(solid.growth), shape.margin, Role.TOOL_ENVELOPE,
+        return Shape(name, ShapeKind.MESH, solid.row(), shape.margin, Role.TOOL_ENVELOPE,
                      solid=solid)
     if shape.kind == ShapeKind.BOX:
         x0, y0, z0, x1, y1, z1 = shape.params

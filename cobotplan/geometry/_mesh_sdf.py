@@ -1,0 +1,189 @@
+"""Compiled distance to a mesh shape (geometry.mesh_grid): its grid's lower bound, refined to the exact distance
+to the triangles (a BVH) where the bound is near enough to decide.
+
+The row a mesh shape gives the kernels (DistanceGrid.header): 0 the grid's offset in the flat array, 1-3 nodes
+per axis, 4-6 the first node, 7 the spacing, 8 the grid's bound b, 9 the growth's ball radius, 10-15 the mesh's
+bounding box, 16-18 the growth's segment (from, to, count), 19 refine where the grid's read is at most this,
+20 the BVH's offset, 21 its node count, 22 the triangles' offset, 23 closed (1) or a thin surface (0).
+"""
+import math
+
+from cobotplan._jit import njit
+
+NODE = 9          # floats per BVH node (geometry.mesh.bvh): lo xyz, hi xyz, the next node, first triangle, count
+TRIANGLE = 9      # floats per triangle: a, b, c
+
+
+@njit(cache=True)
+def mesh_distance(prm, grid, x, y, z):
+    """The mesh's signed distance grown by balls of radius prm[9] on the segment z + prm[16] .. z + prm[17]
+    (prm[18] points), never above the exact one: exact where refined, else the grid's lower bound."""
+    count = int(prm[18])
+    if count <= 1:
+        return _point(prm, grid, x, y, z + prm[16]) - prm[9]
+    step = (prm[17] - prm[16]) / (count - 1)
+    least = math.inf
+    for i in range(count):
+        least = min(least, _point(prm, grid, x, y, z + prm[16] + i * step))
+    return least - prm[9]
+
+
+@njit(cache=True)
+def mesh_depth(prm, grid, margin, x, y, z):
+    """How deep the point is inside the grown mesh's margin (0: clear), for the search's violation: the grid
+    alone where it decides (clear, or in by more than its error), else the exact distance."""
+    need = margin + prm[9]
+    half = 0.5 * (prm[17] - prm[16])
+    mid = z + prm[16] + half
+    # 1-Lipschitz: no sample of the segment is nearer than the middle's distance minus half its length, and
+    # none is nearer than the segment's distance to the mesh's bounding box
+    gx = max(0.0, max(prm[10] - x, x - prm[13]))
+    gy = max(0.0, max(prm[11] - y, y - prm[14]))
+    gz = max(0.0, max(prm[12] - mid, mid - prm[15]) - half)
+    if gx * gx + gy * gy + gz * gz >= need * need:
+        return 0.0
+    count = int(prm[18])
+    if count > 1 and grid_read(prm, grid, x, y, mid) - half >= need:
+        return 0.0
+    step = (prm[17] - prm[16]) / (count - 1) if count > 1 else 0.0
+    least, deepest = math.inf, 0.0
+    for i in range(count):
+        zi = z + prm[16] + i * step
+        g = grid_read(prm, grid, x, y, zi)
+        if g >= need:
+            continue
+        if g + 2.0 * prm[8] >= need:   # the grid cannot tell: the exact distance
+            g = refined(prm, grid, x, y, zi, g)
+        least = min(least, g)
+    if least < need:
+        deepest = need - least
+    return deepest
+
+
+@njit(cache=True)
+def _point(prm, grid, x, y, z):
+    g = grid_read(prm, grid, x, y, z)
+    if g > prm[19]:
+        return g
+    return refined(prm, grid, x, y, z, g)
+
+
+@njit(cache=True)
+def refined(prm, grid, x, y, z, g):
+    """The exact distance where the grid's read g can tell the side, else the larger of two lower bounds."""
+    u = math.sqrt(_nearest_sq(prm, grid, x, y, z))
+    if prm[23] < 0.5 or g > 0.0:   # a thin surface has no inside; a positive lower bound proves outside
+        return u
+    if g + 2.0 * prm[8] < 0.0:     # the read is at most 2 b below the truth: inside
+        return -u
+    return max(g, -u)              # within 2 b of the surface, side unknown: both are lower bounds
+
+
+@njit(cache=True)
+def grid_read(prm, grid, x, y, z):
+    """The trilinear read minus the bound b, or outside the grid the distance to the mesh's bounding box."""
+    nx, ny, nz = int(prm[1]), int(prm[2]), int(prm[3])
+    h = prm[7]
+    fx, fy, fz = (x - prm[4]) / h, (y - prm[5]) / h, (z - prm[6]) / h
+    if fx < 0.0 or fy < 0.0 or fz < 0.0 or fx > nx - 1 or fy > ny - 1 or fz > nz - 1:
+        gx = max(0.0, max(prm[10] - x, x - prm[13]))
+        gy = max(0.0, max(prm[11] - y, y - prm[14]))
+        gz = max(0.0, max(prm[12] - z, z - prm[15]))
+        return math.sqrt(gx * gx + gy * gy + gz * gz)
+    i, j, k = min(int(fx), nx - 2), min(int(fy), ny - 2), min(int(fz), nz - 2)
+    tx, ty, tz = fx - i, fy - j, fz - k
+    sx, sy = ny * nz, nz
+    b = int(prm[0]) + i * sx + j * sy + k
+    c00 = grid[b] + (grid[b + sx] - grid[b]) * tx
+    c01 = grid[b + 1] + (grid[b + sx + 1] - grid[b + 1]) * tx
+    c10 = grid[b + sy] + (grid[b + sx + sy] - grid[b + sy]) * tx
+    c11 = grid[b + sy + 1] + (grid[b + sx + sy + 1] - grid[b + sy + 1]) * tx
+    c0 = c00 + (c10 - c00) * ty
+    c1 = c01 + (c11 - c01) * ty
+    return c0 + (c1 - c0) * tz - prm[8]
+
+
+@njit(cache=True)
+def _box_sq(grid, n, x, y, z):
+    dx = max(0.0, max(grid[n] - x, x - grid[n + 3]))
+    dy = max(0.0, max(grid[n + 1] - y, y - grid[n + 4]))
+    dz = max(0.0, max(grid[n + 2] - z, z - grid[n + 5]))
+    return dx * dx + dy * dy + dz * dz
+
+
+@njit(cache=True)
+def _nearest_sq(prm, grid, x, y, z):
+    """The squared distance to the nearest triangle: a walk of the BVH in pre-order that skips every subtree
+    whose box is no nearer than the best found (no stack: each node holds the node after its subtree)."""
+    nodes, count, tris = int(prm[20]), int(prm[21]), int(prm[22])
+    best = math.inf
+    n = 0
+    while n < count:
+        o = nodes + NODE * n
+        if _box_sq(grid, o, x, y, z) >= best:
+            n = int(grid[o + 6])
+            continue
+        leaf = int(grid[o + 8])
+        if leaf > 0:
+            first = int(grid[o + 7])
+            for t in range(first, first + leaf):
+                best = min(best, triangle_sq(grid, tris + TRIANGLE * t, x, y, z))
+            n = int(grid[o + 6])
+        else:
+            n += 1
+    return best
+
+
+@njit(cache=True)
+def triangle_sq(grid, o, px, py, pz):
+    """Squared distance from p to the triangle (a, b, c) at grid[o:o + 9]: the closest point found by the
+    Voronoi region of p (a vertex, an edge or the face), in barycentric terms."""
+    ax, ay, az = grid[o], grid[o + 1], grid[o + 2]
+    abx, aby, abz = grid[o + 3] - ax, grid[o + 4] - ay, grid[o + 5] - az
+    acx, acy, acz = grid[o + 6] - ax, grid[o + 7] - ay, grid[o + 8] - az
+    apx, apy, apz = px - ax, py - ay, pz - az
+    d1 = abx * apx + aby * apy + abz * apz
+    d2 = acx * apx + acy * apy + acz * apz
+    if d1 <= 0.0 and d2 <= 0.0:
+        return apx * apx + apy * apy + apz * apz                       # vertex a
+    bpx, bpy, bpz = px - grid[o + 3], py - grid[o + 4], pz - grid[o + 5]
+    d3 = abx * bpx + aby * bpy + abz * bpz
+    d4 = acx * bpx + acy * bpy + acz * bpz
+    if d3 >= 0.0 and d4 <= d3:
+        return bpx * bpx + bpy * bpy + bpz * bpz                       # vertex b
+    vc = d1 * d4 - d3 * d2
+    if vc <= 0.0 and d1 >= 0.0 and d3 <= 0.0:                          # edge ab
+        v = d1 / (d1 - d3)
+        return _sq(apx - v * abx, apy - v * aby, apz - v * abz)
+    cpx, cpy, cpz = px - grid[o + 6], py - grid[o + 7], pz - grid[o + 8]
+    d5 = abx * cpx + aby * cpy + abz * cpz
+    d6 = acx * cpx + acy * cpy + acz * cpz
+    if d6 >= 0.0 and d5 <= d6:
+        return cpx * cpx + cpy * cpy + cpz * cpz                       # vertex c
+    vb = d5 * d2 - d1 * d6
+    if vb <= 0.0 and d2 >= 0.0 and d6 <= 0.0:                          # edge ac
+        w = d2 / (d2 - d6)
+        return _sq(apx - w * acx, apy - w * acy, apz - w * acz)
+    va = d3 * d6 - d5 * d4
+    if va <= 0.0 and (d4 - d3) >= 0.0 and (d5 - d6) >= 0.0:            # edge bc
+        w = (d4 - d3) / ((d4 - d3) + (d5 - d6))
+        bcx, bcy, bcz = grid[o + 6] - grid[o + 3], grid[o + 7] - grid[o + 4], grid[o + 8] - grid[o + 5]
+        return _sq(bpx - w * bcx, bpy - w * bcy, bpz - w * bcz)
+    denom = va + vb + vc
+    if denom <= 0.0:   # a degenerate triangle: its edges decide (the loader drops them; float rounding may not)
+        return min(_seg_sq(apx, apy, apz, abx, aby, abz), _seg_sq(apx, apy, apz, acx, acy, acz))
+    v, w = vb / denom, vc / denom
+    return _sq(apx - v * abx - w * acx, apy - v * aby - w * acy, apz - v * abz - w * acz)   # the face
+
+
+@njit(cache=True)
+def _sq(x, y, z):
+    return x * x + y * y + z * z
+
+
+@njit(cache=True)
+def _seg_sq(px, py, pz, dx, dy, dz):
+    """Squared distance from p (relative to the segment's start) to the segment of direction d."""
+    dd = dx * dx + dy * dy + dz * dz
+    t = 0.0 if dd <= 0.0 else min(1.0, max(0.0, (px * dx + py * dy + pz * dz) / dd))
+    return _sq(px - t * dx, py - t * dy, pz - t * dz)
