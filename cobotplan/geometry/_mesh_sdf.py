@@ -8,10 +8,13 @@ bounding box, 16-18 the growth's segment (from, to, count), 19 refine where the 
 """
 import math
 
+import numpy as np
+
 from cobotplan._jit import njit
 
 NODE = 9          # floats per BVH node (geometry.mesh.bvh): lo xyz, hi xyz, the next node, first triangle, count
 TRIANGLE = 9      # floats per triangle: a, b, c
+STACK = 64        # the walk's depth: a median-split tree of 2 million triangles is 20 deep
 
 
 @njit(cache=True)
@@ -113,24 +116,37 @@ def _box_sq(grid, n, x, y, z):
 
 @njit(cache=True)
 def _nearest_sq(prm, grid, x, y, z):
-    """The squared distance to the nearest triangle: a walk of the BVH in pre-order that skips every subtree
-    whose box is no nearer than the best found (no stack: each node holds the node after its subtree)."""
-    nodes, count, tris = int(prm[20]), int(prm[21]), int(prm[22])
+    """The squared distance to the nearest triangle: a depth-first walk of the BVH, nearer child first, that
+    skips every box no nearer than the best found (a node's first child follows it; its second is the node
+    after the first's subtree)."""
+    nodes, tris = int(prm[20]), int(prm[22])
+    stack = np.empty(STACK, np.int64)
+    stack[0] = 0
+    top = 1
     best = math.inf
-    n = 0
-    while n < count:
-        o = nodes + NODE * n
+    while top > 0:
+        top -= 1
+        o = nodes + NODE * stack[top]
         if _box_sq(grid, o, x, y, z) >= best:
-            n = int(grid[o + 6])
             continue
         leaf = int(grid[o + 8])
         if leaf > 0:
             first = int(grid[o + 7])
             for t in range(first, first + leaf):
                 best = min(best, triangle_sq(grid, tris + TRIANGLE * t, x, y, z))
-            n = int(grid[o + 6])
-        else:
-            n += 1
+            continue
+        a = (o - nodes) // NODE + 1
+        b = int(grid[nodes + NODE * a + 6])
+        da = _box_sq(grid, nodes + NODE * a, x, y, z)
+        db = _box_sq(grid, nodes + NODE * b, x, y, z)
+        if da < db:   # the nearer is pushed last, so walked first
+            a, b, da, db = b, a, db, da
+        if da < best:
+            stack[top] = a
+            top += 1
+        if db < best:
+            stack[top] = b
+            top += 1
     return best
 
 

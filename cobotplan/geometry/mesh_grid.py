@@ -24,7 +24,7 @@ from cobotplan.geometry.mesh import Mesh, bvh
 
 GRID_VERSION = 1
 PAD_M = 0.15                  # the grid reaches this far beyond the mesh's bounding box
-MAX_NODES = 2_000_000         # the default spacing is the finest within this many nodes (16 MB)
+MAX_NODES = 250_000           # the default spacing is the finest within this many nodes (2 MB: the reads stay in cache)
 MAX_GIVEN_NODES = 16_000_000  # an explicit grid_m may go this far (128 MB)
 MIN_SPACING_M = 0.002
 CHUNK = 200_000               # points per libigl call (bounds the build's memory)
