@@ -26,6 +26,7 @@ from cobotplan.profile.profiler import PathGrid, profile_path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 from support import topp_paths, topp_time  # noqa: E402 - the tests' independent TOPP reference
 import profile_optimality  # noqa: E402 - beside this script
+import mesh_rate  # noqa: E402 - beside this script
 
 LIM = Limits()
 CTRL = np.array([[0, 0, 0.2], [0.15, 0.05, 0.25], [0.3, 0.2, 0.3], [0.35, 0.4, 0.3], [0.5, 0.5, 0.25],
@@ -140,6 +141,7 @@ def main(quick: bool):
     profile_optimality.report(5 if quick else 30, 1)
     print(f"  objective evaluations per second:   {statistics.median(rates):12,.0f} (one core, ABC on A2-3 over "
           f"{iters} cycles; target >= 50,000)")
+    mesh_rate.report(evaluation_rates, iters, 1 if quick else 3)
     if cell.arm is not None:
         bare = build_cell(cell.config.model_copy(update={"robot": cell.config.robot.model_copy(update={"arm": None})}))
         bare_move = next(m for m in bare.moves if m.name == "A2-3")

@@ -15,6 +15,9 @@ from cobotplan._jit import njit
 NODE = 9          # floats per BVH node (geometry.mesh.bvh): lo xyz, hi xyz, the next node, first triangle, count
 TRIANGLE = 9      # floats per triangle: a, b, c
 STACK = 64        # the walk's depth: a median-split tree of 2 million triangles is 20 deep
+# two ray directions for the winding number, unit, in no plane of a CAD part's faces or edges
+RAY_A = (0.5377092042818061, 0.32193245637786067, 0.7792485515938696)
+RAY_B = (-0.4120817529658811, 0.7211430676902919, -0.5569033172776058)
 
 
 @njit(cache=True)
@@ -79,7 +82,69 @@ def refined(prm, grid, x, y, z, g):
         return u
     if g + 2.0 * prm[8] < 0.0:     # the read is at most 2 b below the truth: inside
         return -u
-    return max(g, -u)              # within 2 b of the surface, side unknown: both are lower bounds
+    # within 2 b of the surface: the side from the winding number, counted along two rays (signed crossings);
+    # where the two disagree (a ray through an edge), the larger of two lower bounds
+    a = _crossings(prm, grid, x, y, z, RAY_A[0], RAY_A[1], RAY_A[2])
+    b = _crossings(prm, grid, x, y, z, RAY_B[0], RAY_B[1], RAY_B[2])
+    if (a == 0) == (b == 0):
+        return u if a == 0 else -u
+    return max(g, -u)
+
+
+@njit(cache=True)
+def _crossings(prm, grid, x, y, z, dx, dy, dz):
+    """The winding number of the closed mesh about p: its triangles' signed crossings of the ray p + t d, t > 0
+    (+1 leaving through a face, -1 entering), walked through the BVH's boxes that the ray meets."""
+    nodes, tris = int(prm[20]), int(prm[22])
+    ix, iy, iz = 1.0 / dx, 1.0 / dy, 1.0 / dz
+    stack = np.empty(STACK, np.int64)
+    stack[0] = 0
+    top = 1
+    winding = 0
+    while top > 0:
+        top -= 1
+        n = stack[top]
+        o = nodes + NODE * n
+        t0x, t1x = (grid[o] - x) * ix, (grid[o + 3] - x) * ix
+        t0y, t1y = (grid[o + 1] - y) * iy, (grid[o + 4] - y) * iy
+        t0z, t1z = (grid[o + 2] - z) * iz, (grid[o + 5] - z) * iz
+        near = max(max(min(t0x, t1x), min(t0y, t1y)), min(t0z, t1z))
+        far = min(min(max(t0x, t1x), max(t0y, t1y)), max(t0z, t1z))
+        if far < max(near, 0.0):
+            continue
+        leaf = int(grid[o + 8])
+        if leaf > 0:
+            first = int(grid[o + 7])
+            for t in range(first, first + leaf):
+                winding += _crossing(grid, tris + TRIANGLE * t, x, y, z, dx, dy, dz)
+            continue
+        stack[top] = n + 1
+        stack[top + 1] = int(grid[o + 6 + NODE])   # the second child: the node after the first's subtree
+        top += 2
+    return winding
+
+
+@njit(cache=True)
+def _crossing(grid, o, px, py, pz, dx, dy, dz):
+    """+1 if the ray leaves through the triangle (along its normal, (b - a) x (c - a)), -1 if it enters, 0 if
+    it misses (Moller and Trumbore's test)."""
+    e1x, e1y, e1z = grid[o + 3] - grid[o], grid[o + 4] - grid[o + 1], grid[o + 5] - grid[o + 2]
+    e2x, e2y, e2z = grid[o + 6] - grid[o], grid[o + 7] - grid[o + 1], grid[o + 8] - grid[o + 2]
+    qx, qy, qz = dy * e2z - dz * e2y, dz * e2x - dx * e2z, dx * e2y - dy * e2x
+    det = e1x * qx + e1y * qy + e1z * qz
+    if det == 0.0:
+        return 0
+    sx, sy, sz = px - grid[o], py - grid[o + 1], pz - grid[o + 2]
+    u = (sx * qx + sy * qy + sz * qz) / det
+    if u < 0.0 or u > 1.0:
+        return 0
+    rx, ry, rz = sy * e1z - sz * e1y, sz * e1x - sx * e1z, sx * e1y - sy * e1x
+    v = (dx * rx + dy * ry + dz * rz) / det
+    if v < 0.0 or u + v > 1.0:
+        return 0
+    if (e2x * rx + e2y * ry + e2z * rz) / det <= 0.0:
+        return 0
+    return -1 if det > 0.0 else 1   # det = -d . n: positive where the ray runs against the normal (entering)
 
 
 @njit(cache=True)

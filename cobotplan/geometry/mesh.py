@@ -81,13 +81,16 @@ def load_mesh(cfg, cell_dir: Path | None, field: str) -> Mesh:
     except OSError as exc:
         raise InputError(f"{field}.file", cfg.file, f"cannot be read ({exc.strerror or exc})") from None
     tri = _parse(data, path, cfg.file, field)
+    if len(tri.faces) == 0 or len(tri.vertices) < 3:
+        raise InputError(f"{field}.file", cfg.file, "has no triangles")
+    if len(tri.faces) > MAX_TRIANGLES:
+        raise InputError(f"{field}.file", cfg.file, f"has {len(tri.faces)} triangles: more than {MAX_TRIANGLES} "
+                                                    "(decimate it in CAD)")
+    import trimesh.repair   # (networkx) one orientation throughout: the search's winding numbers count on it
+
+    trimesh.repair.fix_winding(tri)
     vertices = np.asarray(tri.vertices, dtype=float)
     faces = np.asarray(tri.faces, dtype=np.int64)
-    if faces.shape[0] == 0 or vertices.shape[0] < 3:
-        raise InputError(f"{field}.file", cfg.file, "has no triangles")
-    if faces.shape[0] > MAX_TRIANGLES:
-        raise InputError(f"{field}.file", cfg.file, f"has {faces.shape[0]} triangles: more than {MAX_TRIANGLES} "
-                                                    "(decimate it in CAD)")
     if not np.all(np.isfinite(vertices)):
         raise InputError(f"{field}.file", cfg.file, "has vertices that are not finite numbers")
     vertices = vertices * UNITS[cfg.unit] * float(cfg.scale)

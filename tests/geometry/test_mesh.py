@@ -57,6 +57,30 @@ def test_the_exact_distance_is_trimeshs_and_the_grid_lies_below_it_within_its_bo
     assert shape.signed_distance(far, exact=False)[0] <= shape.signed_distance(far)[0]
 
 
+def test_the_searchs_read_is_the_exact_distance_wherever_it_is_refined(tmp_path):
+    """The kernels refine a grid read near the margin: the nearest triangle by the compiled BVH, the side by
+    the winding number along two rays. Refined everywhere, it is the exact distance everywhere."""
+    from dataclasses import replace
+
+    from cobotplan.geometry.shapes import KeepOuts
+
+    tri = _solid()
+    shape = mesh_shape(tmp_path, tri, margin=0.02, grid_m=0.02)
+    always = replace(shape, params=shape.solid.row(np.inf))
+    pts = _probe_points(tri, np.random.default_rng(9), 600)
+    exact = shape.signed_distance(pts)
+    from cobotplan.geometry import _sdf
+
+    read = np.array([_sdf.signed_distance(int(always.kind), np.array(always.params), shape.solid.grid.block, *p)
+                     for p in pts])
+    assert np.max(np.abs(read - exact)) < 1e-12
+    near = np.abs(exact) < 2 * shape.solid.grid.bound_m           # where the grid alone cannot tell the side
+    assert near.sum() > 100
+    keep = KeepOuts((shape,))                                    # the search's rows: refined near the margin
+    assert np.allclose(keep.clearance(pts[near]), exact[near] - 0.02, atol=1e-12)
+    assert keep.violation(pts[exact < 0.02]) > 0 and keep.violation(pts[exact > 0.0201]) == 0.0
+
+
 def test_a_mesh_box_has_the_primitive_boxs_distance(tmp_path):
     rng = np.random.default_rng(11)
     tri = trimesh.creation.box((0.4, 0.3, 0.2))

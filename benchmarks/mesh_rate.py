@@ -1,7 +1,7 @@
 """The search's rate with a mesh: the paper cell's A2-3 with its fixture drawn as a 12,288-triangle mesh (the
 box's faces subdivided: the same solid, so the same optimum), beside the same move with the primitive box; and
 what a mesh read costs.
-    .venv/bin/python benchmarks/mesh.py [iterations]
+    .venv/bin/python benchmarks/mesh_rate.py [iterations]
 """
 import statistics
 import sys
@@ -18,9 +18,7 @@ from cobotplan.planning.problem import MoveProblem
 MOVE, FIXTURE = "A2-3", "fixture_A2-3"
 
 
-def _rates(cell, iterations: int, repeats: int) -> list[float]:
-    from run import evaluation_rates
-
+def _rates(evaluation_rates, cell, iterations: int, repeats: int) -> list[float]:
     move = next(m for m in cell.moves if m.name == MOVE)
     return evaluation_rates(MoveProblem(move, 8, 4, cell.bounds, 50), iterations, repeats)
 
@@ -67,12 +65,13 @@ def read_costs(cell) -> tuple[float, float]:
     return out[0], out[1]
 
 
-def report(iterations: int = 2000, repeats: int = 3) -> None:
+def report(evaluation_rates, iterations: int = 2000, repeats: int = 3) -> None:
+    """evaluation_rates: benchmarks/run.py's (whole ABC searches, evaluations per second)."""
     with tempfile.TemporaryDirectory() as folder:
         meshed = meshed_paper_cell(Path(folder))
         solid = next(s for s in meshed.obstacles if s.name == FIXTURE).solid
-        rates = _rates(meshed, iterations, repeats)
-        boxed = _rates(load_cell("configs/paper_cell.yaml"), iterations, repeats)
+        rates = _rates(evaluation_rates, meshed, iterations, repeats)
+        boxed = _rates(evaluation_rates, load_cell("configs/paper_cell.yaml"), iterations, repeats)
         grid_ns, exact_ns = read_costs(meshed)
     print(f"  with a {solid.mesh.triangles:,}-triangle mesh (paper {MOVE}'s fixture, grid "
           f"{' x '.join(map(str, solid.grid.dims))}, bound {solid.grid.bound_m * 1e3:.1f} mm): "
@@ -83,5 +82,6 @@ def report(iterations: int = 2000, repeats: int = 3) -> None:
 
 
 if __name__ == "__main__":
-    sys.path.insert(0, "benchmarks")
-    report(int(sys.argv[1]) if len(sys.argv) > 1 else 2000)
+    from run import evaluation_rates
+
+    report(evaluation_rates, int(sys.argv[1]) if len(sys.argv) > 1 else 2000)
