@@ -4,7 +4,8 @@ to the triangles (a BVH) where the bound is near enough to decide.
 The row a mesh shape gives the kernels (DistanceGrid.header): 0 the grid's offset in the flat array, 1-3 nodes
 per axis, 4-6 the first node, 7 the spacing, 8 the grid's bound b, 9 the growth's ball radius, 10-15 the mesh's
 bounding box, 16-18 the growth's segment (from, to, count), 19 refine where the grid's read is at most this,
-20 the BVH's offset, 21 its node count, 22 the triangles' offset, 23 closed (1) or a thin surface (0).
+20 the BVH's offset, 21 its node count, 22 the triangles' offset, 23 closed (1) or a thin surface (0), 24-25
+the growth's second cover, one ball (its height over the point, its radius; 0: none).
 """
 import math
 
@@ -31,6 +32,8 @@ def mesh_distance(prm, grid, x, y, z):
     least = math.inf
     for i in range(count):
         least = min(least, _point(prm, grid, x, y, z + prm[16] + i * step))
+    if prm[25] > 0.0:   # the second cover, one ball: the envelope is as clear as the clearer cover
+        return max(least - prm[9], _point(prm, grid, x, y, z + prm[24]) - prm[25])
     return least - prm[9]
 
 
@@ -63,6 +66,13 @@ def mesh_depth(prm, grid, margin, x, y, z):
         least = min(least, g)
     if least < need:
         deepest = need - least
+    if deepest > 0.0 and prm[25] > 0.0:   # the second cover: the shallower of the two depths
+        need = margin + prm[25]
+        zc = z + prm[24]
+        g = grid_read(prm, grid, x, y, zc)
+        if g + 2.0 * prm[8] >= need and g < need:
+            g = refined(prm, grid, x, y, zc, g)
+        deepest = min(deepest, max(0.0, need - g))
     return deepest
 
 

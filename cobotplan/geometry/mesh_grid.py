@@ -27,9 +27,10 @@ PAD_M = 0.15                  # the grid reaches this far beyond the mesh's boun
 MAX_NODES = 250_000           # the default spacing is the finest within this many nodes (2 MB: the reads stay in cache)
 MAX_GIVEN_NODES = 16_000_000  # an explicit grid_m may go this far (128 MB)
 MIN_SPACING_M = 0.002
+BOTTOM_BULGE_M = 0.015        # how far the envelope's one-ball cover reaches below the envelope's bottom
 CHUNK = 200_000               # points per libigl call (bounds the build's memory)
 # the row a mesh shape gives the kernels (geometry._mesh_sdf): see header()
-HEADER = 24
+HEADER = 26
 
 
 @dataclass(frozen=True, eq=False)
@@ -66,26 +67,43 @@ class DistanceGrid:
         nodes = offset + self.values.size
         return (float(offset), *map(float, self.dims), *map(float, self.origin), self.spacing_m, self.bound_m,
                 g.radius_m, *map(float, self.box.ravel()), g.z_from_m, g.z_to_m, float(g.count), refine_below,
-                float(nodes), float(len(self.bvh_nodes)), float(nodes + self.bvh_nodes.size), 1.0 if closed else 0.0)
+                float(nodes), float(len(self.bvh_nodes)), float(nodes + self.bvh_nodes.size), 1.0 if closed else 0.0,
+                g.cap_z_m, g.cap_radius_m)
 
 
 @dataclass(frozen=True)
 class Growth:
-    """A mesh grown by balls of radius_m centred on `count` points from z + z_from_m to z + z_to_m (the tool's
-    envelope, a vertical cylinder, lies in their union); the default: the mesh itself."""
+    """A mesh grown by two covers of the tool's envelope (a vertical cylinder): balls of radius_m centred on
+    `count` points from z + z_from_m to z + z_to_m, and one ball of cap_radius_m at z + cap_z_m (0: none). Each
+    holds the cylinder, so the cylinder is as clear as the clearer of the two; the default: the mesh itself."""
 
     radius_m: float = 0.0
     z_from_m: float = 0.0
     z_to_m: float = 0.0
     count: int = 1
+    cap_z_m: float = 0.0
+    cap_radius_m: float = 0.0
 
     @staticmethod
     def of_cylinder(radius_m: float, below_m: float, above_m: float) -> "Growth":
-        """Balls no more than radius_m apart on the axis: each radius is hypot(radius_m, half the spacing)."""
+        """The axis's balls, no more than radius_m apart (each of radius hypot(radius_m, half the spacing)): tight
+        sideways, but they bulge below the cylinder's bottom by their radius. The one ball: centred high enough
+        over the bottom that it bulges below it by only BOTTOM_BULGE_M (tight over a part the tool passes
+        above), and at least half-way up, so that it holds the top too."""
         length = below_m + above_m
         count = int(math.ceil(length / radius_m)) + 1 if radius_m > 0 else 2
         count = min(max(count, 2), 16)
-        return Growth(math.hypot(radius_m, 0.5 * length / (count - 1)), -below_m, above_m, count)
+        bulge = min(BOTTOM_BULGE_M, 0.5 * radius_m)
+        height = max(0.5 * length, (radius_m ** 2 - bulge ** 2) / (2.0 * bulge)) if radius_m > 0 else 0.5 * length
+        return Growth(math.hypot(radius_m, 0.5 * length / (count - 1)), -below_m, above_m, count,
+                      -below_m + height, math.hypot(radius_m, height))
+
+    def covers(self) -> list[tuple[np.ndarray, float]]:
+        """Each cover: its balls' heights over the point, and their radius."""
+        out = [(self.offsets(), self.radius_m)]
+        if self.cap_radius_m > 0:
+            out.append((np.array([self.cap_z_m]), self.cap_radius_m))
+        return out
 
     def offsets(self) -> np.ndarray:
         return np.linspace(self.z_from_m, self.z_to_m, self.count) if self.count > 1 else np.array([self.z_from_m])

@@ -8,7 +8,7 @@ from cobotplan.geometry.kinds import Role, ShapeKind
 __all__ = ["KeepOuts", "MeshSolid", "Role", "Shape", "ShapeKind"]
 
 # the widest row a shape gives the kernels: a mesh's grid header (geometry.mesh_grid.HEADER)
-PARAM_WIDTH = 24
+PARAM_WIDTH = 26
 _NO_GRID = np.zeros(0)
 # the search refines a mesh read to the exact distance where the grid's bound is at most margin + 2 b + this: the
 # check points' Lipschitz inflation and the arm sweep's pad stay within it at the final check-point spacing
@@ -35,13 +35,16 @@ class MeshSolid:
         return self.grid.header(self.growth, refine_below, offset, self.mesh.closed)
 
     def exact(self, points: np.ndarray) -> np.ndarray:
-        """The exact distance of the grown mesh's balls (the tool envelope's cover) [m]."""
+        """The exact distance of the grown mesh's balls (the clearer of the tool envelope's covers) [m]."""
         if self.growth is None:
             return self.mesh.distance(points)
         pts = np.atleast_2d(points)
-        offsets = self.growth.offsets()
-        shifted = (pts[:, None, :] + np.array([[0.0, 0.0, dz] for dz in offsets])[None]).reshape(-1, 3)
-        return self.mesh.distance(shifted).reshape(len(pts), len(offsets)).min(axis=1) - self.growth.radius_m
+        best = np.full(len(pts), -np.inf)
+        for offsets, radius in self.growth.covers():   # the clearer cover
+            shifted = (pts[:, None, :] + np.array([[0.0, 0.0, dz] for dz in offsets])[None]).reshape(-1, 3)
+            d = self.mesh.distance(shifted).reshape(len(pts), len(offsets)).min(axis=1) - radius
+            best = np.maximum(best, d)
+        return best
 
 
 @dataclass(frozen=True)
