@@ -51,6 +51,12 @@ def mesh_depth(prm, grid, margin, x, y, z):
     gz = max(0.0, max(prm[12] - mid, mid - prm[15]) - half)
     if gx * gx + gy * gy + gz * gz >= need * need:
         return 0.0
+    capped = prm[25] > 0.0   # the second cover, one read: clear there is clear
+    cap_need, cap_z, cap = margin + prm[25], z + prm[24], 0.0
+    if capped:
+        cap = grid_read(prm, grid, x, y, cap_z)
+        if cap >= cap_need:
+            return 0.0
     count = int(prm[18])
     if count > 1 and grid_read(prm, grid, x, y, mid) - half >= need:
         return 0.0
@@ -66,13 +72,10 @@ def mesh_depth(prm, grid, margin, x, y, z):
         least = min(least, g)
     if least < need:
         deepest = need - least
-    if deepest > 0.0 and prm[25] > 0.0:   # the second cover: the shallower of the two depths
-        need = margin + prm[25]
-        zc = z + prm[24]
-        g = grid_read(prm, grid, x, y, zc)
-        if g + 2.0 * prm[8] >= need and g < need:
-            g = refined(prm, grid, x, y, zc, g)
-        deepest = min(deepest, max(0.0, need - g))
+    if deepest > 0.0 and capped:   # the shallower of the two covers' depths
+        if cap + 2.0 * prm[8] >= cap_need:
+            cap = refined(prm, grid, x, y, cap_z, cap)
+        deepest = min(deepest, max(0.0, cap_need - cap))
     return deepest
 
 

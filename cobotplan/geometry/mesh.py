@@ -71,8 +71,9 @@ def mesh_path(file: str, cell_dir: Path | None, field: str) -> Path:
     return path
 
 
-def load_mesh(cfg, cell_dir: Path | None, field: str) -> Mesh:
-    """Read cfg.file (a MeshConfig), scale it to metres and pose it; refuse what has no usable surface."""
+def load_mesh(cfg, cell_dir: Path | None, field: str, max_coordinate_m: float) -> Mesh:
+    """Read cfg.file (a MeshConfig), scale it to metres and pose it; refuse what has no usable surface or
+    reaches beyond max_coordinate_m from the origin (a unit error)."""
     path = mesh_path(cfg.file, cell_dir, field)
     try:
         if path.stat().st_size > MAX_MESH_BYTES:
@@ -95,12 +96,10 @@ def load_mesh(cfg, cell_dir: Path | None, field: str) -> Mesh:
         raise InputError(f"{field}.file", cfg.file, "has vertices that are not finite numbers")
     vertices = vertices * UNITS[cfg.unit] * float(cfg.scale)
     vertices = vertices @ rotation_rpy(cfg.pose.rpy).T + np.asarray(cfg.pose.xyz, float)
-    from cobotplan.config.types import MAX_COORDINATE_M
-
     far = float(np.max(np.abs(vertices)))
-    if far > MAX_COORDINATE_M:
+    if far > max_coordinate_m:
         raise InputError(f"{field}.file", cfg.file, f"reaches {far:.4g} m from the origin after unit "
-                                                    f"'{cfg.unit}' and scale: more than {MAX_COORDINATE_M:g} m "
+                                                    f"'{cfg.unit}' and scale: more than {max_coordinate_m:g} m "
                                                     "(is the unit mm?)")
     extent = vertices.max(axis=0) - vertices.min(axis=0)
     if float(np.max(extent)) <= 0.0:

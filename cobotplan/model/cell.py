@@ -9,7 +9,7 @@ import numpy as np
 
 from cobotplan.config.cell_schema import BoxConfig, CellConfig, CylinderConfig, MeshConfig, SphereConfig
 from cobotplan.config.loading import load_yaml, validate
-from cobotplan.config.types import check_name
+from cobotplan.config.types import MAX_COORDINATE_M, check_name
 from cobotplan.errors import InputError
 from cobotplan.geometry.shapes import KeepOuts, MeshSolid, Role, Shape, ShapeKind
 from cobotplan.payload.items import Item, carried, cell_items
@@ -104,7 +104,7 @@ def _bare_shape(cfg, role: Role, field: str, cell_dir: Path | None = None) -> Sh
         from cobotplan.geometry.mesh import load_mesh
         from cobotplan.geometry.mesh_grid import distance_grid
 
-        mesh = load_mesh(cfg, cell_dir, field)
+        mesh = load_mesh(cfg, cell_dir, field, MAX_COORDINATE_M)
         grid = distance_grid(mesh, cfg, field)
         solid = MeshSolid(mesh, grid)
         return Shape(cfg.name, ShapeKind.MESH, solid.row(), cfg.margin, role, solid=solid)
