@@ -68,11 +68,62 @@ def drawn_mesh(shape) -> tuple[np.ndarray, np.ndarray] | None:
     return decimated(shape.solid.mesh.vertices, shape.solid.mesh.faces, DRAWN_TRIANGLES)
 
 
+SMALL_PART = 12   # triangles: a box; a part this small is drawn as it is
+
+
 def decimated(vertices: np.ndarray, faces: np.ndarray, budget: int) -> tuple[np.ndarray, np.ndarray]:
+    """At most `budget` triangles of the same parts (more only where small parts alone exceed it), for drawing.
+    Each connected part gets its share:
+    fast-simplification's quadric decimation where it reaches the share, else (it leaves a finely tessellated
+    cylinder's fans as they are) the part's vertices clustered on a grid just coarse enough. A part already
+    within its share is kept as it is, so no small part vanishes."""
+    vertices, faces = np.asarray(vertices, float), np.asarray(faces, np.int64)
     if len(faces) <= budget:
         return vertices, faces
+    import trimesh
+
+    parts = trimesh.Trimesh(vertices, faces, process=False).split(only_watertight=False)
+    small = sum(len(p.faces) for p in parts if len(p.faces) <= SMALL_PART)
+    left, big = max(budget - small, SMALL_PART), len(faces) - small
+    out_v, out_f, offset = [], [], 0
+    for part in parts:
+        share = len(part.faces) if len(part.faces) <= SMALL_PART else max(4, int(left * len(part.faces) / big))
+        v, f = _reduced(np.asarray(part.vertices, float), np.asarray(part.faces, np.int64), share)
+        out_v.append(v)
+        out_f.append(f + offset)
+        offset += len(v)
+    return np.vstack(out_v), np.vstack(out_f)
+
+
+def _reduced(v: np.ndarray, f: np.ndarray, share: int) -> tuple[np.ndarray, np.ndarray]:
+    if len(f) <= share:
+        return v, f
     import fast_simplification
 
-    v, f = fast_simplification.simplify(np.asarray(vertices, np.float32), np.asarray(faces, np.int32),
-                                        target_reduction=1.0 - budget / len(faces))[:2]
-    return np.asarray(v, float), np.asarray(f, np.int64)
+    sv, sf = fast_simplification.simplify(v, f, target_reduction=1.0 - share / len(f))[:2]
+    if 0 < len(sf) <= 1.5 * share:
+        return np.asarray(sv, float), np.asarray(sf, np.int64)
+    extent = float(np.max(v.max(axis=0) - v.min(axis=0)))
+    fine, coarse = extent / 4096.0, extent / 2.0    # too many triangles, and few enough
+    best = _clustered(v, f, coarse)
+    for _ in range(16):   # the finest clustering cell within the share, bisected in log scale
+        cell = float(np.sqrt(fine * coarse))
+        cv, cf = _clustered(v, f, cell)
+        if len(cf) > share:
+            fine = cell
+        else:
+            coarse, best = cell, (cv, cf)
+    return best
+
+
+def _clustered(v: np.ndarray, f: np.ndarray, cell: float) -> tuple[np.ndarray, np.ndarray]:
+    """Vertices snapped to a grid of `cell` [m], each cluster at its mean; triangles that collapse dropped."""
+    keys = np.floor((v - v.min(axis=0)) / cell).astype(np.int64)
+    _, cluster, counts = np.unique(keys, axis=0, return_inverse=True, return_counts=True)
+    cluster = cluster.ravel()
+    centre = np.zeros((len(counts), 3))
+    np.add.at(centre, cluster, v)
+    centre /= counts[:, None]
+    g = cluster[f]
+    kept = (g[:, 0] != g[:, 1]) & (g[:, 1] != g[:, 2]) & (g[:, 0] != g[:, 2])
+    return centre, g[kept]
