@@ -37,6 +37,23 @@ def user_cache_root() -> Path:
     return Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "cobotplan"
 
 
+def store(path: Path, data: bytes) -> None:
+    """Write a file of the user's cache atomically (a temporary file beside it, then renamed): a reader never
+    sees half of it. A cache that cannot be written only makes the next run slower, so failures are dropped."""
+    import tempfile
+
+    tmp = None
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+        with os.fdopen(fd, "wb") as fh:
+            fh.write(data)
+        os.replace(tmp, path)
+    except OSError:
+        if tmp is not None and os.path.exists(tmp):
+            os.unlink(tmp)
+
+
 def cache_dir() -> Path:
     return user_cache_root() / f"numba-{digest(kernel_sources())}"
 

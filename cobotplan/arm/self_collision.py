@@ -10,8 +10,6 @@ Between two setpoints a hull moves at most its reach from each joint times that 
 """
 import hashlib
 import json
-import os
-import tempfile
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from pathlib import Path
@@ -118,13 +116,9 @@ def _derived(arm, candidates) -> tuple[tuple[int, int], ...]:
         pass
     contacts = _contact_counts(arm, candidates, np.random.default_rng(DERIVE_SEED))
     kept = tuple(p for p, c in zip(candidates, contacts) if 0 < c < ALWAYS_SHARE * DERIVE_POSES)
-    try:   # a cache that cannot be written is only slower
-        path.parent.mkdir(parents=True, exist_ok=True)
-        with tempfile.NamedTemporaryFile("w", dir=path.parent, suffix=".tmp", delete=False) as f:
-            json.dump({"pairs": [list(p) for p in kept]}, f)
-        os.replace(f.name, path)
-    except OSError:
-        pass
+    from cobotplan._kernel_cache import store
+
+    store(path, json.dumps({"pairs": [list(p) for p in kept]}).encode())
     return kept
 
 

@@ -167,10 +167,7 @@ def grid_read(prm, grid, x, y, z):
     h = prm[7]
     fx, fy, fz = (x - prm[4]) / h, (y - prm[5]) / h, (z - prm[6]) / h
     if fx < 0.0 or fy < 0.0 or fz < 0.0 or fx > nx - 1 or fy > ny - 1 or fz > nz - 1:
-        gx = max(0.0, max(prm[10] - x, x - prm[13]))
-        gy = max(0.0, max(prm[11] - y, y - prm[14]))
-        gz = max(0.0, max(prm[12] - z, z - prm[15]))
-        return math.sqrt(gx * gx + gy * gy + gz * gz)
+        return math.sqrt(_box_sq(prm, 10, x, y, z))   # the bounding box is prm[10:16]
     i, j, k = min(int(fx), nx - 2), min(int(fy), ny - 2), min(int(fz), nz - 2)
     tx, ty, tz = fx - i, fy - j, fz - k
     sx, sy = ny * nz, nz
@@ -186,6 +183,7 @@ def grid_read(prm, grid, x, y, z):
 
 @njit(cache=True)
 def _box_sq(grid, n, x, y, z):
+    """Squared distance from p to the box lo xyz, hi xyz at grid[n:n + 6] (0 inside)."""
     dx = max(0.0, max(grid[n] - x, x - grid[n + 3]))
     dy = max(0.0, max(grid[n + 1] - y, y - grid[n + 4]))
     dz = max(0.0, max(grid[n + 2] - z, z - grid[n + 5]))

@@ -150,26 +150,10 @@ def distance_grid(mesh: Mesh, cfg, field: str) -> DistanceGrid:
     buffer = io.BytesIO()
     np.savez(buffer, origin=grid.origin, spacing=grid.spacing_m, dims=np.array(grid.dims), values=grid.values,
              box=grid.box, build_s=grid.build_s)
-    _write_atomic(path, buffer.getvalue())
+    from cobotplan._kernel_cache import store
+
+    store(path, buffer.getvalue())
     return grid
-
-
-def _write_atomic(path, data: bytes) -> None:
-    """A temporary file beside path, then renamed: a reader never sees half a grid. An unwritable cache only
-    costs the next run the build."""
-    import os
-    import tempfile
-
-    tmp = None
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-        os.replace(tmp, path)
-    except OSError:
-        if tmp is not None and os.path.exists(tmp):
-            os.unlink(tmp)
 
 
 def build(mesh: Mesh, h: float) -> DistanceGrid:

@@ -95,7 +95,8 @@ class KeepOuts:
                 # the search's reads near the margin are the exact distance (geometry._mesh_sdf)
                 growth = s.solid.growth.radius_m if s.solid.growth is not None else 0.0
                 params[i] = s.solid.row(s.margin + growth + 2 * grid.bound_m + REFINE_SLACK_M, offsets[key])
-        grid = np.ascontiguousarray(np.concatenate(grids)) if grids else _NO_GRID
+        # one mesh (a zone's KeepOuts((area,)), most cells): its block as it is, not a copy of megabytes
+        grid = grids[0] if len(grids) == 1 else np.ascontiguousarray(np.concatenate(grids)) if grids else _NO_GRID
         object.__setattr__(self, "kinds", np.array([int(s.kind) for s in self.shapes], dtype=np.int64))
         object.__setattr__(self, "params", params)
         object.__setattr__(self, "grid", grid)
